@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(capriccio VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CAPRICCIO_WERROR "Treat warnings as errors (CI)" OFF)
+option(CAPRICCIO_TESTS "Build the test suite" ON)
+option(CAPRICCIO_BENCHMARKS "Build the benchmarks" OFF)
+
+# The shipped baseline is x86-64-v2; -fno-math-errno lets per-pixel loops vectorise
+# (see ARCHITECTURE.md, "Kernels the compiler can vectorise").
+add_library(capriccio_options INTERFACE)
+target_compile_options(capriccio_options INTERFACE
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -fno-math-errno
+    $<$<BOOL:${CAPRICCIO_WERROR}>:-Werror>)
+
+find_package(OpenImageIO CONFIG REQUIRED)
+# Debian 12's OpenImageIO config names /usr/include/opencv4 although OIIO needs no OpenCV headers;
+# drop include folders that do not exist rather than install OpenCV.
+get_target_property(_oiio_includes OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
+list(FILTER _oiio_includes EXCLUDE REGEX "opencv4")
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_includes}")
+find_package(OpenEXR CONFIG REQUIRED)
+find_package(Imath CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# libcapriccio: the core, io and sample modules. Never includes OpenGL, GLFW or ImGui.
+file(GLOB CAPRICCIO_CORE_SOURCES CONFIGURE_DEPENDS
+    src/core/*.cpp src/io/*.cpp src/samples/*.cpp)
+add_library(capriccio_core STATIC ${CAPRICCIO_CORE_SOURCES})
+target_include_directories(capriccio_core PUBLIC include PRIVATE src)
+target_link_libraries(capriccio_core
+    PUBLIC glm::glm Threads::Threads
+    PRIVATE capriccio_options OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
+            nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(capriccio_core PUBLIC GLM_FORCE_XYZW_ONLY)
+
+# The command-line tool.
+file(GLOB CAPRICCIO_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(capriccio ${CAPRICCIO_CLI_SOURCES})
+target_link_libraries(capriccio PRIVATE capriccio_core capriccio_options CLI11::CLI11 fmt::fmt
+                                        nlohmann_json::nlohmann_json)
+
+if(CAPRICCIO_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

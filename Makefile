@@ -1,0 +1,33 @@
+# The two commands of the README. `make run` installs what is missing, builds, and opens Capriccio
+# on the built-in sample; `make test` builds and runs the whole suite. CI (CI=true) builds with
+# warnings as errors.
+PRESET ?= $(if $(CI),ci,default)
+BUILD_DIR := $(if $(filter ci,$(PRESET)),build-ci,$(if $(filter debug,$(PRESET)),build-debug,build))
+SAMPLE := $(BUILD_DIR)/samples/city.epix.exr
+
+.PHONY: deps configure build run test format clean
+
+deps:
+	bash scripts/install-deps.sh
+
+configure: deps
+	cmake --preset $(PRESET)
+
+build: configure
+	cmake --build --preset $(PRESET)
+
+$(SAMPLE): build
+	mkdir -p $(dir $(SAMPLE))
+	$(BUILD_DIR)/capriccio sample city -o $(SAMPLE)
+
+run: build $(SAMPLE)
+	$(BUILD_DIR)/capriccio info $(SAMPLE)
+
+test: build
+	ctest --preset $(PRESET) -j2
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+clean:
+	rm -rf build build-ci build-debug

@@ -1,0 +1,58 @@
+#pragma once
+/// A single-channel image buffer of one pixel type that carries its own size.
+#include <cassert>
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "capriccio/core/limits.h"
+
+namespace capriccio {
+
+/// One channel of `width × height` pixels, rows top-down, stored contiguously row by row.
+template <class T>
+class Plane {
+public:
+    Plane() = default;
+    /// Allocates a plane filled with `fill`; throws LimitError beyond the image limits.
+    Plane(int width, int height, T fill = T{}) : m_width(width), m_height(height) {
+        check_image_size(width, height, "image");
+        m_pixels.assign(std::size_t(width) * std::size_t(height), fill);
+    }
+
+    int width() const noexcept { return m_width; }
+    int height() const noexcept { return m_height; }
+    bool empty() const noexcept { return m_pixels.empty(); }
+    std::size_t size() const noexcept { return m_pixels.size(); }
+
+    T& at(int x, int y) noexcept {
+        assert(contains(x, y));
+        return m_pixels[std::size_t(y) * std::size_t(m_width) + std::size_t(x)];
+    }
+    const T& at(int x, int y) const noexcept {
+        assert(contains(x, y));
+        return m_pixels[std::size_t(y) * std::size_t(m_width) + std::size_t(x)];
+    }
+    bool contains(int x, int y) const noexcept {
+        return x >= 0 && y >= 0 && x < m_width && y < m_height;
+    }
+    std::span<T> row(int y) noexcept {
+        return {m_pixels.data() + std::size_t(y) * std::size_t(m_width), std::size_t(m_width)};
+    }
+    std::span<const T> row(int y) const noexcept {
+        return {m_pixels.data() + std::size_t(y) * std::size_t(m_width), std::size_t(m_width)};
+    }
+    std::span<T> pixels() noexcept { return m_pixels; }
+    std::span<const T> pixels() const noexcept { return m_pixels; }
+    T* data() noexcept { return m_pixels.data(); }
+    const T* data() const noexcept { return m_pixels.data(); }
+
+    bool operator==(const Plane&) const = default;
+
+private:
+    int m_width = 0;
+    int m_height = 0;
+    std::vector<T> m_pixels;
+};
+
+} // namespace capriccio

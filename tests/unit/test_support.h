@@ -1,0 +1,32 @@
+#pragma once
+// Helpers shared by the unit tests: where the third-party data lives, scratch folders.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace capriccio::test {
+
+/// `../shared/data` relative to the project root, or an empty path when it is absent.
+inline std::filesystem::path shared_data() {
+    const auto p = std::filesystem::path(CAPRICCIO_SOURCE_DIR) / ".." / "shared" / "data";
+    return std::filesystem::is_directory(p) ? std::filesystem::canonical(p)
+                                            : std::filesystem::path{};
+}
+
+/// A fresh scratch folder for one test, under the system temp folder.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+    auto p = std::filesystem::temp_directory_path() / ("capriccio-test-" + name);
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p;
+}
+
+} // namespace capriccio::test
+
+/// Skips the current test with a message when ../shared/data (or `rel` inside it) is absent.
+#define CAPRICCIO_REQUIRE_DATA(rel)                                                                \
+    const std::filesystem::path data_root = ::capriccio::test::shared_data();                     \
+    if (data_root.empty() || !std::filesystem::exists(data_root / (rel)))                         \
+        GTEST_SKIP() << "third-party test data ../shared/data/" << (rel)                          \
+                     << " is absent; skipping";
