@@ -16,6 +16,7 @@ add_library(capriccio_options INTERFACE)
 target_compile_options(capriccio_options INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -fno-math-errno
     $<$<BOOL:${CAPRICCIO_WERROR}>:-Werror>)
+target_compile_definitions(capriccio_options INTERFACE CAPRICCIO_VERSION="${PROJECT_VERSION}")
 
 find_package(OpenImageIO CONFIG REQUIRED)
 # Debian 12's OpenImageIO config names /usr/include/opencv4 although OIIO needs no OpenCV headers;
@@ -33,7 +34,7 @@ find_package(Threads REQUIRED)
 
 # libcapriccio: the core, io and sample modules. Never includes OpenGL, GLFW or ImGui.
 file(GLOB CAPRICCIO_CORE_SOURCES CONFIGURE_DEPENDS
-    src/core/*.cpp src/io/*.cpp src/samples/*.cpp)
+    src/core/*.cpp src/geometry/*.cpp src/io/*.cpp src/samples/*.cpp)
 add_library(capriccio_core STATIC ${CAPRICCIO_CORE_SOURCES})
 target_include_directories(capriccio_core PUBLIC include PRIVATE src)
 target_link_libraries(capriccio_core

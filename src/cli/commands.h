@@ -1,0 +1,27 @@
+#pragma once
+// The verbs of the `capriccio` tool. Each registers its flags on the app and runs through the
+// library; errors propagate as capriccio::Error to main, which prints one line.
+#include <CLI/CLI.hpp>
+
+#include "capriccio/io/load.h"
+
+namespace capriccio::cli {
+
+/// Flags that tell `load` what a file does not say itself (camera, depth image, id mask).
+struct LoadFlags {
+    LoadOptions options;
+    std::vector<double> intrinsics;
+    double depth_near = -1, depth_far = -1;
+    bool near_is_black = false;
+
+    /// Registers the flags on `command`; this object must outlive its parsing.
+    void add_to(CLI::App& command);
+    /// The options, after checking the combinations the flags cannot express (ParameterError).
+    LoadOptions finish() const;
+};
+
+void add_info_command(CLI::App& app);
+void add_sample_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
+
+} // namespace capriccio::cli

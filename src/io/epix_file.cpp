@@ -1,0 +1,319 @@
+#include "capriccio/io/epix_file.h"
+
+#include "capriccio/core/error.h"
+#include "io/exr_reader.h"
+#include "io/import_support.h"
+
+#include <OpenImageIO/imageio.h>
+#include <cmath>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <system_error>
+
+namespace capriccio {
+namespace {
+
+using nlohmann::json;
+
+/// One channel to write: its name, type and where each pixel's 4 bytes come from.
+struct OutChannel {
+    std::string name;
+    OIIO::TypeDesc type;
+    const void* base;  // first pixel
+    std::size_t stride; // bytes between pixels
+};
+
+json matrix_json(const glm::dmat4& m) {
+    json a = json::array();
+    for (int i = 0; i < 16; ++i)
+        a.push_back(m[i / 4][i % 4]); // row-vector layout, as the EXR attribute
+    return a;
+}
+
+glm::dmat4 matrix_from_json(const json& a) {
+    if (!a.is_array() || a.size() != 16)
+        throw std::invalid_argument("a matrix needs 16 numbers");
+    glm::dmat4 m(1.0);
+    for (int i = 0; i < 16; ++i)
+        m[i / 4][i % 4] = a.at(std::size_t(i)).get<double>();
+    return m;
+}
+
+json camera_json(const Camera& c) {
+    const auto& k = c.intrinsics();
+    json j = {{"projection", c.kind() == ProjectionKind::Perspective ? "perspective" : "orthographic"},
+              {"worldToCamera", matrix_json(c.world_to_camera())},
+              {"fx", k.fx},
+              {"fy", k.fy},
+              {"cx", k.cx},
+              {"cy", k.cy},
+              {"near", c.near_clip()}};
+    if (std::isfinite(c.far_clip()))
+        j["far"] = c.far_clip();
+    return j;
+}
+
+Camera camera_from_json(const json& j, int width, int height) {
+    const std::string kind = j.at("projection").get<std::string>();
+    if (kind != "perspective" && kind != "orthographic")
+        throw std::invalid_argument("unknown projection '" + kind + "'");
+    return Camera(matrix_from_json(j.at("worldToCamera")),
+                  kind == "perspective" ? ProjectionKind::Perspective
+                                        : ProjectionKind::Orthographic,
+                  {.fx = j.at("fx").get<double>(),
+                   .fy = j.at("fy").get<double>(),
+                   .cx = j.at("cx").get<double>(),
+                   .cy = j.at("cy").get<double>()},
+                  width, height, j.value("near", 0.0),
+                  j.value("far", std::numeric_limits<double>::infinity()));
+}
+
+json table_json(const IdTable& t) {
+    json a = json::array();
+    for (std::uint32_t id = 1; id <= t.size(); ++id) {
+        const IdEntry& e = t.entry(id);
+        json j = {{"id", id}, {"name", e.name}};
+        if (e.display_colour)
+            j["colour"] = {e.display_colour->r, e.display_colour->g, e.display_colour->b};
+        a.push_back(j);
+    }
+    return a;
+}
+
+IdTable table_from_json(const json& a) {
+    IdTable t;
+    for (const json& j : a) {
+        if (j.at("id").get<std::uint32_t>() != t.size() + 1)
+            throw std::invalid_argument("ids must be dense and in order from 1");
+        std::optional<Rgb> colour;
+        if (j.contains("colour")) {
+            const auto& c = j.at("colour");
+            colour = Rgb{c.at(0).get<float>(), c.at(1).get<float>(), c.at(2).get<float>()};
+        }
+        t.add(j.at("name").get<std::string>(), colour);
+    }
+    return t;
+}
+
+void add_coverage_channels(std::vector<OutChannel>& out, const IdCoverage& c,
+                           const std::string& prefix) {
+    for (int r = 0; r < c.ranks(); ++r) {
+        const std::string base = prefix + std::to_string(r);
+        out.push_back({base + ".id", OIIO::TypeDesc::UINT32, c.ids[std::size_t(r)].data(), 4});
+        out.push_back(
+            {base + ".coverage", OIIO::TypeDesc::FLOAT, c.coverage[std::size_t(r)].data(), 4});
+    }
+}
+
+std::string temporary_sibling(const std::filesystem::path& path) {
+    std::random_device rd;
+    return path.string() + ".tmp-" + std::to_string(rd()) + ".exr";
+}
+
+} // namespace
+
+void save_epix(const EPix& epix, const std::filesystem::path& path) {
+    epix.validate(path.string());
+    const int w = epix.width(), h = epix.height();
+    std::vector<float> depth(epix.depth.pixels().begin(), epix.depth.pixels().end());
+    for (float& d : depth)
+        d = std::isfinite(d) ? d : kEpixBackgroundDepth;
+
+    std::vector<OutChannel> channels{
+        {"R", OIIO::TypeDesc::FLOAT, &epix.colour.data()->r, sizeof(Rgba)},
+        {"G", OIIO::TypeDesc::FLOAT, &epix.colour.data()->g, sizeof(Rgba)},
+        {"B", OIIO::TypeDesc::FLOAT, &epix.colour.data()->b, sizeof(Rgba)},
+        {"A", OIIO::TypeDesc::FLOAT, &epix.colour.data()->a, sizeof(Rgba)},
+        {"Z", OIIO::TypeDesc::FLOAT, depth.data(), 4},
+        {"materialid", OIIO::TypeDesc::UINT32, epix.material.data(), 4}};
+    if (epix.object)
+        channels.push_back({"objectid", OIIO::TypeDesc::UINT32, epix.object->data(), 4});
+    if (epix.normal) {
+        const glm::vec3* n = epix.normal->data();
+        channels.push_back({"N.X", OIIO::TypeDesc::FLOAT, &n->x, sizeof(glm::vec3)});
+        channels.push_back({"N.Y", OIIO::TypeDesc::FLOAT, &n->y, sizeof(glm::vec3)});
+        channels.push_back({"N.Z", OIIO::TypeDesc::FLOAT, &n->z, sizeof(glm::vec3)});
+    }
+    if (epix.material_coverage)
+        add_coverage_channels(channels, *epix.material_coverage, "materialrank");
+    if (epix.object_coverage)
+        add_coverage_channels(channels, *epix.object_coverage, "objectrank");
+
+    OIIO::ImageSpec spec(w, h, int(channels.size()), OIIO::TypeDesc::FLOAT);
+    spec.channelnames.clear();
+    for (const OutChannel& c : channels) {
+        spec.channelnames.push_back(c.name);
+        spec.channelformats.push_back(c.type);
+    }
+    spec.alpha_channel = 3;
+    spec.z_channel = 4;
+    spec.attribute("compression", "zip");
+    spec.attribute("oiio:ColorSpace", "Linear");
+    const glm::dmat4 w2c = epix.camera.world_to_camera(), w2n = epix.camera.world_to_ndc();
+    float w2c_f[16], w2n_f[16];
+    for (int i = 0; i < 16; ++i) {
+        w2c_f[i] = float(w2c[i / 4][i % 4]);
+        w2n_f[i] = float(w2n[i / 4][i % 4]);
+    }
+    spec.attribute("worldToCamera", OIIO::TypeMatrix44, w2c_f);
+    spec.attribute("worldToNDC", OIIO::TypeMatrix44, w2n_f);
+    spec.attribute("epix/version", kEpixFormatVersion);
+    spec.attribute("epix/writer", "capriccio " CAPRICCIO_VERSION);
+    spec.attribute("epix/camera", camera_json(epix.camera).dump());
+    spec.attribute("epix/projection",
+                   epix.camera.kind() == ProjectionKind::Perspective ? "perspective"
+                                                                     : "orthographic");
+    spec.attribute("epix/materials", table_json(epix.materials).dump());
+    if (epix.object)
+        spec.attribute("epix/objects", table_json(epix.objects).dump());
+    spec.attribute("epix/zKind", "planar");
+    spec.attribute("epix/zBackground", kEpixBackgroundDepth);
+    const double metres_per_unit = epix.units.metres_per_unit;
+    spec.attribute("epix/metersPerUnit", OIIO::TypeDesc::DOUBLE, &metres_per_unit);
+    spec.attribute("epix/upAxis", std::string(1, epix.units.up_axis));
+    spec.attribute("epix/normalSpace", "world");
+    spec.attribute("epix/source", epix.source);
+
+    // Interleave into the native per-channel layout (every channel is 4 bytes).
+    const std::size_t n = channels.size(), pixels = std::size_t(w) * std::size_t(h);
+    std::vector<std::uint32_t> data(pixels * n);
+    for (std::size_t c = 0; c < n; ++c) {
+        const auto* src = static_cast<const unsigned char*>(channels[c].base);
+        for (std::size_t i = 0; i < pixels; ++i)
+            std::memcpy(&data[i * n + c], src + i * channels[c].stride, 4);
+    }
+
+    const std::string tmp = temporary_sibling(path);
+    auto out = OIIO::ImageOutput::create("openexr");
+    if (!out)
+        throw FileError(path.string(), "OpenEXR writer unavailable: " + OIIO::geterror());
+    auto fail = [&](const std::string& what) {
+        std::string message = what + " (" + out->geterror() + ")";
+        out.reset();
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw FileError(path.string(), message);
+    };
+    if (!out->open(tmp, spec))
+        fail("cannot create the file, is the folder writable?");
+    if (!out->write_image(OIIO::TypeDesc::UNKNOWN, data.data()))
+        fail("cannot write the pixels, is the disk full?");
+    if (!out->close())
+        fail("cannot finish the file, is the disk full?");
+    out.reset();
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::filesystem::remove(tmp, ec);
+        throw FileError(path.string(), "cannot replace the file: " + ec.message());
+    }
+}
+
+bool is_epix_file(const std::filesystem::path& path) {
+    if (!io::is_exr_file(path))
+        return false;
+    auto in = OIIO::ImageInput::open(path.string());
+    return in && in->spec().find_attribute("epix/version") != nullptr;
+}
+
+namespace io {
+namespace {
+
+std::optional<IdCoverage> read_coverage(ExrReader& exr, const std::string& prefix,
+                                        LoadReport& report) {
+    IdCoverage c;
+    for (int r = 0;; ++r) {
+        const std::string base = prefix + std::to_string(r);
+        auto id = exr.find(base + ".id"), cov = exr.find(base + ".coverage");
+        if (!id || !cov)
+            break;
+        c.ids.push_back(exr.read_uint(*id));
+        c.coverage.push_back(exr.read_float(*cov, 0.0f));
+        report.channels.push_back(base + ".id");
+        report.channels.push_back(base + ".coverage");
+    }
+    if (c.ids.empty())
+        return std::nullopt;
+    return c;
+}
+
+} // namespace
+
+LoadResult read_epix_file(ExrReader& exr) {
+    const std::string path = exr.path().string();
+    LoadResult result;
+    LoadReport& report = result.report;
+    report.format = "epix";
+    const auto version = exr.number_attribute("epix/version");
+    if (!version || *version < 1)
+        throw FormatError(path, "epix/version is missing or invalid");
+    if (*version > kEpixFormatVersion)
+        throw FormatError(path, "written by a newer Capriccio (EPix version " +
+                                    std::to_string(int(*version)) + "), please update");
+    EPix& e = result.epix;
+    const int w = exr.width(), h = exr.height();
+    try {
+        const auto camera_text = exr.string_attribute("epix/camera");
+        if (!camera_text)
+            throw std::invalid_argument("epix/camera is missing");
+        e.camera = camera_from_json(json::parse(*camera_text), w, h);
+        if (auto m = exr.matrix_attribute("worldToCamera")) {
+            const glm::dmat4& mine = e.camera.world_to_camera();
+            for (int c = 0; c < 4; ++c)
+                for (int r = 0; r < 4; ++r)
+                    if (std::abs((*m)[c][r] - mine[c][r]) >
+                        1e-5 * (1.0 + std::abs(mine[c][r])))
+                        throw std::invalid_argument(
+                            "worldToCamera contradicts epix/camera; the file was edited");
+        }
+        if (auto t = exr.string_attribute("epix/materials"))
+            e.materials = table_from_json(json::parse(*t));
+        if (auto t = exr.string_attribute("epix/objects"))
+            e.objects = table_from_json(json::parse(*t));
+    } catch (const json::exception& ex) {
+        throw FormatError(path, std::string("broken EPix metadata: ") + ex.what());
+    } catch (const std::invalid_argument& ex) {
+        throw FormatError(path, std::string("broken EPix metadata: ") + ex.what());
+    } catch (const ParameterError& ex) {
+        throw FormatError(path, std::string("broken EPix camera: ") + ex.what());
+    }
+    e.units.metres_per_unit = exr.number_attribute("epix/metersPerUnit").value_or(1.0);
+    const std::string up = exr.string_attribute("epix/upAxis").value_or("Z");
+    e.units.up_axis = up == "Y" ? 'Y' : 'Z';
+    e.source = exr.string_attribute("epix/source").value_or("");
+
+    auto need = [&](const char* name) {
+        auto c = exr.find(name);
+        if (!c)
+            throw FormatError(path, std::string("EPix file lacks the ") + name + " channel");
+        report.channels.push_back(name);
+        return *c;
+    };
+    auto rgba = exr.read_floats({need("R"), need("G"), need("B"), need("A")}, 0.0f);
+    e.colour = Plane<Rgba>(w, h);
+    for (std::size_t i = 0; i < e.colour.size(); ++i)
+        e.colour.pixels()[i] = {rgba[0].pixels()[i], rgba[1].pixels()[i], rgba[2].pixels()[i],
+                                rgba[3].pixels()[i]};
+    e.depth = exr.read_float(need("Z"), kEpixBackgroundDepth);
+    sanitize_depth(e.depth, kEpixBackgroundDepth, report);
+    report.has_depth = true;
+    report.has_camera = true;
+    report.camera_source = "file";
+    e.material = exr.read_uint(need("materialid"));
+    if (exr.find("objectid"))
+        e.object = exr.read_uint(need("objectid"));
+    if (exr.find("N.X")) {
+        auto n = exr.read_floats({need("N.X"), need("N.Y"), need("N.Z")}, 0.0f);
+        e.normal = Plane<glm::vec3>(w, h);
+        for (std::size_t i = 0; i < e.normal->size(); ++i)
+            e.normal->pixels()[i] = {n[0].pixels()[i], n[1].pixels()[i], n[2].pixels()[i]};
+    }
+    e.material_coverage = read_coverage(exr, "materialrank", report);
+    e.object_coverage = read_coverage(exr, "objectrank", report);
+    e.validate(path);
+    return result;
+}
+
+} // namespace io
+} // namespace capriccio

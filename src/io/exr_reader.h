@@ -1,0 +1,76 @@
+#pragma once
+// Reads channels of an OpenEXR file (all parts) by name through OpenImageIO, onto the display
+// window of the first part, with size limits checked before anything is allocated.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <OpenImageIO/imageio.h>
+#include <glm/mat4x4.hpp>
+
+#include "capriccio/core/plane.h"
+
+namespace capriccio::io {
+
+/// One channel of one part (OIIO subimage) of the file.
+struct ExrChannel {
+    int part = 0;
+    int index = 0;
+    std::string name;
+    OIIO::TypeDesc type;
+};
+
+class ExrReader {
+public:
+    /// Opens `path`; throws FileError (cannot open), FormatError (not an OpenEXR file or broken
+    /// header) or LimitError (display or data window beyond the image limits).
+    explicit ExrReader(const std::filesystem::path& path);
+    ~ExrReader();
+
+    const std::filesystem::path& path() const noexcept { return m_path; }
+    /// Size of the display window of the first part: the size of the EPix.
+    int width() const noexcept { return m_width; }
+    int height() const noexcept { return m_height; }
+    int parts() const noexcept { return int(m_specs.size()); }
+    const OIIO::ImageSpec& spec(int part = 0) const { return m_specs.at(std::size_t(part)); }
+
+    /// Every channel of every part, in file order.
+    const std::vector<ExrChannel>& channels() const noexcept { return m_channels; }
+    /// The first channel called exactly `name`, or (when `ignore_case`) the first that matches
+    /// without regard to case.
+    std::optional<ExrChannel> find(std::string_view name, bool ignore_case = false) const;
+
+    /// Reads float channels of one part in a single decode, placed on the display window;
+    /// pixels outside the part's data window get `fill`. Throws FormatError on truncated data.
+    std::vector<Plane<float>> read_floats(const std::vector<ExrChannel>& channels, float fill);
+    Plane<float> read_float(const ExrChannel& channel, float fill) {
+        return std::move(read_floats({channel}, fill).front());
+    }
+    /// Reads a UINT channel exactly (no float conversion), 0 outside the data window.
+    Plane<std::uint32_t> read_uint(const ExrChannel& channel);
+
+    /// A string attribute of part `part`, if present.
+    std::optional<std::string> string_attribute(std::string_view name, int part = 0) const;
+    /// A float or int attribute of part `part`, if present.
+    std::optional<double> number_attribute(std::string_view name, int part = 0) const;
+    /// A 4×4 matrix attribute (e.g. `worldToCamera`), converted from the file's row-vector layout
+    /// to glm's column-vector form, so that `m * p` applies it.
+    std::optional<glm::dmat4> matrix_attribute(std::string_view name, int part = 0) const;
+
+private:
+    std::filesystem::path m_path;
+    std::unique_ptr<OIIO::ImageInput> m_input;
+    std::vector<OIIO::ImageSpec> m_specs;
+    std::vector<ExrChannel> m_channels;
+    int m_width = 0;
+    int m_height = 0;
+};
+
+/// True when the first bytes of `path` are the OpenEXR magic number.
+bool is_exr_file(const std::filesystem::path& path);
+
+} // namespace capriccio::io
