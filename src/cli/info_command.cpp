@@ -165,10 +165,22 @@ void print_text(const json& j) {
     for (const char* key : {"materials", "objects"}) {
         if (j[key].empty())
             continue;
-        fmt::print("  {}:\n", key);
-        for (const auto& m : j[key])
-            fmt::print("    {:4}  {:<32} {} px\n", m["id"].get<int>(),
-                       m["name"].get<std::string>(), m["pixels"].get<std::size_t>());
+        // Text lists the ids that appear, at most 40; --json lists every id of the table.
+        std::size_t shown = 0, unseen = 0, more = 0;
+        fmt::print("  {} ({} named):\n", key, j[key].size());
+        for (const auto& m : j[key]) {
+            if (m["pixels"].get<std::size_t>() == 0)
+                ++unseen;
+            else if (++shown > 40)
+                ++more;
+            else
+                fmt::print("    {:4}  {:<32} {} px\n", m["id"].get<int>(),
+                           m["name"].get<std::string>(), m["pixels"].get<std::size_t>());
+        }
+        if (more > 0)
+            fmt::print("    ... {} more\n", more);
+        if (unseen > 0)
+            fmt::print("    ({} named in the file but in no pixel)\n", unseen);
     }
     if (j["normals"].get<bool>())
         fmt::print("  normals: from the file (world space)\n");

@@ -116,19 +116,19 @@ std::vector<Plane<float>> ExrReader::read_floats(const std::vector<ExrChannel>& 
     if (channels.empty())
         return out;
     const int part = channels.front().part;
-    int begin = channels.front().index, end = begin + 1;
-    for (const ExrChannel& c : channels) {
+    for (const ExrChannel& c : channels)
         if (c.part != part)
             throw FormatError(m_path.string(), "internal: channels from different parts");
-        begin = std::min(begin, c.index);
-        end = std::max(end, c.index + 1);
-    }
     const OIIO::ImageSpec& s = spec(part);
-    const auto data = read_range<float>(*m_input, s, part, begin, end, OIIO::TypeDesc::FLOAT,
-                                        m_path.string());
+    if (m_float_cache.size() < m_specs.size())
+        m_float_cache.resize(m_specs.size());
+    std::vector<float>& data = m_float_cache[std::size_t(part)];
+    if (data.empty())
+        data = read_range<float>(*m_input, s, part, 0, s.nchannels, OIIO::TypeDesc::FLOAT,
+                                 m_path.string());
     for (const ExrChannel& c : channels) {
         Plane<float> plane(m_width, m_height, fill);
-        place(data, end - begin, c.index - begin, s, plane);
+        place(data, s.nchannels, c.index, s, plane);
         out.push_back(std::move(plane));
     }
     return out;

@@ -44,7 +44,7 @@ public:
     /// without regard to case.
     std::optional<ExrChannel> find(std::string_view name, bool ignore_case = false) const;
 
-    /// Reads float channels of one part in a single decode, placed on the display window;
+    /// Reads float channels of one part (the part is decoded once and kept), placed on the display window;
     /// pixels outside the part's data window get `fill`. Throws FormatError on truncated data.
     std::vector<Plane<float>> read_floats(const std::vector<ExrChannel>& channels, float fill);
     Plane<float> read_float(const ExrChannel& channel, float fill) {
@@ -68,6 +68,10 @@ private:
     std::vector<ExrChannel> m_channels;
     int m_width = 0;
     int m_height = 0;
+    // Every channel of a part decoded once as float: OpenEXR decompresses whole scanline
+    // blocks whatever channels are asked for, so reading channel by channel would decode the
+    // file once per channel.
+    std::vector<std::vector<float>> m_float_cache;
 };
 
 /// True when the first bytes of `path` are the OpenEXR magic number.

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <stdexcept>
 #include <string_view>
 
 #include <glm/common.hpp>
@@ -88,7 +89,8 @@ public:
                 m_scene.looks.push_back(e.look);
                 return m_scene.materials.add(key, e.display);
             }
-        throw ParameterError("sample scene: no material called '" + key + "'"); // a bug here
+        // Only a misspelt name in this file gets here; every scene is rendered by the tests.
+        throw std::logic_error("sample scene: no material called '" + key + "'");
     }
 
     /// A rule for `base` with an optional top material and window glass.
@@ -130,8 +132,8 @@ Zone zone(Builder& b, glm::dvec2 min, glm::dvec2 max, std::string_view material)
 
 /// The perspective view, or an orthographic view from direction `ortho_from` (towards the
 /// camera) framing every primitive with a small margin.
-Camera make_camera(const SampleOptions& o, const std::vector<Primitive>& primitives,
-                   glm::dvec3 eye, glm::dvec3 target, double fov_y_deg, glm::dvec3 ortho_from) {
+Camera make_camera(const SampleOptions& o, const std::vector<Primitive>& primitives, glm::dvec3 eye,
+                   glm::dvec3 target, double fov_y_deg, glm::dvec3 ortho_from) {
     const glm::dvec3 up{0, 0, 1};
     if (!o.orthographic)
         return Camera::look_at(eye, target, up, fov_y_deg, o.width, o.height);
@@ -165,7 +167,7 @@ Scene boxes(const SampleOptions& o) {
     Builder b("boxes");
     MaterialRule ground = b.rule("Ground");
     ground.zones.push_back(zone(b, {-6, -4}, {6, 7.5}, "Paving"));
-    b.ground(o, {-10, -8}, {10, 11}, ground);
+    b.ground(o, {-8, -6}, {8, 9.5}, ground);
     b.add("Plinth", Box{{0.5, -2.5, 0}, {4.5, 1.5, 1.2}}, b.rule("Stone"));
     b.add("Sphere", Sphere{{2.5, -0.5, 2.3}, 1.1}, b.rule("Marble"));
     b.add("Block", Box{{-4.5, -1.5, 0}, {-1, 2, 3.2}}, b.rule("Brick", "Roof"));
@@ -216,13 +218,13 @@ Scene courtyard(const SampleOptions& o) {
 Scene city(const SampleOptions& o) {
     Builder b("city");
     Random rng(0x5eed'0000'0000ull ^ o.seed);
-    constexpr double avenue = 8;    // half width of the avenue's roadway
-    constexpr double street = 12;   // roadway of the other streets
-    constexpr double block_x = 40;  // block footprints, pavement included
+    constexpr double avenue = 8;   // half width of the avenue's roadway
+    constexpr double street = 12;  // roadway of the other streets
+    constexpr double block_x = 40; // block footprints, pavement included
     constexpr double block_y = 30;
-    constexpr double pavement = 3;  // pavement width around each block
-    constexpr double kerb = 0.15;   // pavement height
-    constexpr int columns = 3;      // blocks each side of the avenue
+    constexpr double pavement = 3; // pavement width around each block
+    constexpr double kerb = 0.15;  // pavement height
+    constexpr int columns = 3;     // blocks each side of the avenue
     constexpr int rows = 11;
     constexpr double first_row = -30;
     const double last_row_end = first_row + rows * (block_y + street) - street;
@@ -266,13 +268,12 @@ Scene city(const SampleOptions& o) {
                     }
                     const bool tower = rng.uniform() < 0.08;
                     const int storeys = tower ? rng.integer(14, 24) : rng.integer(3, 10);
-                    MaterialRule rule = b.rule(walls[std::size_t(rng.integer(0, 3))], "Roof",
-                                               "Glass");
+                    MaterialRule rule =
+                        b.rule(walls[std::size_t(rng.integer(0, 3))], "Roof", "Glass");
                     rule.floor_height = rng.uniform(3.2, 4.0);
                     rule.bay_width = rng.uniform(2.5, 4.0);
                     const double height = kerb + storeys * rule.floor_height + 1.0;
-                    const std::string name =
-                        "Block " + n + (axis < 0 ? "" : part == 0 ? "a" : "b");
+                    const std::string name = "Block " + n + (axis < 0 ? "" : part == 0 ? "a" : "b");
                     b.add(name, Box{{p_lo, kerb}, {p_hi, height}}, rule);
                 }
             }
@@ -308,8 +309,8 @@ constexpr std::array kScenes{SceneEntry{"boxes", boxes}, SceneEntry{"city", city
 Scene build_sample_scene(const std::string& name, const SampleOptions& options) {
     if (options.width <= 0 || options.height <= 0)
         throw ParameterError("sample scene: image size must be positive (got " +
-                             std::to_string(options.width) + "x" +
-                             std::to_string(options.height) + ")");
+                             std::to_string(options.width) + "x" + std::to_string(options.height) +
+                             ")");
     for (const SceneEntry& e : kScenes)
         if (e.name == name)
             return e.build(options);

@@ -13,7 +13,9 @@ Aabb merge(const Aabb& a, const Aabb& b) noexcept {
     return {glm::min(a.min, b.min), glm::max(a.max, b.max)};
 }
 
-glm::dvec3 centre(const Aabb& b) noexcept { return 0.5 * (b.min + b.max); }
+glm::dvec3 centre(const Aabb& b) noexcept {
+    return 0.5 * (b.min + b.max);
+}
 
 } // namespace
 
@@ -44,7 +46,9 @@ void Bvh::build(std::uint32_t node, const std::vector<Aabb>& items, std::uint32_
     // Median split on the axis where the centres spread most; ties broken by id so the tree
     // does not depend on the standard library's partitioning.
     const glm::dvec3 extent = centres.max - centres.min;
-    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+    const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                     : extent.y >= extent.z                       ? 1
+                                                                  : 2;
     const std::uint32_t mid = begin + (end - begin) / 2;
     std::nth_element(m_items.begin() + begin, m_items.begin() + mid, m_items.begin() + end,
                      [&](std::uint32_t a, std::uint32_t b) {

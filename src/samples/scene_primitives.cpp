@@ -13,7 +13,9 @@ glm::dvec3 facing(glm::dvec3 normal, glm::dvec3 direction) noexcept {
 }
 
 /// Accepts the candidate t when it lies in (t_min, hit.t).
-bool in_range(double t, double t_min, const Hit& hit) noexcept { return t > t_min && t < hit.t; }
+bool in_range(double t, double t_min, const Hit& hit) noexcept {
+    return t > t_min && t < hit.t;
+}
 
 bool intersect_plane(const GroundPlane& g, const Ray& ray, double t_min, Hit& hit) noexcept {
     const glm::dvec3 o = ray.origin, d = ray.direction;

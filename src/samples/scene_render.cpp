@@ -69,7 +69,9 @@ private:
     Bvh m_bvh;
 };
 
-double fract(double v) noexcept { return v - std::floor(v); }
+double fract(double v) noexcept {
+    return v - std::floor(v);
+}
 
 /// True where a vertical box face has a window pane: a grid of bays by storeys, with a solid
 /// parapet above the top storey.
@@ -133,8 +135,7 @@ Rgb shade(const Scene& scene, const Tracer& tracer, const Ray& ray, const Hit& h
     if (look.reflection > 0) {
         const glm::dvec3 r = glm::reflect(ray.direction, hit.normal);
         const Rgb s = sky(light, r.z);
-        c = {c.r + look.reflection * s.r, c.g + look.reflection * s.g,
-             c.b + look.reflection * s.b};
+        c = {c.r + look.reflection * s.r, c.g + look.reflection * s.g, c.b + look.reflection * s.b};
     }
     if (scene.camera.kind() == ProjectionKind::Perspective && std::isfinite(light.haze_distance))
         c = mix(c, light.sky_horizon, 1.0 - std::exp(-hit.t / light.haze_distance));
@@ -170,7 +171,7 @@ void render_row(const Scene& scene, const Tracer& tracer, EPix& epix, int y) {
         const std::uint32_t material = material_at(prim, hit);
         const Rgb c = shade(scene, tracer, ray, hit, material);
         epix.colour.at(x, y) = {c.r, c.g, c.b, 1.0f};
-        epix.depth.at(x, y) = float(hit.t); (void)w2c;
+        epix.depth.at(x, y) = float((w2c * glm::dvec4(hit.point, 1.0)).z);
         epix.material.at(x, y) = material;
         epix.object->at(x, y) = std::uint32_t(index + 1);
         epix.normal->at(x, y) = stored_normal(hit.normal, ray.direction);

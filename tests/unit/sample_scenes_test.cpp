@@ -11,6 +11,7 @@
 #include <variant>
 
 #include <glm/geometric.hpp>
+#include <glm/vec4.hpp>
 #include <gtest/gtest.h>
 
 using namespace capriccio;
@@ -48,12 +49,11 @@ bool on_surface(const Shape& shape, glm::dvec3 p, glm::dvec3 n, double tol) {
     if (const auto* c = std::get_if<Cylinder>(&shape)) {
         const glm::dvec2 r = glm::dvec2(p) - c->centre;
         const bool side = std::abs(glm::length(r) - c->radius) <= tol &&
-                          within(p.z, c->z_min, c->z_max) &&
-                          same(n, {glm::normalize(r), 0.0});
+                          within(p.z, c->z_min, c->z_max) && same(n, {glm::normalize(r), 0.0});
         const bool top = std::abs(p.z - c->z_max) <= tol && glm::length(r) <= c->radius + tol &&
                          same(n, {0, 0, 1});
-        const bool bottom = std::abs(p.z - c->z_min) <= tol &&
-                            glm::length(r) <= c->radius + tol && same(n, {0, 0, -1});
+        const bool bottom = std::abs(p.z - c->z_min) <= tol && glm::length(r) <= c->radius + tol &&
+                            same(n, {0, 0, -1});
         return side || top || bottom;
     }
     const auto& b = std::get<Box>(shape);
@@ -203,6 +203,28 @@ TEST_P(SampleScene, EveryPixelUnprojectsOntoItsPrimitive) {
     }
 }
 
+// The acceleration structure only culls: testing every primitive finds the same surfaces.
+TEST_P(SampleScene, NearestHitsMatchBruteForce) {
+    const EPix e = render();
+    const samples::Scene scene = samples::build_sample_scene(name(), small(orthographic()));
+    for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) {
+            const glm::dvec2 pixel{x + 0.5, y + 0.5};
+            const samples::Ray ray{e.camera.ray_origin(pixel), e.camera.ray_direction(pixel)};
+            samples::Hit hit;
+            std::uint32_t object = 0;
+            for (std::size_t i = 0; i < scene.primitives.size(); ++i)
+                if (samples::intersect(scene.primitives[i].shape, ray, 0.0, hit))
+                    object = std::uint32_t(i + 1);
+            ASSERT_EQ(e.object->at(x, y), object) << "pixel " << x << "," << y;
+            if (object != 0) {
+                const float depth =
+                    float((e.camera.world_to_camera() * glm::dvec4(hit.point, 1.0)).z);
+                ASSERT_EQ(e.depth.at(x, y), depth) << "pixel " << x << "," << y;
+            }
+        }
+}
+
 TEST_P(SampleScene, NormalsAreUnitAndFaceTheCamera) {
     const EPix e = render();
     for (int y = 0; y < kHeight; ++y)
@@ -234,8 +256,7 @@ std::string case_name(const testing::TestParamInfo<SampleScene::ParamType>& para
 } // namespace
 
 INSTANTIATE_TEST_SUITE_P(AllScenes, SampleScene,
-                         testing::Combine(testing::ValuesIn(sample_scene_names()),
-                                          testing::Bool()),
+                         testing::Combine(testing::ValuesIn(sample_scene_names()), testing::Bool()),
                          case_name);
 
 TEST(SampleCity, SeedChangesTheCity) {

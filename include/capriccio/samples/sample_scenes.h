@@ -35,7 +35,7 @@ struct SampleOptions {
     bool orthographic = false;
     /// Varies the city's block heights, splits and materials; the other scenes ignore it.
     std::uint32_t seed = 1;
-    /// Worker threads; 0 uses every core. The image does not depend on it.
+    /// Worker threads; 0 (or less) uses every core. The image does not depend on it.
     int threads = 0;
 };
 
