@@ -12,3 +12,5 @@ target_compile_definitions(capriccio_tests PRIVATE
     CAPRICCIO_CLI="$<TARGET_FILE:capriccio>")
 add_dependencies(capriccio_tests capriccio)
 gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(benchmarks)
