@@ -1,7 +1,6 @@
 #include "capriccio/core/error.h"
 #include "commands.h"
 
-
 namespace capriccio::cli {
 
 void LoadFlags::add_to(CLI::App& c) {
@@ -40,8 +39,8 @@ LoadOptions LoadFlags::finish() const {
     if (!p.intrinsics.empty()) {
         if (p.intrinsics[0] <= 0 || p.intrinsics[1] <= 0)
             throw ParameterError("--intrinsics: focal lengths must be positive");
-        o.intrinsics = CameraIntrinsicsCv{p.intrinsics[0], p.intrinsics[1], p.intrinsics[2],
-                                          p.intrinsics[3]};
+        o.intrinsics =
+            CameraIntrinsicsCv{p.intrinsics[0], p.intrinsics[1], p.intrinsics[2], p.intrinsics[3]};
     }
     if ((p.depth_near >= 0) != (p.depth_far >= 0))
         throw ParameterError("--depth-near and --depth-far go together");
@@ -51,6 +50,10 @@ LoadOptions LoadFlags::finish() const {
         o.depth_encoding.near = p.depth_near;
         o.depth_encoding.far = p.depth_far;
         o.depth_encoding.near_is_white = !p.near_is_black;
+        // Black marks "no surface" only where black is the far end (architectural renderers
+        // paint the sky black); with black near, black is a real depth.
+        if (p.near_is_black)
+            o.depth_encoding.invalid_raw = -1.0;
     }
     return o;
 }

@@ -3,8 +3,8 @@
 #include "capriccio/core/error.h"
 
 #include <cmath>
-#include <glm/gtc/matrix_inverse.hpp>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_inverse.hpp>
 #include <glm/matrix.hpp>
 #include <string>
 
@@ -39,8 +39,8 @@ glm::dmat4 look_at_matrix(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up) {
 
 Camera::Camera(const glm::dmat4& world_to_camera, ProjectionKind kind, Intrinsics intrinsics,
                int width, int height, double near, double far)
-    : m_world_to_camera(world_to_camera), m_kind(kind), m_intrinsics(intrinsics),
-      m_width(width), m_height(height), m_near(near), m_far(far) {
+    : m_world_to_camera(world_to_camera), m_kind(kind), m_intrinsics(intrinsics), m_width(width),
+      m_height(height), m_near(near), m_far(far) {
     if (!finite(world_to_camera) || std::abs(glm::determinant(world_to_camera)) < 1e-300)
         throw ParameterError("camera: the world-to-camera matrix is not invertible");
     if (!(std::isfinite(intrinsics.fx) && std::isfinite(intrinsics.fy) &&
@@ -61,8 +61,8 @@ Camera Camera::look_at(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, double 
                   {.fx = f, .fy = f, .cx = 0.5 * width, .cy = 0.5 * height}, width, height);
 }
 
-Camera Camera::look_at_ortho(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up,
-                             double view_width, int width, int height) {
+Camera Camera::look_at_ortho(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, double view_width,
+                             int width, int height) {
     if (!(view_width > 0))
         throw ParameterError("camera: orthographic view width must be positive");
     const double s = width / view_width;
@@ -173,8 +173,8 @@ glm::dvec3 Camera::project(glm::dvec3 world) const noexcept {
 }
 
 glm::dvec3 Camera::ray_direction(glm::dvec2 pixel) const noexcept {
-    const glm::dvec3 c = m_kind == ProjectionKind::Perspective ? camera_point(pixel, 1.0)
-                                                               : glm::dvec3(0, 0, 1);
+    const glm::dvec3 c =
+        m_kind == ProjectionKind::Perspective ? camera_point(pixel, 1.0) : glm::dvec3(0, 0, 1);
     return glm::normalize(glm::dvec3(m_camera_to_world * glm::dvec4(c, 0.0)));
 }
 
@@ -184,6 +184,8 @@ glm::dvec3 Camera::ray_origin(glm::dvec2 pixel) const noexcept {
     return world_point(pixel, 0.0);
 }
 
-glm::dvec3 Camera::eye() const noexcept { return glm::dvec3(m_camera_to_world[3]); }
+glm::dvec3 Camera::eye() const noexcept {
+    return glm::dvec3(m_camera_to_world[3]);
+}
 
 } // namespace capriccio

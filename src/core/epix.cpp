@@ -19,7 +19,9 @@ EPix::EPix(const Camera& cam)
       depth(cam.width(), cam.height(), std::numeric_limits<float>::infinity()),
       material(cam.width(), cam.height(), 0u), camera(cam) {}
 
-bool EPix::has_surface(int x, int y) const noexcept { return std::isfinite(depth.at(x, y)); }
+bool EPix::has_surface(int x, int y) const noexcept {
+    return std::isfinite(depth.at(x, y));
+}
 
 namespace {
 
@@ -70,8 +72,8 @@ void EPix::validate(const std::string& what) const {
         check_coverage(*object_coverage, objects, w, h, "object", what);
     for (float d : depth.pixels())
         if (!(d > 0) || std::isnan(d))
-            throw FormatError(what, "depth must be positive or +inf (found " +
-                                        std::to_string(d) + ")");
+            throw FormatError(what,
+                              "depth must be positive or +inf (found " + std::to_string(d) + ")");
 }
 
 } // namespace capriccio

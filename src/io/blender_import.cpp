@@ -60,8 +60,7 @@ std::optional<Sidecar> find_sidecar(const ExrReader& exr, const LoadOptions& opt
     try {
         return Sidecar{p, json::parse(f)};
     } catch (const json::exception& e) {
-        throw FormatError(p.string(), std::string("camera sidecar is not valid JSON: ") +
-                                          e.what());
+        throw FormatError(p.string(), std::string("camera sidecar is not valid JSON: ") + e.what());
     }
 }
 
@@ -95,9 +94,8 @@ Camera sidecar_camera(const Sidecar& s, int width, int height) {
         const glm::dmat4 flip_z(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);
         const glm::dmat4 gl_to_ndc(0.5, 0, 0, 0, 0, -0.5, 0, 0, 0, 0, 1, 0, 0.5, 0.5, 0, 1);
         const glm::dmat4 blender_w2c = glm::inverse(camera_to_world);
-        const Camera c = Camera::from_ndc_matrices(flip_z * blender_w2c,
-                                                   gl_to_ndc * projection * blender_w2c, width,
-                                                   height, where);
+        const Camera c = Camera::from_ndc_matrices(
+            flip_z * blender_w2c, gl_to_ndc * projection * blender_w2c, width, height, where);
         double near = 0, far = std::numeric_limits<double>::infinity();
         if (s.doc.contains("clip")) {
             near = s.doc.at("clip").at(0).get<double>();
@@ -130,7 +128,8 @@ std::map<std::uint32_t, std::string> sidecar_names(const std::optional<Sidecar>&
 }
 
 /// Dense ids from a float pass-index plane (IndexMA / IndexOB), named from the sidecar.
-void ids_from_index_pass(const Plane<float>& index, const std::map<std::uint32_t, std::string>& names,
+void ids_from_index_pass(const Plane<float>& index,
+                         const std::map<std::uint32_t, std::string>& names,
                          Plane<std::uint32_t>& ids, IdTable& table, LoadReport& report,
                          const char* what) {
     std::map<std::uint32_t, std::uint32_t> dense; // pass index → dense id
@@ -155,7 +154,9 @@ void ids_from_index_pass(const Plane<float>& index, const std::map<std::uint32_t
 
 } // namespace
 
-bool is_blender_multilayer(const ExrReader& exr) { return !blender_layer(exr).empty(); }
+bool is_blender_multilayer(const ExrReader& exr) {
+    return !blender_layer(exr).empty();
+}
 
 LoadResult import_blender_multilayer(ExrReader& exr, const LoadOptions& options) {
     const std::string path = exr.path().string();
@@ -236,8 +237,8 @@ LoadResult import_blender_multilayer(ExrReader& exr, const LoadOptions& options)
     if (!e.object) {
         if (auto ob = pass_channel(exr, layer, {"IndexOB", "Object Index"}, "X")) {
             Plane<std::uint32_t> ids;
-            ids_from_index_pass(exr.read_float(*ob, 0.0f), sidecar_names(sidecar, "objects"),
-                                ids, e.objects, report, "object");
+            ids_from_index_pass(exr.read_float(*ob, 0.0f), sidecar_names(sidecar, "objects"), ids,
+                                e.objects, report, "object");
             e.object = std::move(ids);
             report.channels.push_back(ob->name);
         }
@@ -248,8 +249,8 @@ LoadResult import_blender_multilayer(ExrReader& exr, const LoadOptions& options)
                 report.warnings.push_back("sidecar material '" + name +
                                           "' is not in the Cryptomatte manifest");
     }
-    e.source = "blender-multilayer " + exr.path().filename().string() + " (" +
-               report.camera_source + ")";
+    e.source =
+        "blender-multilayer " + exr.path().filename().string() + " (" + report.camera_source + ")";
     e.validate(path);
     return result;
 }

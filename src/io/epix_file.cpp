@@ -20,7 +20,7 @@ using nlohmann::json;
 struct OutChannel {
     std::string name;
     OIIO::TypeDesc type;
-    const void* base;  // first pixel
+    const void* base;   // first pixel
     std::size_t stride; // bytes between pixels
 };
 
@@ -42,13 +42,14 @@ glm::dmat4 matrix_from_json(const json& a) {
 
 json camera_json(const Camera& c) {
     const auto& k = c.intrinsics();
-    json j = {{"projection", c.kind() == ProjectionKind::Perspective ? "perspective" : "orthographic"},
-              {"worldToCamera", matrix_json(c.world_to_camera())},
-              {"fx", k.fx},
-              {"fy", k.fy},
-              {"cx", k.cx},
-              {"cy", k.cy},
-              {"near", c.near_clip()}};
+    json j = {
+        {"projection", c.kind() == ProjectionKind::Perspective ? "perspective" : "orthographic"},
+        {"worldToCamera", matrix_json(c.world_to_camera())},
+        {"fx", k.fx},
+        {"fy", k.fy},
+        {"cx", k.cx},
+        {"cy", k.cy},
+        {"near", c.near_clip()}};
     if (std::isfinite(c.far_clip()))
         j["far"] = c.far_clip();
     return j;
@@ -161,9 +162,9 @@ void save_epix(const EPix& epix, const std::filesystem::path& path) {
     spec.attribute("epix/version", kEpixFormatVersion);
     spec.attribute("epix/writer", "capriccio " CAPRICCIO_VERSION);
     spec.attribute("epix/camera", camera_json(epix.camera).dump());
-    spec.attribute("epix/projection",
-                   epix.camera.kind() == ProjectionKind::Perspective ? "perspective"
-                                                                     : "orthographic");
+    spec.attribute("epix/projection", epix.camera.kind() == ProjectionKind::Perspective
+                                          ? "perspective"
+                                          : "orthographic");
     spec.attribute("epix/materials", table_json(epix.materials).dump());
     if (epix.object)
         spec.attribute("epix/objects", table_json(epix.objects).dump());
@@ -262,8 +263,7 @@ LoadResult read_epix_file(ExrReader& exr) {
             const glm::dmat4& mine = e.camera.world_to_camera();
             for (int c = 0; c < 4; ++c)
                 for (int r = 0; r < 4; ++r)
-                    if (std::abs((*m)[c][r] - mine[c][r]) >
-                        1e-5 * (1.0 + std::abs(mine[c][r])))
+                    if (std::abs((*m)[c][r] - mine[c][r]) > 1e-5 * (1.0 + std::abs(mine[c][r])))
                         throw std::invalid_argument(
                             "worldToCamera contradicts epix/camera; the file was edited");
         }

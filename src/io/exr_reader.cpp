@@ -50,8 +50,8 @@ ExrReader::ExrReader(const std::filesystem::path& path) : m_path(path) {
             m_width = s.full_width;
             m_height = s.full_height;
         }
-        check_image_size(s.width, s.height, p + " (data window of part " +
-                                                std::to_string(part) + ")");
+        check_image_size(s.width, s.height,
+                         p + " (data window of part " + std::to_string(part) + ")");
         if (s.depth > 1 || s.deep)
             throw FormatError(p, "deep or volume OpenEXR files are not supported");
         m_specs.push_back(s);
@@ -83,8 +83,8 @@ std::vector<T> read_range(OIIO::ImageInput& in, const OIIO::ImageSpec& s, int pa
                           int end, OIIO::TypeDesc type, const std::string& path) {
     std::vector<T> data(std::size_t(s.width) * std::size_t(s.height) * std::size_t(end - begin));
     if (!in.read_image(part, 0, begin, end, type, data.data()))
-        throw FormatError(path, "cannot read pixels, the file may be truncated (" +
-                                    in.geterror() + ")");
+        throw FormatError(path,
+                          "cannot read pixels, the file may be truncated (" + in.geterror() + ")");
     return data;
 }
 
@@ -100,10 +100,9 @@ void place(const std::vector<T>& data, int nchannels, int c, const OIIO::ImageSp
             const int dx = s.x - s.full_x + x;
             if (dx < 0 || dx >= out.width())
                 continue;
-            out.at(dx, dy) =
-                data[(std::size_t(y) * std::size_t(s.width) + std::size_t(x)) *
-                         std::size_t(nchannels) +
-                     std::size_t(c)];
+            out.at(dx, dy) = data[(std::size_t(y) * std::size_t(s.width) + std::size_t(x)) *
+                                      std::size_t(nchannels) +
+                                  std::size_t(c)];
         }
     }
 }

@@ -44,8 +44,9 @@ public:
     /// without regard to case.
     std::optional<ExrChannel> find(std::string_view name, bool ignore_case = false) const;
 
-    /// Reads float channels of one part (the part is decoded once and kept), placed on the display window;
-    /// pixels outside the part's data window get `fill`. Throws FormatError on truncated data.
+    /// Reads float channels of one part (the part is decoded once and kept), placed on the display
+    /// window; pixels outside the part's data window get `fill`. Throws FormatError on truncated
+    /// data.
     std::vector<Plane<float>> read_floats(const std::vector<ExrChannel>& channels, float fill);
     Plane<float> read_float(const ExrChannel& channel, float fill) {
         return std::move(read_floats({channel}, fill).front());

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -29,6 +30,16 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 std::string size_text(int w, int h) {
     return std::to_string(w) + "x" + std::to_string(h);
+}
+
+/// OpenImageIO's error text on one line: it joins the messages of a failure with newlines.
+std::string one_line(std::string text) {
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back())))
+        text.pop_back();
+    std::string out;
+    for (char ch : text)
+        out += ch == '\n' ? std::string("; ") : std::string(1, ch);
+    return out;
 }
 
 bool is_integer(OIIO::TypeDesc t) {
@@ -115,7 +126,7 @@ PixelFile::PixelFile(const std::filesystem::path& path, const std::string& role)
     m_input = OIIO::ImageInput::open(m_path, &config);
     if (!m_input)
         throw FormatError(m_path, "the " + role + " is not an image OpenImageIO can read (" +
-                                      OIIO::geterror() + ")");
+                                      one_line(OIIO::geterror()) + ")");
     m_spec = m_input->spec();
     check_image_size(m_spec.width, m_spec.height, m_path);
     if (m_spec.depth > 1 || m_spec.deep)
@@ -148,7 +159,7 @@ std::vector<Plane<float>> PixelFile::read_as(const std::vector<ExrChannel>& chan
     std::vector<T> data(n * stride);
     if (!m_input->read_image(0, 0, begin, end, type, data.data()))
         throw FormatError(m_path, "cannot read pixels, the file may be truncated (" +
-                                      m_input->geterror() + ")");
+                                      one_line(m_input->geterror()) + ")");
     std::vector<Plane<float>> out;
     for (const ExrChannel& c : channels) {
         Plane<float> plane(m_width, m_height);
@@ -331,20 +342,22 @@ std::string read_depth(PixelFile& f, const DepthEncoding& e, const Camera& camer
     const bool integer = is_integer(c.type);
     const int bits = int(c.type.size()) * 8;
     if (e.near.has_value() != e.far.has_value())
-        throw ParameterError("a normalised depth image needs both --near and --far");
+        throw ParameterError("a normalised depth image needs both --depth-near and --depth-far");
     const bool normalised = e.near.has_value();
     std::string text;
     if (normalised) {
         const double near = *e.near, far = *e.far;
         if (!(std::isfinite(near) && std::isfinite(far) && near > 0 && near < far))
-            throw ParameterError("--near and --far must be finite with 0 < near < far (got " +
-                                 number(near) + " and " + number(far) + ")");
+            throw ParameterError(
+                "--depth-near and --depth-far must be finite with 0 < near < far (got " +
+                number(near) + " and " + number(far) + ")");
         text = "normalised near " + number(near) + " far " + number(far) +
                (e.near_is_white ? " (near is white)" : " (near is black)");
     } else {
         if (integer && bits <= 8)
-            throw FormatError(f.path(), "an 8-bit depth image cannot hold metric depth; give "
-                                        "its range with --near and --far (normalised depth)");
+            throw FormatError(f.path(),
+                              "an 8-bit depth image cannot hold metric depth; give "
+                              "its range with --depth-near and --depth-far (normalised depth)");
         if (!(std::isfinite(e.scale) && e.scale > 0))
             throw ParameterError("--depth-scale must be a positive number (got " + number(e.scale) +
                                  ")");
@@ -597,7 +610,7 @@ LoadResult import_image_with_depth(const std::filesystem::path& colour_path,
         throw FormatError(colour_path.string(),
                           "a plain image has no depth; pass --depth FILE (a 16-bit PNG with "
                           "--depth-scale, a float EXR, PFM or TIFF, or an 8-bit image with "
-                          "--near and --far)");
+                          "--depth-near and --depth-far)");
     }
     std::optional<PixelFile> mask;
     if (options.id_mask_path) {

@@ -42,8 +42,7 @@ Camera camera_from_options(const LoadOptions& options, int width, int height,
         report.camera_source = "intrinsics";
         // OpenCV puts pixel centres at integers; Capriccio at half-integers.
         return Camera(world_to_camera, ProjectionKind::Perspective,
-                      {.fx = k.fx, .fy = k.fy, .cx = k.cx + 0.5, .cy = k.cy + 0.5}, width,
-                      height);
+                      {.fx = k.fx, .fy = k.fy, .cx = k.cx + 0.5, .cy = k.cy + 0.5}, width, height);
     }
     if (options.fov_deg) {
         report.has_camera = true;

@@ -22,8 +22,8 @@ void expect_one_line_error(const std::string& args, const std::string& expected)
     EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
     EXPECT_EQ(r.out.rfind("capriccio: ", 0), 0u) << r.out;
-    EXPECT_NE(r.out.find(expected), std::string::npos) << "wanted '" << expected << "' in "
-                                                       << r.out;
+    EXPECT_NE(r.out.find(expected), std::string::npos)
+        << "wanted '" << expected << "' in " << r.out;
 }
 
 void write_text(const std::filesystem::path& p, const std::string& text) {
@@ -98,7 +98,8 @@ TEST(BadInput, NanAndNegativeDepthAreReportedAndBecomeBackground) {
     OIIO::ImageSpec spec(4, 1, 5, OIIO::TypeDesc::FLOAT);
     spec.channelnames = {"R", "G", "B", "A", "Z"};
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    std::vector<float> px = {1, 1, 1, 1, 5.0f, 1, 1, 1, 1, nan, 1, 1, 1, 1, -2.0f, 1, 1, 1, 1, 7.0f};
+    std::vector<float> px = {1, 1, 1, 1, 5.0f,  1, 1, 1, 1, nan,
+                             1, 1, 1, 1, -2.0f, 1, 1, 1, 1, 7.0f};
     auto out = OIIO::ImageOutput::create("openexr");
     ASSERT_TRUE(out->open((dir / "nan.exr").string(), spec));
     ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, px.data()));
@@ -153,8 +154,7 @@ TEST(BadInput, MismatchedSizesAreRefused) {
 
 TEST(BadInput, BadCommandLineParametersAreOneLine) {
     const auto dir = test::scratch_dir("bad-params");
-    expect_one_line_error("sample nowhere -o " + quoted((dir / "x.epix.exr").string()),
-                          "nowhere");
+    expect_one_line_error("sample nowhere -o " + quoted((dir / "x.epix.exr").string()), "nowhere");
     const auto r = run_cli("info");
     EXPECT_NE(r.exit_code, 0);
 }

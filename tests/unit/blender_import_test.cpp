@@ -6,9 +6,9 @@
 #include "test_support.h"
 
 #include <fstream>
-#include <set>
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
+#include <set>
 
 using namespace capriccio;
 
@@ -31,9 +31,8 @@ double worst_position_error(const std::filesystem::path& exr_path, const EPix& e
             const glm::dvec3 blender(p[0].at(x, y), p[1].at(x, y), p[2].at(x, y));
             lo = glm::min(lo, blender);
             hi = glm::max(hi, blender);
-            worst = std::max(worst,
-                             glm::length(e.camera.pixel_centre_world(x, y, e.depth.at(x, y)) -
-                                         blender));
+            worst = std::max(
+                worst, glm::length(e.camera.pixel_centre_world(x, y, e.depth.at(x, y)) - blender));
         }
     scene_size = glm::length(hi - lo);
     return worst;

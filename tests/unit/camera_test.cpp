@@ -60,13 +60,13 @@ TEST(Camera, ScreenStyleAndMinusZNdcAreConverted) {
     const Camera cam = Camera::look_at({0, -10, 1}, {0, 0, 1}, {0, 0, 1}, 45.0, 200, 100);
     // Screen-style: x, y in [-1, 1] with y up.
     const glm::dmat4 to_screen(2, 0, 0, 0, 0, -2, 0, 0, 0, 0, 1, 0, -1, 1, 0, 1);
-    const Camera s = Camera::from_ndc_matrices(cam.world_to_camera(), to_screen * cam.world_to_ndc(),
-                                               200, 100, "screen");
+    const Camera s = Camera::from_ndc_matrices(cam.world_to_camera(),
+                                               to_screen * cam.world_to_ndc(), 200, 100, "screen");
     expect_near(s.pixel_centre_world(3, 7, 4), cam.pixel_centre_world(3, 7, 4), 1e-9);
     // −Z forward camera space (Houdini): flip z in both matrices.
     const glm::dmat4 flip(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1);
-    const Camera m = Camera::from_ndc_matrices(flip * cam.world_to_camera(),
-                                               cam.world_to_ndc(), 200, 100, "minus-z");
+    const Camera m = Camera::from_ndc_matrices(flip * cam.world_to_camera(), cam.world_to_ndc(),
+                                               200, 100, "minus-z");
     expect_near(m.pixel_centre_world(3, 7, 4), cam.pixel_centre_world(3, 7, 4), 1e-9);
 }
 

@@ -99,8 +99,8 @@ TEST(CliInfo, BlenderPixelQueryMatchesThePositionPass) {
     ASSERT_GE(px, 0);
     float pos[3];
     std::vector<float> row(std::size_t(s.width) * 3);
-    ASSERT_TRUE(in->read_scanlines(0, 0, 200, 201, 0, px, px + 3, OIIO::TypeDesc::FLOAT,
-                                   row.data()));
+    ASSERT_TRUE(
+        in->read_scanlines(0, 0, 200, 201, 0, px, px + 3, OIIO::TypeDesc::FLOAT, row.data()));
     std::copy_n(row.begin() + 320 * 3, 3, pos);
     for (int i = 0; i < 3; ++i)
         EXPECT_NEAR(p["world_position"][std::size_t(i)].get<double>(), pos[i], 1e-3);

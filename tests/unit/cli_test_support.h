@@ -28,6 +28,8 @@ inline CliResult run_cli(const std::string& args) {
     return r;
 }
 
-inline std::string quoted(const std::string& s) { return "'" + s + "'"; }
+inline std::string quoted(const std::string& s) {
+    return "'" + s + "'";
+}
 
 } // namespace capriccio::test

@@ -363,10 +363,10 @@ TEST(ImageDepthImport, NormalisedEightBitDepthBothPolarities) {
     // An 8-bit image cannot be metric; near without far is a parameter error.
     LoadOptions metric = depth_options(dir / "d.png", 0.01);
     expect_error<FormatError>([&] { io::import_image_with_depth(dir / "c.png", metric); },
-                              "--near and --far");
+                              "--depth-near and --depth-far");
     metric.depth_encoding.near = 1.0;
     expect_error<ParameterError>([&] { io::import_image_with_depth(dir / "c.png", metric); },
-                                 "--far");
+                                 "--depth-far");
     metric.depth_encoding.far = 0.5;
     expect_error<ParameterError>([&] { io::import_image_with_depth(dir / "c.png", metric); },
                                  "near < far");
@@ -562,9 +562,12 @@ TEST(ImageDepthImport, BadInputGivesOneClearError) {
     const std::string bytes{std::istreambuf_iterator<char>(in), {}};
     for (const std::size_t keep : {bytes.size() / 2, std::size_t(60)}) {
         std::ofstream(dir / "cut.png", std::ios::binary) << bytes.substr(0, keep);
-        EXPECT_THROW(
-            io::import_image_with_depth(dir / "c64.png", depth_options(dir / "cut.png", 1e-3)),
-            FormatError);
+        try {
+            io::import_image_with_depth(dir / "c64.png", depth_options(dir / "cut.png", 1e-3));
+            ADD_FAILURE() << "a truncated PNG loaded";
+        } catch (const FormatError& e) {
+            EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        }
     }
 
     // The id mask must match too, and be an integer image with flat colours.

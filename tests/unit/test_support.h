@@ -26,7 +26,6 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
 
 /// Skips the current test with a message when ../shared/data (or `rel` inside it) is absent.
 #define CAPRICCIO_REQUIRE_DATA(rel)                                                                \
-    const std::filesystem::path data_root = ::capriccio::test::shared_data();                     \
-    if (data_root.empty() || !std::filesystem::exists(data_root / (rel)))                         \
-        GTEST_SKIP() << "third-party test data ../shared/data/" << (rel)                          \
-                     << " is absent; skipping";
+    const std::filesystem::path data_root = ::capriccio::test::shared_data();                      \
+    if (data_root.empty() || !std::filesystem::exists(data_root / (rel)))                          \
+        GTEST_SKIP() << "third-party test data ../shared/data/" << (rel) << " is absent; skipping";

@@ -30,9 +30,8 @@ class Camera {
 public:
     Camera() = default;
     /// Throws ParameterError when the matrix is not invertible or the intrinsics are degenerate.
-    Camera(const glm::dmat4& world_to_camera, ProjectionKind kind, Intrinsics intrinsics,
-           int width, int height, double near = 0.0,
-           double far = std::numeric_limits<double>::infinity());
+    Camera(const glm::dmat4& world_to_camera, ProjectionKind kind, Intrinsics intrinsics, int width,
+           int height, double near = 0.0, double far = std::numeric_limits<double>::infinity());
 
     /// A perspective camera at `eye` looking at `target` with world `up`, and a vertical field of
     /// view in degrees; the principal point is the image centre.
@@ -40,8 +39,8 @@ public:
                           int width, int height);
     /// An orthographic camera looking from `eye` to `target` that shows `view_width` scene units
     /// across the image.
-    static Camera look_at_ortho(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up,
-                                double view_width, int width, int height);
+    static Camera look_at_ortho(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up, double view_width,
+                                int width, int height);
     /// Builds the camera from OpenEXR-convention matrices (column-vector form, i.e. the transpose
     /// of what the EXR header stores). Accepts the variants renderers write: NDC in [0,1] with y
     /// down (the standard), screen-style [-1,1] with y up, and cameras looking down −Z. Throws

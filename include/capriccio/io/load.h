@@ -15,8 +15,8 @@ namespace capriccio {
 struct DepthEncoding {
     /// Metric: depth = raw × scale (raw is the integer value for 16-bit PNGs, the float otherwise).
     double scale = 1.0;
-    /// Normalised: raw in [0, 1] maps linearly to [near, far] (or [far, near] when
-    /// `near_is_white` is false). Set both `near` and `far` to use it.
+    /// Normalised: raw in [0, 1] maps linearly between `near` and `far`; white (1) is `near`
+    /// when `near_is_white`, else black (0) is. Set both `near` and `far` to use it.
     std::optional<double> near, far;
     bool near_is_white = true;
     /// Radial (distance from the eye) instead of planar (along the view axis).
