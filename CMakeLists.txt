@@ -10,11 +10,14 @@ option(CAPRICCIO_WERROR "Treat warnings as errors (CI)" OFF)
 option(CAPRICCIO_TESTS "Build the test suite" ON)
 option(CAPRICCIO_BENCHMARKS "Build the benchmarks" OFF)
 
-# The shipped baseline is x86-64-v2; -fno-math-errno lets per-pixel loops vectorise
-# (see ARCHITECTURE.md, "Kernels the compiler can vectorise").
+# -fno-math-errno lets per-pixel loops vectorise (see ARCHITECTURE.md, "Kernels the compiler
+# can vectorise"); GCC's -O2 cost model ("very cheap") refuses row loops of unknown length, so
+# the dynamic model is asked for everywhere. Measured on the paint kernels: a locked dab went
+# from 44 to 15 us. The shipped binary keeps the x86-64 baseline (no -march).
 add_library(capriccio_options INTERFACE)
 target_compile_options(capriccio_options INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -fno-math-errno
+    -ftree-vectorize -fvect-cost-model=dynamic
     $<$<BOOL:${CAPRICCIO_WERROR}>:-Werror>)
 target_compile_definitions(capriccio_options INTERFACE CAPRICCIO_VERSION="${PROJECT_VERSION}")
 
@@ -34,7 +37,7 @@ find_package(Threads REQUIRED)
 
 # libcapriccio: the core, io and sample modules. Never includes OpenGL, GLFW or ImGui.
 file(GLOB CAPRICCIO_CORE_SOURCES CONFIGURE_DEPENDS
-    src/core/*.cpp src/geometry/*.cpp src/io/*.cpp src/samples/*.cpp)
+    src/core/*.cpp src/geometry/*.cpp src/io/*.cpp src/samples/*.cpp src/paint/*.cpp src/document/*.cpp)
 add_library(capriccio_core STATIC ${CAPRICCIO_CORE_SOURCES})
 target_include_directories(capriccio_core PUBLIC include PRIVATE src)
 target_link_libraries(capriccio_core

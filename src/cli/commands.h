@@ -23,5 +23,7 @@ struct LoadFlags {
 void add_info_command(CLI::App& app);
 void add_sample_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 } // namespace capriccio::cli

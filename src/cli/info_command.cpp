@@ -1,7 +1,7 @@
 // `capriccio info FILE [--pixel X,Y] [--json]`: what a file holds, as text or one JSON object
 // (keys documented in docs/cli.md).
 #include "capriccio/core/error.h"
-#include "capriccio/geometry/normal_at.h"
+#include "capriccio/geometry/geometry.h"
 #include "commands.h"
 
 #include <cmath>
@@ -15,7 +15,9 @@ namespace {
 
 using nlohmann::json;
 
-json vec_json(glm::dvec3 v) { return json::array({v.x, v.y, v.z}); }
+json vec_json(glm::dvec3 v) {
+    return json::array({v.x, v.y, v.z});
+}
 
 json id_counts(const Plane<std::uint32_t>& ids, const IdTable& table) {
     std::map<std::uint32_t, std::size_t> counts;
@@ -76,8 +78,8 @@ json depth_json(const EPix& e, const LoadReport& r) {
 
 json pixel_json(const EPix& e, int x, int y) {
     if (!e.depth.contains(x, y))
-        throw ParameterError(fmt::format("--pixel {},{} is outside the {}x{} image", x, y,
-                                         e.width(), e.height()));
+        throw ParameterError(
+            fmt::format("--pixel {},{} is outside the {}x{} image", x, y, e.width(), e.height()));
     const Rgba c = e.colour.at(x, y);
     json j = {{"x", x}, {"y", y}, {"colour", {c.r, c.g, c.b, c.a}}};
     const std::uint32_t m = e.material.at(x, y);
@@ -97,9 +99,21 @@ json pixel_json(const EPix& e, int x, int y) {
     j["depth"] = d;
     j["camera_position"] = vec_json(e.camera.camera_point({x + 0.5, y + 0.5}, d));
     j["world_position"] = vec_json(e.camera.pixel_centre_world(x, y, d));
-    const auto n = normal_at(e, x, y);
-    j["normal"] = n ? vec_json(*n) : json(nullptr);
-    j["normal_source"] = e.normal ? "file" : "depth";
+    const Geometry g = derive_geometry(e);
+    const glm::dvec3 n(g.normal.at(x, y));
+    j["normal"] = n == glm::dvec3(0.0) ? json(nullptr) : vec_json(n);
+    j["normal_source"] = g.normal_check.imported ? "file" : "depth";
+    const std::uint32_t plane = g.plane_id.at(x, y);
+    j["plane_id"] = plane;
+    j["plane"] = plane == 0 ? json(nullptr)
+                            : json{{"normal", vec_json(g.planes[plane].normal)},
+                                   {"distance", g.planes[plane].distance},
+                                   {"pixels", g.planes[plane].pixels}};
+    j["orientation_id"] = g.orientation_id.at(x, y);
+    j["curvature"] = g.curvature.at(x, y);
+    j["edges"] = {{"silhouette", g.silhouette.at(x, y) / 255.0},
+                  {"crease", g.crease.at(x, y) / 255.0},
+                  {"material", g.material_edge.at(x, y) / 255.0}};
     return j;
 }
 
@@ -112,8 +126,9 @@ json info_json(const std::string& file, const LoadResult& r, const std::vector<i
               {"channels", r.report.channels},
               {"camera", camera_json(e.camera, r.report)},
               {"depth", depth_json(e, r.report)},
-              {"units", {{"metres_per_unit", e.units.metres_per_unit},
-                         {"up_axis", std::string(1, e.units.up_axis)}}},
+              {"units",
+               {{"metres_per_unit", e.units.metres_per_unit},
+                {"up_axis", std::string(1, e.units.up_axis)}}},
               {"materials", id_counts(e.material, e.materials)},
               {"objects", e.object ? id_counts(*e.object, e.objects) : json::array()},
               {"normals", e.normal.has_value()},
@@ -192,10 +207,16 @@ void print_text(const json& j) {
         if (p["depth"].is_null())
             fmt::print("    depth: none (background)\n");
         else
-            fmt::print("    depth: {:.6f}\n    camera: {}\n    world: {}\n    normal: {} ({})\n",
+            fmt::print("    depth: {:.6f}\n    camera: {}\n    world: {}\n    normal: {} ({})\n"
+                       "    plane: {}\n    orientation: {}\n    curvature: {:.4f} per unit\n",
                        p["depth"].get<double>(), fmt_vec(p["camera_position"]),
                        fmt_vec(p["world_position"]), fmt_vec(p["normal"]),
-                       p["normal_source"].get<std::string>());
+                       p["normal_source"].get<std::string>(),
+                       p["plane_id"].get<std::uint32_t>() == 0
+                           ? std::string("none (curved)")
+                           : fmt::format("{} ({} px)", p["plane_id"].get<std::uint32_t>(),
+                                         p["plane"]["pixels"].get<std::size_t>()),
+                       p["orientation_id"].get<int>(), p["curvature"].get<double>());
         fmt::print("    material: {} ({})\n", p["material"]["name"].get<std::string>(),
                    p["material"]["id"].get<int>());
         if (p.contains("object"))

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
     capriccio::cli::add_info_command(app);
     capriccio::cli::add_sample_command(app);
     capriccio::cli::add_convert_command(app);
+    capriccio::cli::add_inspect_command(app);
+    capriccio::cli::add_export_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,0 +1,99 @@
+#pragma once
+/// A document: the input EPix, the painted canvas, and the history that made it.
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "capriccio/core/epix.h"
+#include "capriccio/document/operation.h"
+#include "capriccio/document/tile_snapshot.h"
+#include "capriccio/paint/lock.h"
+
+namespace capriccio {
+
+struct DocumentSettings {
+    /// Most bytes the undo history keeps; the oldest steps are dropped beyond it.
+    std::size_t memory_budget = std::size_t(1) << 30;
+    /// Threads for fills (≤ 0: every core). The result does not depend on it.
+    int threads = 1;
+};
+
+/// The planes a TileSnapshot may hold, by id.
+enum class DocumentPlane : int { Canvas = 0, Depth = 1, Material = 2, Accumulation = 3 };
+
+/// Holds the input EPix and the scene-linear premultiplied RGBA canvas (initially the input
+/// colour), the current depth and material (initially the input's), the accumulation buffer and
+/// the named checkpoints. Every change is an Operation applied deterministically; undo keeps the
+/// before-images of the 64 × 64 tiles each operation touched. Not thread-safe.
+class Document {
+public:
+    explicit Document(EPix input, DocumentSettings settings = {});
+
+    const EPix& input() const noexcept { return m_input; }
+    const Plane<Rgba>& canvas() const noexcept { return m_canvas; }
+    const Plane<float>& depth() const noexcept { return m_depth; }
+    const Plane<std::uint32_t>& material() const noexcept { return m_material; }
+    /// What each pixel has received under the accumulation lock, [0, 1].
+    const Plane<float>& accumulation() const noexcept { return m_accumulation; }
+    const DocumentSettings& settings() const noexcept { return m_settings; }
+
+    /// Plane and orientation ids for the locks (from the geometry module; 0 = none). They must
+    /// have the image's size; empty removes them.
+    void set_plane_ids(std::optional<Plane<std::uint32_t>> ids);
+    void set_orientation_ids(std::optional<Plane<std::uint32_t>> ids);
+    /// The lock sources over the document's current planes.
+    paint::LockSources lock_sources() const noexcept;
+
+    /// Applies `op`, records it, and drops the redo steps. Throws ParameterError (leaving the
+    /// document unchanged) for a missing checkpoint or a lock that lacks its source.
+    void apply(const Operation& op);
+    bool can_undo() const noexcept { return m_cursor > m_floor; }
+    bool can_redo() const noexcept { return m_cursor < m_entries.size(); }
+    /// Undoes the last operation; false when there is none (or it was dropped by the budget).
+    bool undo();
+    /// Redoes the last undone operation; false when there is none.
+    bool redo();
+
+    /// The operations that made the canvas from the input, in order (dropped undo data does not
+    /// drop them).
+    std::vector<Operation> operations() const;
+    /// A new document with the same input, ids and settings, replaying operations().
+    Document replayed() const;
+    /// The named checkpoint's canvas, or null.
+    const Plane<Rgba>* checkpoint(const std::string& name) const;
+    /// Bytes the undo history holds (tiles and replaced checkpoints).
+    std::size_t history_bytes() const noexcept { return m_history_bytes; }
+
+private:
+    struct Entry {
+        Operation op;
+        TileSnapshot tiles;
+        bool checkpoint_existed = false;
+        Plane<Rgba> checkpoint_other; ///< the checkpoint's other version, for undo and redo
+        std::size_t bytes = 0;
+    };
+    void run(const Operation& op, Entry& entry);
+    void swap_entry(Entry& entry);
+    std::vector<PlaneBytes> planes_of(const std::vector<int>& ids);
+    void drop_to_budget();
+
+    EPix m_input;
+    DocumentSettings m_settings;
+    Plane<Rgba> m_canvas;
+    Plane<float> m_depth;
+    Plane<std::uint32_t> m_material;
+    Plane<float> m_accumulation;
+    Plane<float> m_scratch; ///< stroke alpha of strokes without the accumulation lock; zero
+    std::optional<Plane<std::uint32_t>> m_plane_ids, m_orientation_ids;
+    std::map<std::string, Plane<Rgba>> m_checkpoints;
+    std::deque<Entry> m_entries;
+    std::size_t m_cursor = 0; ///< entries [0, m_cursor) are applied
+    std::size_t m_floor = 0;  ///< entries below this have no undo data left
+    std::size_t m_history_bytes = 0;
+};
+
+} // namespace capriccio

@@ -1,0 +1,50 @@
+#pragma once
+/// An operation: a plain value that changes a document deterministically, recorded in the
+/// history, replayed from recipes and tests.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "capriccio/core/colour.h"
+#include "capriccio/paint/brush.h"
+#include "capriccio/paint/canvas_surface.h"
+#include "capriccio/paint/stroke.h"
+
+namespace capriccio {
+
+enum class OperationKind {
+    Stroke,              ///< paints `samples` with `brush`
+    Fill,                ///< the pipeline at once over the region the locks select
+    Checkpoint,          ///< saves the canvas as checkpoint `name`
+    ReleaseAccumulation, ///< ends the accumulation lock: later strokes build up afresh
+};
+
+/// Where the paint's colour comes from; the effect library will add its effects here.
+enum class ColourKind {
+    Flat,       ///< `flat` everywhere
+    PickUp,     ///< the input image's own colour at each pixel (restore: from the input)
+    Checkpoint, ///< the colour of checkpoint `checkpoint` (restore: from that checkpoint)
+};
+
+struct ColourSpec {
+    ColourKind kind = ColourKind::Flat;
+    Rgba flat{1, 1, 1, 1}; ///< straight scene-linear RGB; `a` scales the effect
+    std::string checkpoint;
+    bool operator==(const ColourSpec&) const = default;
+};
+
+/// One change to a document. Only the fields of its kind matter.
+struct Operation {
+    OperationKind kind = OperationKind::Stroke;
+    paint::PaintSettings paint;               ///< mode and locks (Stroke, Fill)
+    ColourSpec colour;                        ///< Stroke, Fill
+    paint::Brush brush;                       ///< Stroke
+    std::vector<paint::StrokeSample> samples; ///< Stroke, image pixels
+    float fill_x = 0, fill_y = 0;             ///< Fill: the pixel the locks are captured at
+    float fill_opacity = 1;                   ///< Fill, [0, 1]
+    std::string name;                         ///< Checkpoint
+    std::uint64_t seed = 0;                   ///< random numbers (jitter) of the operation
+    bool operator==(const Operation&) const = default;
+};
+
+} // namespace capriccio

@@ -1,0 +1,72 @@
+#pragma once
+/// The paint pipeline on an RGBA canvas: footprint × lock mask → stroke alpha → paint mode.
+#include <cstdint>
+#include <vector>
+
+#include "capriccio/core/epix.h"
+#include "capriccio/paint/colour_source.h"
+#include "capriccio/paint/lock.h"
+#include "capriccio/paint/paint_mode.h"
+#include "capriccio/paint/surface.h"
+
+namespace capriccio::paint {
+
+/// What one paint operation does besides its geometry.
+struct PaintSettings {
+    PaintMode mode = PaintMode::Gouache;
+    LockSpec locks;
+    bool operator==(const PaintSettings&) const = default;
+};
+
+/// A Surface over a canvas the size of `input`.
+///
+/// Each pixel keeps a stroke alpha a (in `stroke_alpha`, zero before a stroke). A dab of coverage
+/// c raises it to a' = max(a, min(a + flow·c·(1 − a), opacity)); with lock mask m the effect goes
+/// from e = m·a to e' = m·a', and the canvas moves towards the mode's target by
+/// t = (e' − e)/(1 − e). So a stroke never changes a pixel by more than its opacity however its
+/// dabs overlap, and when `stroke_alpha` is kept across strokes (the accumulation lock) neither
+/// do several strokes.
+class CanvasSurface final : public Surface {
+public:
+    /// Every reference must outlive the surface. `observer` may be null.
+    CanvasSurface(const EPix& input, const LockSources& sources, Plane<Rgba>& canvas,
+                  Plane<float>& stroke_alpha, const ColourSource& colour,
+                  const PaintSettings& settings, WriteObserver* observer);
+
+    void begin_stroke(float x, float y) override;
+    void draw_dab(const Dab& dab) override;
+    Rgba sample_colour(int x, int y) const override;
+    float pixels_per_unit(float x, float y) const override;
+    void end_stroke() override {}
+
+    /// Applies the pipeline at once with coverage 1 and the given opacity to every pixel the
+    /// locks (captured at pixel (x, y)) let through; without locks, to the whole image. Works
+    /// tile by tile on `threads` threads (≤ 0: every core); `observer->before_write` is called
+    /// for every tile holding a pixel with a non-zero mask, from several threads at once but
+    /// never twice for one tile. The result does not depend on `threads`.
+    void fill(int x, int y, float opacity, int threads);
+
+    /// The lock captured by the last begin_stroke or fill.
+    const CapturedLock& lock() const noexcept { return m_lock; }
+    /// Union of the pixels written since construction.
+    const Rect& touched() const noexcept { return m_touched; }
+
+private:
+    void composite_span(int y, int x0, int x1, const float* coverage, float opacity, float flow,
+                        float* mask, float* effect, Rgba* colour) noexcept;
+
+    const EPix& m_input;
+    LockSources m_sources;
+    Plane<Rgba>& m_canvas;
+    Plane<float>& m_stroke_alpha;
+    const ColourSource& m_colour;
+    ImageColour m_input_colour;
+    PaintSettings m_settings;
+    WriteObserver* m_observer;
+    CapturedLock m_lock;
+    Rect m_touched;
+    std::vector<float> m_row_a, m_row_b, m_row_c;
+    std::vector<Rgba> m_row_colour;
+};
+
+} // namespace capriccio::paint

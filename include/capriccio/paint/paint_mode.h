@@ -1,0 +1,31 @@
+#pragma once
+/// How paint combines with the canvas under it.
+#include <string_view>
+
+#include "capriccio/core/colour.h"
+
+namespace capriccio::paint {
+
+/// Every mode blends the canvas U towards a target B(U, C) by the paint's effect t × C.a:
+/// out = U·(1 − k) + B·k with k = t·C.a (k = t for Erase and Restore). The targets (scene-linear, L
+/// = Rec.709 luminance):
+enum class PaintMode {
+    Gouache,  ///< opaque: B = (C.rgb, 1)
+    Ink,      ///< transparent, keeps the lighting under it: B.rgb = C.rgb · L(U.rgb), B.a = U.a
+    Lighten,  ///< B.rgb = max(U.rgb, C.rgb)
+    Darken,   ///< B.rgb = min(U.rgb, C.rgb)
+    Multiply, ///< B.rgb = U.rgb · C.rgb
+    Screen,   ///< B.rgb = U + C − U·C
+    Erase,    ///< back to the input image: B = input pixel (the colour source is ignored)
+    Restore,  ///< B = the colour source's pixel as it is (the input, or a named checkpoint)
+};
+
+/// The mode's name, lower case ("gouache", ...), for recipes and messages.
+std::string_view paint_mode_name(PaintMode mode) noexcept;
+
+/// Composites one row span in place: canvas[i] = mode(canvas[i], colour[i], effect[i]).
+/// Branch-free per pixel; `effect` is in [0, 1].
+void composite_row(PaintMode mode, Rgba* canvas, const Rgba* colour, const float* effect,
+                   int count) noexcept;
+
+} // namespace capriccio::paint

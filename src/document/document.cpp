@@ -1,0 +1,230 @@
+#include "capriccio/document/document.h"
+
+#include "capriccio/core/error.h"
+#include "capriccio/paint/canvas_surface.h"
+#include "capriccio/paint/colour_source.h"
+
+#include <algorithm>
+#include <memory>
+
+namespace capriccio {
+namespace {
+
+void check_ids(const std::optional<Plane<std::uint32_t>>& ids, const EPix& input,
+               const char* what) {
+    if (ids && (ids->width() != input.width() || ids->height() != input.height()))
+        throw ParameterError(std::string(what) + " ids do not have the image's size");
+}
+
+} // namespace
+
+Document::Document(EPix input, DocumentSettings settings)
+    : m_input(std::move(input)), m_settings(settings), m_canvas(m_input.colour),
+      m_depth(m_input.depth), m_material(m_input.material),
+      m_accumulation(m_input.width(), m_input.height(), 0.0f),
+      m_scratch(m_input.width(), m_input.height(), 0.0f) {}
+
+void Document::set_plane_ids(std::optional<Plane<std::uint32_t>> ids) {
+    check_ids(ids, m_input, "plane");
+    m_plane_ids = std::move(ids);
+}
+
+void Document::set_orientation_ids(std::optional<Plane<std::uint32_t>> ids) {
+    check_ids(ids, m_input, "orientation");
+    m_orientation_ids = std::move(ids);
+}
+
+paint::LockSources Document::lock_sources() const noexcept {
+    return {.material = &m_material,
+            .plane = m_plane_ids ? &*m_plane_ids : nullptr,
+            .orientation = m_orientation_ids ? &*m_orientation_ids : nullptr,
+            .depth = &m_depth,
+            .input_colour = &m_input.colour,
+            .material_coverage = m_input.material_coverage ? &*m_input.material_coverage : nullptr,
+            .normal = m_input.normal ? &*m_input.normal : nullptr};
+}
+
+std::vector<PlaneBytes> Document::planes_of(const std::vector<int>& ids) {
+    std::vector<PlaneBytes> planes;
+    for (int id : ids)
+        switch (DocumentPlane(id)) {
+        case DocumentPlane::Canvas:
+            planes.push_back(plane_bytes(m_canvas));
+            break;
+        case DocumentPlane::Depth:
+            planes.push_back(plane_bytes(m_depth));
+            break;
+        case DocumentPlane::Material:
+            planes.push_back(plane_bytes(m_material));
+            break;
+        case DocumentPlane::Accumulation:
+            planes.push_back(plane_bytes(m_accumulation));
+            break;
+        }
+    return planes;
+}
+
+void Document::run(const Operation& op, Entry& entry) {
+    if (op.kind == OperationKind::Checkpoint) {
+        auto it = m_checkpoints.find(op.name);
+        entry.checkpoint_existed = it != m_checkpoints.end();
+        if (entry.checkpoint_existed) {
+            entry.checkpoint_other = std::move(it->second);
+            it->second = m_canvas;
+        } else {
+            m_checkpoints.emplace(op.name, m_canvas);
+        }
+        entry.bytes = entry.checkpoint_other.size() * sizeof(Rgba);
+        return;
+    }
+    if (op.kind == OperationKind::ReleaseAccumulation) {
+        const int id = int(DocumentPlane::Accumulation);
+        TileRecorder recorder(planes_of({id}), {id});
+        const int w = m_accumulation.width(), h = m_accumulation.height();
+        for (int ty = 0; ty < h; ty += kTileSize)
+            for (int tx = 0; tx < w; tx += kTileSize) {
+                const Rect t =
+                    Rect{tx, ty, tx + kTileSize, ty + kTileSize}.intersected({0, 0, w, h});
+                bool any = false;
+                for (int y = t.y0; y < t.y1 && !any; ++y)
+                    for (int x = t.x0; x < t.x1; ++x)
+                        any = any || m_accumulation.at(x, y) != 0.0f;
+                if (!any)
+                    continue;
+                recorder.before_write(t);
+                for (int y = t.y0; y < t.y1; ++y)
+                    std::fill_n(m_accumulation.row(y).data() + t.x0, t.width(), 0.0f);
+            }
+        entry.tiles = recorder.take();
+        entry.bytes = entry.tiles.bytes();
+        return;
+    }
+
+    // Stroke or Fill.
+    std::unique_ptr<paint::ColourSource> colour;
+    switch (op.colour.kind) {
+    case ColourKind::Flat:
+        colour = std::make_unique<paint::FlatColour>(op.colour.flat);
+        break;
+    case ColourKind::PickUp:
+        colour = std::make_unique<paint::ImageColour>(m_input.colour);
+        break;
+    case ColourKind::Checkpoint: {
+        const Plane<Rgba>* source = checkpoint(op.colour.checkpoint);
+        if (!source)
+            throw ParameterError("no checkpoint named '" + op.colour.checkpoint + "'");
+        colour = std::make_unique<paint::ImageColour>(*source);
+        break;
+    }
+    }
+    const bool accumulate = op.paint.locks.accumulation;
+    std::vector<int> ids{int(DocumentPlane::Canvas)};
+    if (accumulate)
+        ids.push_back(int(DocumentPlane::Accumulation));
+    TileRecorder recorder(planes_of(ids), ids);
+    const paint::LockSources sources = lock_sources();
+    // Capture the locks before recording anything, so a missing source leaves no trace.
+    (void)paint::capture_lock(op.paint.locks, sources,
+                              int(op.kind == OperationKind::Fill ? op.fill_x
+                                  : op.samples.empty()           ? 0.0f
+                                                                 : op.samples.front().x),
+                              int(op.kind == OperationKind::Fill ? op.fill_y
+                                  : op.samples.empty()           ? 0.0f
+                                                                 : op.samples.front().y));
+    Plane<float>& alpha = accumulate ? m_accumulation : m_scratch;
+    paint::CanvasSurface surface(m_input, sources, m_canvas, alpha, *colour, op.paint, &recorder);
+    if (op.kind == OperationKind::Stroke)
+        paint::paint_stroke(surface, op.brush, op.samples, op.seed);
+    else
+        surface.fill(int(op.fill_x), int(op.fill_y), op.fill_opacity, m_settings.threads);
+    if (!accumulate) // keep the scratch alpha zero between operations
+        for (int index : recorder.touched_tiles()) {
+            const Rect t = recorder.tile_rect(index);
+            for (int y = t.y0; y < t.y1; ++y)
+                std::fill_n(m_scratch.row(y).data() + t.x0, t.width(), 0.0f);
+        }
+    entry.tiles = recorder.take();
+    entry.bytes = entry.tiles.bytes();
+}
+
+void Document::apply(const Operation& op) {
+    for (std::size_t i = m_cursor; i < m_entries.size(); ++i)
+        m_history_bytes -= i >= m_floor ? m_entries[i].bytes : 0;
+    m_entries.erase(m_entries.begin() + std::ptrdiff_t(m_cursor), m_entries.end());
+    Entry entry;
+    entry.op = op;
+    run(op, entry);
+    m_entries.push_back(std::move(entry));
+    m_history_bytes += m_entries.back().bytes;
+    ++m_cursor;
+    drop_to_budget();
+}
+
+void Document::drop_to_budget() {
+    while (m_history_bytes > m_settings.memory_budget && m_floor < m_cursor) {
+        Entry& e = m_entries[m_floor];
+        m_history_bytes -= e.bytes;
+        e.tiles = {};
+        e.checkpoint_other = {};
+        e.bytes = 0;
+        ++m_floor;
+    }
+}
+
+void Document::swap_entry(Entry& entry) {
+    if (entry.op.kind == OperationKind::Checkpoint) {
+        auto it = m_checkpoints.find(entry.op.name);
+        if (entry.checkpoint_existed) {
+            std::swap(it->second, entry.checkpoint_other);
+        } else if (it != m_checkpoints.end()) { // undo: the checkpoint did not exist before
+            entry.checkpoint_other = std::move(it->second);
+            m_checkpoints.erase(it);
+        } else { // redo
+            m_checkpoints.emplace(entry.op.name, std::move(entry.checkpoint_other));
+            entry.checkpoint_other = {};
+        }
+        return;
+    }
+    const std::vector<PlaneBytes> planes = planes_of(entry.tiles.plane_ids);
+    entry.tiles.swap_with(planes);
+}
+
+bool Document::undo() {
+    if (!can_undo())
+        return false;
+    --m_cursor;
+    swap_entry(m_entries[m_cursor]);
+    return true;
+}
+
+bool Document::redo() {
+    if (!can_redo())
+        return false;
+    swap_entry(m_entries[m_cursor]);
+    ++m_cursor;
+    return true;
+}
+
+std::vector<Operation> Document::operations() const {
+    std::vector<Operation> ops;
+    ops.reserve(m_cursor);
+    for (std::size_t i = 0; i < m_cursor; ++i)
+        ops.push_back(m_entries[i].op);
+    return ops;
+}
+
+Document Document::replayed() const {
+    Document doc(m_input, m_settings);
+    doc.m_plane_ids = m_plane_ids;
+    doc.m_orientation_ids = m_orientation_ids;
+    for (const Operation& op : operations())
+        doc.apply(op);
+    return doc;
+}
+
+const Plane<Rgba>* Document::checkpoint(const std::string& name) const {
+    auto it = m_checkpoints.find(name);
+    return it == m_checkpoints.end() ? nullptr : &it->second;
+}
+
+} // namespace capriccio

@@ -1,0 +1,281 @@
+// Plane segmentation: neighbouring pixels whose normals agree (and that are not both on a
+// silhouette) are connected; connected regions are found as runs per row joined by union-find;
+// a region whose normals spread is curved and gets no plane; planar regions with the same world
+// plane equation become one plane; planes facing the same way share an orientation.
+#include "capriccio/core/parallel_for.h"
+#include "geometry/geometry_internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+namespace capriccio::geometry_detail {
+namespace {
+
+struct Run {
+    int x0 = 0, x1 = 0;
+    glm::dvec3 sum_n{0.0}, sum_p{0.0};
+    double sum_z = 0;
+};
+
+struct Region {
+    glm::dvec3 sum_n{0.0}, sum_p{0.0};
+    double sum_z = 0;
+    std::size_t pixels = 0;
+    Rect bounds;
+    void add(const Run& r, int y) {
+        sum_n += r.sum_n;
+        sum_p += r.sum_p;
+        sum_z += r.sum_z;
+        pixels += std::size_t(r.x1 - r.x0);
+        bounds = bounds.united(Rect{r.x0, y, r.x1, y + 1});
+    }
+    void add(const Region& o) {
+        sum_n += o.sum_n;
+        sum_p += o.sum_p;
+        sum_z += o.sum_z;
+        pixels += o.pixels;
+        bounds = bounds.united(o.bounds);
+    }
+};
+
+std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
+    while (parent[i] != i) {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    return i;
+}
+
+double rad(double deg) {
+    return deg * M_PI / 180.0;
+}
+
+} // namespace
+
+void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
+    const int w = g.width(), h = g.height();
+    const int threads = g.options.threads;
+    const double noise = st.noise_deg;
+    const float cos_merge = float(std::cos(rad(0.5 + 2.0 * noise)));
+    const double cos_planar = std::cos(rad(2.0 + noise));
+    const double cos_plane = std::cos(rad(kPlaneAngleToleranceDeg + noise));
+    const double cos_orient = std::cos(rad(kOrientationToleranceDeg));
+    // A pixel whose normal turns by more than this per pixel is on a curved surface.
+    const float curve_per_px = float(std::tan(rad(0.1 + noise)));
+    const float footprint_scale = 2.0f / (st.fx + st.fy);
+    const auto& c2w = g.camera.camera_to_world();
+    const auto& k = g.camera.intrinsics();
+
+    // Runs per row and the vertical connections, in parallel.
+    std::vector<std::vector<Run>> runs(static_cast<std::size_t>(h));
+    std::vector<std::uint8_t> down(std::size_t(w) * std::size_t(h), 0);
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            std::vector<std::uint8_t> flat(static_cast<std::size_t>(w)),
+                flat_next(static_cast<std::size_t>(w));
+            auto flat_of = [&](int y, std::vector<std::uint8_t>& out) {
+                const glm::vec3* n = g.normal.row(y).data();
+                const float* kappa = g.curvature.row(y).data();
+                const float* d = e.depth.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    const float fp = st.perspective ? d[x] * footprint_scale : footprint_scale;
+                    out[std::size_t(x)] =
+                        glm::dot(n[x], n[x]) > 0.5f && std::abs(kappa[x]) * fp < curve_per_px;
+                }
+            };
+            for (int y = y0; y < y1; ++y) {
+                const glm::vec3* n = g.normal.row(y).data();
+                const std::uint8_t* sil = g.silhouette.row(y).data();
+                const float* d = e.depth.row(y).data();
+                flat_of(y, flat);
+                if (y + 1 < h) {
+                    flat_of(y + 1, flat_next);
+                    const glm::vec3* nn = g.normal.row(y + 1).data();
+                    const std::uint8_t* sn = g.silhouette.row(y + 1).data();
+                    std::uint8_t* dr = down.data() + std::size_t(y) * std::size_t(w);
+                    for (int x = 0; x < w; ++x)
+                        dr[x] = flat[std::size_t(x)] && flat_next[std::size_t(x)] &&
+                                !(sil[x] >= kEdgeThreshold && sn[x] >= kEdgeThreshold) &&
+                                glm::dot(n[x], nn[x]) >= cos_merge;
+                }
+                auto& row_runs = runs[std::size_t(y)];
+                const double ry = -(y + 0.5 - k.cy) / k.fy;
+                for (int x = 0; x < w;) {
+                    if (!flat[std::size_t(x)]) {
+                        ++x;
+                        continue;
+                    }
+                    Run r;
+                    r.x0 = x;
+                    for (;;) {
+                        const double z = d[x];
+                        const double rx = (x + 0.5 - k.cx) / k.fx;
+                        const glm::dvec3 pc =
+                            st.perspective ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
+                        r.sum_p += glm::dvec3(c2w * glm::dvec4(pc, 1.0));
+                        r.sum_n += glm::dvec3(n[x]);
+                        r.sum_z += z;
+                        const bool joins =
+                            x + 1 < w && flat[std::size_t(x + 1)] &&
+                            !(sil[x] >= kEdgeThreshold && sil[x + 1] >= kEdgeThreshold) &&
+                            glm::dot(n[x], n[x + 1]) >= cos_merge;
+                        ++x;
+                        if (!joins)
+                            break;
+                    }
+                    r.x1 = x;
+                    row_runs.push_back(r);
+                }
+            }
+        },
+        threads);
+
+    // Union-find over runs; the root of a region is its first run in raster order.
+    std::vector<std::uint32_t> first(std::size_t(h) + 1, 0);
+    for (int y = 0; y < h; ++y)
+        first[std::size_t(y) + 1] =
+            first[std::size_t(y)] + std::uint32_t(runs[std::size_t(y)].size());
+    const std::uint32_t run_count = first[std::size_t(h)];
+    std::vector<std::uint32_t> parent(run_count);
+    std::iota(parent.begin(), parent.end(), 0u);
+    for (int y = 0; y + 1 < h; ++y) {
+        const auto& a = runs[std::size_t(y)];
+        const auto& b = runs[std::size_t(y) + 1];
+        const std::uint8_t* dr = down.data() + std::size_t(y) * std::size_t(w);
+        std::size_t i = 0, j = 0;
+        while (i < a.size() && j < b.size()) {
+            const int lo = std::max(a[i].x0, b[j].x0), hi = std::min(a[i].x1, b[j].x1);
+            bool linked = false;
+            for (int x = lo; x < hi && !linked; ++x)
+                linked = dr[x] != 0;
+            if (linked) {
+                std::uint32_t ra = find(parent, first[std::size_t(y)] + std::uint32_t(i));
+                std::uint32_t rb = find(parent, first[std::size_t(y) + 1] + std::uint32_t(j));
+                if (ra != rb)
+                    parent[std::max(ra, rb)] = std::min(ra, rb);
+            }
+            if (a[i].x1 <= b[j].x1)
+                ++i;
+            else
+                ++j;
+        }
+    }
+    std::vector<std::uint32_t> region_of(run_count);
+    std::vector<Region> regions;
+    for (int y = 0; y < h; ++y)
+        for (std::size_t i = 0; i < runs[std::size_t(y)].size(); ++i) {
+            const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
+            const std::uint32_t root = find(parent, r);
+            if (root == r) {
+                region_of[r] = std::uint32_t(regions.size());
+                regions.emplace_back();
+            } else {
+                region_of[r] = region_of[root];
+            }
+            regions[region_of[r]].add(runs[std::size_t(y)][i], y);
+        }
+
+    // Planar regions, largest first, become planes or join the plane they lie in.
+    std::vector<std::uint32_t> order;
+    for (std::uint32_t i = 0; i < regions.size(); ++i) {
+        const Region& r = regions[i];
+        if (glm::length(r.sum_n) >= cos_planar * double(r.pixels))
+            order.push_back(i);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return regions[a].pixels > regions[b].pixels;
+    });
+    struct Seed {
+        glm::dvec3 normal;
+        double distance;
+        Region total;
+    };
+    std::vector<Seed> seeds;
+    std::vector<std::uint32_t> seed_of_region(regions.size(), 0); // 0 = none, else seed + 1
+    for (std::uint32_t i : order) {
+        const Region& r = regions[i];
+        const glm::dvec3 m = glm::normalize(r.sum_n);
+        const double n = double(r.pixels);
+        const double dist = glm::dot(m, r.sum_p) / n;
+        const double z = r.sum_z / n;
+        const double footprint = (st.perspective ? z : 1.0) * footprint_scale;
+        const double tol = footprint + 3.0 * g.options.depth_quantum;
+        std::uint32_t found = 0;
+        for (std::size_t s = 0; s < seeds.size() && found == 0; ++s)
+            if (glm::dot(m, seeds[s].normal) >= cos_plane &&
+                std::abs(dist - seeds[s].distance) <= tol)
+                found = std::uint32_t(s + 1);
+        if (found == 0 && r.pixels >= kMinPlanePixels) {
+            seeds.push_back({m, dist, {}});
+            found = std::uint32_t(seeds.size());
+        }
+        if (found != 0) {
+            seeds[found - 1].total.add(r);
+            seed_of_region[i] = found;
+        }
+    }
+
+    // Plane ids by decreasing pixel count; orientations greedily in that order.
+    std::vector<std::uint32_t> by_size(seeds.size());
+    std::iota(by_size.begin(), by_size.end(), 0u);
+    std::stable_sort(by_size.begin(), by_size.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return seeds[a].total.pixels > seeds[b].total.pixels;
+    });
+    std::vector<std::uint32_t> plane_of_seed(seeds.size());
+    g.planes.assign(1, GeometryPlane{});
+    g.orientations.assign(1, GeometryOrientation{});
+    for (std::uint32_t s : by_size) {
+        const Region& t = seeds[s].total;
+        GeometryPlane p;
+        p.normal = glm::normalize(t.sum_n);
+        p.distance = glm::dot(p.normal, t.sum_p) / double(t.pixels);
+        p.pixels = t.pixels;
+        p.bounds = t.bounds;
+        std::size_t o = 1;
+        while (o < g.orientations.size() &&
+               glm::dot(g.orientations[o].normal, p.normal) < cos_orient)
+            ++o;
+        if (o == g.orientations.size() && o <= 0xffff)
+            g.orientations.push_back({p.normal, 0, 0});
+        if (o < g.orientations.size()) {
+            g.orientations[o].pixels += p.pixels;
+            g.orientations[o].planes += 1;
+            p.orientation = std::uint16_t(o);
+        }
+        plane_of_seed[s] = std::uint32_t(g.planes.size());
+        g.planes.push_back(p);
+    }
+
+    // Per-pixel ids, in parallel.
+    std::vector<std::uint32_t> plane_of_region(regions.size(), 0);
+    for (std::size_t i = 0; i < regions.size(); ++i)
+        plane_of_region[i] = seed_of_region[i] ? plane_of_seed[seed_of_region[i] - 1] : 0;
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                auto ids = g.plane_id.row(y);
+                auto orient = g.orientation_id.row(y);
+                std::fill(ids.begin(), ids.end(), 0u);
+                std::fill(orient.begin(), orient.end(), std::uint16_t(0));
+                const auto& row_runs = runs[std::size_t(y)];
+                for (std::size_t i = 0; i < row_runs.size(); ++i) {
+                    const std::uint32_t p =
+                        plane_of_region[region_of[first[std::size_t(y)] + std::uint32_t(i)]];
+                    const std::uint16_t o = g.planes[p].orientation;
+                    for (int x = row_runs[i].x0; x < row_runs[i].x1; ++x) {
+                        ids[std::size_t(x)] = p;
+                        orient[std::size_t(x)] = o;
+                    }
+                }
+            }
+        },
+        threads);
+}
+
+} // namespace capriccio::geometry_detail

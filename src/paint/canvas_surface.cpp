@@ -1,0 +1,131 @@
+#include "capriccio/paint/canvas_surface.h"
+
+#include "capriccio/core/parallel_for.h"
+#include "capriccio/paint/dab_footprint.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace capriccio::paint {
+namespace {
+
+constexpr int kFillTile = 64; // fills work in the history's 64 × 64 tiles
+
+/// Updates the stroke alpha and turns it into the paint's effect (see CanvasSurface).
+/// `mask` in, `effect` out; branch-free.
+void stroke_alpha_row(float* alpha, const float* coverage, const float* mask, float opacity,
+                      float flow, float* effect, int n) noexcept {
+    for (int i = 0; i < n; ++i) {
+        const float a = alpha[i];
+        const float grown = std::min(a + flow * coverage[i] * (1.0f - a), opacity);
+        const float a2 = std::max(a, grown);
+        const float e = mask[i] * a, e2 = mask[i] * a2;
+        const float rest = 1.0f - e;
+        // Unconditional division: GCC will not speculate a guarded one, and e2 − e ≤ rest.
+        effect[i] = std::min((e2 - e) / std::max(rest, 1e-7f), 1.0f);
+        alpha[i] = a2;
+    }
+}
+
+} // namespace
+
+CanvasSurface::CanvasSurface(const EPix& input, const LockSources& sources, Plane<Rgba>& canvas,
+                             Plane<float>& stroke_alpha, const ColourSource& colour,
+                             const PaintSettings& settings, WriteObserver* observer)
+    : m_input(input), m_sources(sources), m_canvas(canvas), m_stroke_alpha(stroke_alpha),
+      m_colour(colour), m_input_colour(input.colour), m_settings(settings), m_observer(observer) {}
+
+void CanvasSurface::begin_stroke(float x, float y) {
+    m_lock = capture_lock(m_settings.locks, m_sources, int(std::floor(x)), int(std::floor(y)));
+}
+
+Rgba CanvasSurface::sample_colour(int x, int y) const {
+    return m_canvas.at(std::clamp(x, 0, m_canvas.width() - 1),
+                       std::clamp(y, 0, m_canvas.height() - 1));
+}
+
+float CanvasSurface::pixels_per_unit(float x, float y) const {
+    const Plane<float>& depth = m_sources.depth ? *m_sources.depth : m_input.depth;
+    return paint::pixels_per_unit(m_input.camera, depth, int(std::floor(x)), int(std::floor(y)));
+}
+
+void CanvasSurface::composite_span(int y, int x0, int x1, const float* coverage, float opacity,
+                                   float flow, float* mask, float* effect, Rgba* colour) noexcept {
+    const int n = x1 - x0;
+    lock_mask_row(m_lock, m_sources, y, x0, x1, mask);
+    stroke_alpha_row(m_stroke_alpha.row(y).data() + x0, coverage, mask, opacity, flow, effect, n);
+    const ColourSource& source = m_settings.mode == PaintMode::Erase ? m_input_colour : m_colour;
+    source.colour_row(y, x0, x1, colour);
+    composite_row(m_settings.mode, m_canvas.row(y).data() + x0, colour, effect, n);
+}
+
+void CanvasSurface::draw_dab(const Dab& dab) {
+    const Plane<float>& depth = m_sources.depth ? *m_sources.depth : m_input.depth;
+    const DabFootprint f = dab_footprint(dab, m_input.camera, depth, m_sources.normal);
+    if (!f.valid)
+        return;
+    const Rect& b = f.bounds;
+    if (m_observer)
+        m_observer->before_write(b);
+    m_touched = m_touched.united(b);
+    const std::size_t n = std::size_t(b.width());
+    if (m_row_a.size() < n) {
+        m_row_a.resize(n);
+        m_row_b.resize(n);
+        m_row_c.resize(n);
+        m_row_colour.resize(n);
+    }
+    for (int y = b.y0; y < b.y1; ++y) {
+        dab_coverage_row(f, y, b.x0, b.x1, m_row_a.data());
+        composite_span(y, b.x0, b.x1, m_row_a.data(), dab.opacity, dab.flow, m_row_b.data(),
+                       m_row_c.data(), m_row_colour.data());
+    }
+}
+
+void CanvasSurface::fill(int x, int y, float opacity, int threads) {
+    m_lock = capture_lock(m_settings.locks, m_sources, x, y);
+    const int w = m_canvas.width(), h = m_canvas.height();
+    const int tiles_x = (w + kFillTile - 1) / kFillTile, tiles_y = (h + kFillTile - 1) / kFillTile;
+    opacity = std::clamp(opacity, 0.0f, 1.0f);
+    parallel_for(
+        0, tiles_y,
+        [&](int ty0, int ty1) {
+            // Per-thread rows: the whole tile's mask first, so that untouched tiles stay
+            // unrecorded.
+            std::vector<float> mask(std::size_t(kFillTile) * kFillTile), cover(kFillTile, 1.0f),
+                effect(kFillTile);
+            std::vector<Rgba> colour(kFillTile);
+            const ColourSource& source =
+                m_settings.mode == PaintMode::Erase ? m_input_colour : m_colour;
+            for (int ty = ty0; ty < ty1; ++ty)
+                for (int tx = 0; tx < tiles_x; ++tx) {
+                    const Rect t = Rect{tx * kFillTile, ty * kFillTile, (tx + 1) * kFillTile,
+                                        (ty + 1) * kFillTile}
+                                       .intersected({0, 0, w, h});
+                    const int n = t.width();
+                    float any = 0;
+                    for (int yy = t.y0; yy < t.y1; ++yy) {
+                        float* m = mask.data() + std::size_t(yy - t.y0) * kFillTile;
+                        lock_mask_row(m_lock, m_sources, yy, t.x0, t.x1, m);
+                        for (int i = 0; i < n; ++i)
+                            any = std::max(any, m[i]);
+                    }
+                    if (any <= 0)
+                        continue;
+                    if (m_observer)
+                        m_observer->before_write(t);
+                    for (int yy = t.y0; yy < t.y1; ++yy) {
+                        const float* m = mask.data() + std::size_t(yy - t.y0) * kFillTile;
+                        stroke_alpha_row(m_stroke_alpha.row(yy).data() + t.x0, cover.data(), m,
+                                         opacity, 1.0f, effect.data(), n);
+                        source.colour_row(yy, t.x0, t.x1, colour.data());
+                        composite_row(m_settings.mode, m_canvas.row(yy).data() + t.x0,
+                                      colour.data(), effect.data(), n);
+                    }
+                }
+        },
+        threads, 1);
+    m_touched = m_touched.united(Rect::of_size(w, h));
+}
+
+} // namespace capriccio::paint

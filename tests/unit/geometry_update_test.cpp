@@ -1,0 +1,101 @@
+// Incremental update after a local change of the depth equals a full derivation bit for bit;
+// and the derivation survives holes, NaN and quantised depth.
+#include "capriccio/geometry/geometry.h"
+#include "capriccio/samples/sample_scenes.h"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+using namespace capriccio;
+
+namespace {
+
+EPix sample(const std::string& name, bool ortho) {
+    SampleOptions o;
+    o.width = 320;
+    o.height = 200;
+    o.orthographic = ortho;
+    return render_sample_scene(name, o);
+}
+
+/// A z-buffer paint: pushes the depth inside `r` back by a bump, and cuts a hole.
+void paint(EPix& e, Rect r) {
+    for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0; x < r.x1; ++x) {
+            float& d = e.depth.at(x, y);
+            if (std::isfinite(d))
+                d *= 1.0f + 0.02f * float(std::sin(0.3 * x) * std::cos(0.2 * y));
+            if ((x + y) % 17 == 0)
+                d = std::numeric_limits<float>::infinity();
+            e.material.at(x, y) = 1;
+        }
+}
+
+} // namespace
+
+TEST(GeometryUpdate, EqualsFullDerivationBitForBit) {
+    for (bool ortho : {false, true})
+        for (const char* name : {"boxes", "city"}) {
+            SCOPED_TRACE(std::string(name) + (ortho ? " ortho" : " persp"));
+            EPix e = sample(name, ortho);
+            Geometry g = derive_geometry(e);
+            for (Rect r : {Rect{100, 60, 164, 124}, Rect{0, 0, 40, 30}, Rect{290, 180, 320, 200}}) {
+                paint(e, r);
+                update_geometry(g, e, r);
+                const Geometry full = derive_geometry(e, g.options);
+                ASSERT_TRUE(g == full);
+            }
+        }
+}
+
+TEST(GeometryUpdate, QuantisedDepthWithSmoothingToo) {
+    EPix e = sample("boxes", false);
+    for (float& d : e.depth.pixels())
+        if (std::isfinite(d))
+            d = std::round(d * 100.0f) / 100.0f; // centimetres
+    Geometry g = derive_geometry(e);
+    ASSERT_GT(g.options.smoothing_radius, 0);
+    const Rect r{150, 90, 200, 140};
+    paint(e, r);
+    update_geometry(g, e, r);
+    EXPECT_TRUE(g == derive_geometry(e, g.options));
+}
+
+TEST(GeometryRobustness, NanAndHolesAreBackground) {
+    EPix e = sample("boxes", false);
+    for (int y = 50; y < 60; ++y)
+        for (int x = 50; x < 200; ++x)
+            e.depth.at(x, y) = (x % 3 == 0)   ? std::numeric_limits<float>::quiet_NaN()
+                               : (x % 3 == 1) ? -1.0f
+                                              : 0.0f;
+    const Geometry g = derive_geometry(e);
+    for (int y = 50; y < 60; ++y)
+        for (int x = 50; x < 200; ++x) {
+            ASSERT_EQ(g.normal.at(x, y), glm::vec3(0.0f));
+            ASSERT_EQ(g.plane_id.at(x, y), 0u);
+        }
+    for (const glm::vec3& n : g.normal.pixels())
+        ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
+    for (float c : g.curvature.pixels())
+        ASSERT_TRUE(std::isfinite(c));
+}
+
+TEST(GeometryRobustness, GrazingGroundReachingTheHorizonIsOnePlane) {
+    const EPix e = sample("city", false);
+    const Geometry g = derive_geometry(e);
+    const std::uint32_t ground = e.objects.find("Ground");
+    std::size_t n = 0, in_first = 0;
+    std::uint32_t id = 0;
+    for (int y = e.height() - 1; y >= 0; --y)
+        for (int x = 0; x < e.width(); ++x)
+            if (e.object->at(x, y) == ground) {
+                if (id == 0)
+                    id = g.plane_id.at(x, y);
+                ++n;
+                in_first += g.plane_id.at(x, y) == id;
+            }
+    ASSERT_NE(id, 0u);
+    EXPECT_GE(double(in_first), 0.97 * double(n)) << in_first << " of " << n;
+}

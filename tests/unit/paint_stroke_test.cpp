@@ -1,0 +1,183 @@
+// Strokes become dabs at the right spacing and size, deterministically; a perspective dab covers
+// the area the camera predicts for a disc lying on the surface.
+#include "capriccio/paint/brush.h"
+#include "capriccio/paint/canvas_surface.h"
+#include "capriccio/paint/dab_footprint.h"
+#include "capriccio/paint/stroke.h"
+#include "capriccio/samples/sample_scenes.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/vec4.hpp>
+#include <gtest/gtest.h>
+
+using namespace capriccio;
+using namespace capriccio::paint;
+
+namespace {
+
+/// A surface that only records dabs; 10 pixels per unit everywhere.
+class RecordingSurface final : public Surface {
+public:
+    void begin_stroke(float, float) override {}
+    void draw_dab(const Dab& dab) override { dabs.push_back(dab); }
+    Rgba sample_colour(int, int) const override { return {}; }
+    float pixels_per_unit(float, float) const override { return 10; }
+    void end_stroke() override {}
+    std::vector<Dab> dabs;
+};
+
+double footprint_area(const DabFootprint& f) {
+    std::vector<float> row(std::size_t(f.bounds.width()));
+    double sum = 0;
+    for (int y = f.bounds.y0; y < f.bounds.y1; ++y) {
+        dab_coverage_row(f, y, f.bounds.x0, f.bounds.x1, row.data());
+        for (float c : row)
+            sum += c;
+    }
+    return sum;
+}
+
+} // namespace
+
+TEST(PaintCurve, PiecewiseLinearAndClampedAtTheEnds) {
+    const Curve c{{{0.2f, 0.1f}, {0.6f, 0.9f}, {1.0f, 1.0f}}};
+    EXPECT_FLOAT_EQ(c(0.0f), 0.1f);
+    EXPECT_FLOAT_EQ(c(0.4f), 0.5f);
+    EXPECT_FLOAT_EQ(c(0.8f), 0.95f);
+    EXPECT_FLOAT_EQ(c(2.0f), 1.0f);
+    EXPECT_FLOAT_EQ(Curve{}(0.3f), 0.3f);
+}
+
+TEST(PaintStroke, DabsAreSpacedAtAFractionOfTheDiameter) {
+    RecordingSurface s;
+    const Brush brush{.radius = 10, .spacing = 0.1f};
+    paint_stroke(s, brush, {{.x = 0, .y = 0}, {.x = 60, .y = 0}, {.x = 60, .y = 40}}, 1);
+    ASSERT_EQ(s.dabs.size(), 51u); // 100 px of path at 2 px, plus the first dab
+    for (std::size_t i = 1; i < s.dabs.size(); ++i) {
+        const float step = std::hypot(s.dabs[i].x - s.dabs[i - 1].x, s.dabs[i].y - s.dabs[i - 1].y);
+        // Around the corner the chord is shorter than the 2 px walked along the path.
+        EXPECT_LE(step, 2.0f + 1e-4f);
+        EXPECT_GE(step, 1.41f);
+        EXPECT_EQ(s.dabs[i].index, int(i));
+    }
+}
+
+TEST(PaintStroke, PressureCurvesScaleSizeAndOpacity) {
+    RecordingSurface s;
+    const Brush brush{.radius = 8,
+                      .opacity = 0.5f,
+                      .pressure_to_size = Curve::identity(),
+                      .pressure_to_opacity = Curve{{{0, 0.5f}, {1, 1}}}};
+    paint_stroke(s, brush, {{.x = 0, .y = 0, .pressure = 0.25f}, {.x = 100, .pressure = 0.75f}}, 1);
+    ASSERT_GT(s.dabs.size(), 2u);
+    EXPECT_FLOAT_EQ(s.dabs.front().radius, 2.0f);
+    EXPECT_FLOAT_EQ(s.dabs.front().opacity, 0.5f * 0.625f);
+    // Interpolated pressure: radius grows along the stroke, and the spacing with it.
+    EXPECT_GT(s.dabs.back().radius, 5.0f);
+    EXPECT_LE(s.dabs.back().radius, 6.0f);
+    EXPECT_GT(s.dabs[s.dabs.size() - 1].x - s.dabs[s.dabs.size() - 2].x, s.dabs[1].x - s.dabs[0].x);
+}
+
+TEST(PaintStroke, PerspectiveSpacingFollowsThePixelsPerUnit) {
+    RecordingSurface s;
+    const Brush brush{.space = BrushSpace::Perspective, .radius = 0.5f, .spacing = 0.25f};
+    paint_stroke(s, brush, {{.x = 0, .y = 0}, {.x = 100, .y = 0}}, 1);
+    // 0.5 units × 10 px/unit = 5 px radius: a dab every 2.5 px.
+    EXPECT_EQ(s.dabs.size(), 41u);
+    EXPECT_FLOAT_EQ(s.dabs.front().radius, 0.5f);
+}
+
+TEST(PaintStroke, JitterIsSeededAndBounded) {
+    const Brush brush{.radius = 10, .jitter = 0.5f};
+    const std::vector<StrokeSample> samples{{.x = 0, .y = 50}, {.x = 200, .y = 50}};
+    RecordingSurface a, b, c;
+    paint_stroke(a, brush, samples, 7);
+    paint_stroke(b, brush, samples, 7);
+    paint_stroke(c, brush, samples, 8);
+    EXPECT_EQ(a.dabs, b.dabs);
+    EXPECT_NE(a.dabs, c.dabs);
+    for (const Dab& d : a.dabs)
+        EXPECT_LE(std::abs(d.y - 50), 5.0f + 1e-4f);
+}
+
+TEST(PaintFootprint, PaperDabCoverageSumsToTheDiscArea) {
+    Plane<float> depth(200, 200, 1.0f);
+    for (float r : {4.0f, 12.5f, 32.0f}) {
+        const DabFootprint f = dab_footprint({.x = 100.3f, .y = 99.6f, .radius = r, .hardness = 1},
+                                             Camera{}, depth, nullptr);
+        const double area = footprint_area(f);
+        EXPECT_NEAR(area, M_PI * r * r, 0.01 * M_PI * r * r) << "radius " << r;
+    }
+}
+
+// A disc of radius r lying on a plane with unit normal n, centred at X (planar depth d, distance
+// ρ = d / cos α from the eye, α the angle between the view ray and the optical axis), subtends
+// the solid angle Ω ≈ π r² |cos θ| / ρ², θ between n and the view ray. A pinhole maps a solid
+// angle dΩ at off-axis angle α to an image area du dv = fx fy dΩ / cos³ α, so the image is
+// A ≈ π r² fx fy |cos θ| / (d² cos α) pixels² (first order in r / d).
+TEST(PaintFootprint, PerspectiveDabOnARecedingPlaneHasThePredictedArea) {
+    const EPix epix = render_sample_scene("courtyard", {.width = 960, .height = 600});
+    const Camera& cam = epix.camera;
+    const std::uint32_t ground = epix.objects.find("Ground");
+    ASSERT_NE(ground, 0u);
+    int tested = 0;
+    for (const auto& [px, py] : {std::pair{480, 560}, {300, 520}, {700, 540}, {600, 470}}) {
+        ASSERT_EQ(epix.object->at(px, py), ground) << px << "," << py;
+        const double d = epix.depth.at(px, py);
+        const double r = 0.05 * d; // ~ 30 px radius whatever the distance
+        const Dab dab{.x = float(px) + 0.5f,
+                      .y = float(py) + 0.5f,
+                      .radius = float(r),
+                      .hardness = 1,
+                      .space = BrushSpace::Perspective};
+        const DabFootprint f = dab_footprint(dab, cam, epix.depth, &*epix.normal);
+        ASSERT_TRUE(f.valid);
+        const double measured = footprint_area(f);
+
+        const glm::dvec2 pixel(px + 0.5, py + 0.5);
+        const glm::dvec3 ray = cam.ray_direction(pixel);
+        const glm::dvec3 n(epix.normal->at(px, py));
+        const double cos_theta = std::abs(glm::dot(ray, n));
+        const glm::dvec3 axis = glm::normalize(glm::dvec3(cam.camera_to_world()[2]));
+        const double cos_alpha = glm::dot(ray, axis);
+        const Intrinsics& k = cam.intrinsics();
+        const double predicted = M_PI * r * r * k.fx * k.fy * cos_theta / (d * d * cos_alpha);
+        EXPECT_NEAR(measured / predicted, 1.0, 0.03) << "at " << px << "," << py;
+        // The image shrinks with distance and foreshortens on the receding plane.
+        EXPECT_LT(predicted, M_PI * f.radius_px * f.radius_px);
+
+        // Exact prediction: the area of the projected rim polygon.
+        const glm::dvec3 centre = cam.world_point(pixel, d);
+        const glm::dvec3 e1 = glm::normalize(glm::cross(n, glm::dvec3(1, 0, 0)));
+        const glm::dvec3 e2 = glm::cross(n, e1);
+        double shoelace = 0;
+        constexpr int kRim = 720;
+        glm::dvec3 prev = cam.project(centre + r * e1);
+        for (int i = 1; i <= kRim; ++i) {
+            const double a = 2 * M_PI * i / kRim;
+            const glm::dvec3 p = cam.project(centre + r * (std::cos(a) * e1 + std::sin(a) * e2));
+            shoelace += prev.x * p.y - p.x * prev.y;
+            prev = p;
+        }
+        EXPECT_NEAR(measured / (0.5 * std::abs(shoelace)), 1.0, 0.015) << "at " << px << "," << py;
+        ++tested;
+    }
+    EXPECT_EQ(tested, 4);
+}
+
+TEST(PaintFootprint, PerspectiveDabShrinksWithDistance) {
+    const EPix epix = render_sample_scene("courtyard", {.width = 480, .height = 300});
+    const Dab near{.x = 240.5f, .y = 290.5f, .radius = 0.5f, .space = BrushSpace::Perspective};
+    Dab far = near;
+    far.y = 200.5f;
+    const DabFootprint a = dab_footprint(near, epix.camera, epix.depth, &*epix.normal);
+    const DabFootprint b = dab_footprint(far, epix.camera, epix.depth, &*epix.normal);
+    ASSERT_TRUE(a.valid && b.valid);
+    EXPECT_GT(footprint_area(a), 1.5 * footprint_area(b));
+    // Over the sky a perspective dab has nothing to lie on.
+    const Dab sky{.x = 240.5f, .y = 2.5f, .radius = 0.5f, .space = BrushSpace::Perspective};
+    EXPECT_FALSE(dab_footprint(sky, epix.camera, epix.depth, &*epix.normal).valid);
+}
