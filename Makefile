@@ -27,7 +27,7 @@ test: build
 	ctest --preset $(PRESET) -j2
 
 format:
-	clang-format -i $$(git ls-files '*.cpp' '*.h')
+	clang-format -i $$(find include src tests -name '*.cpp' -o -name '*.h')
 
 clean:
 	rm -rf build build-ci build-debug

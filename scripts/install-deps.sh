@@ -3,7 +3,7 @@
 # missing. Runs apt-get directly as root, or through sudo otherwise.
 set -euo pipefail
 packages=(
-    build-essential cmake ninja-build pkg-config git
+    build-essential cmake ninja-build pkg-config git clang-format
     libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
     libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev
     libgtest-dev libgmock-dev libbenchmark-dev

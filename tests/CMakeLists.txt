@@ -13,4 +13,8 @@ target_compile_definitions(capriccio_tests PRIVATE
 add_dependencies(capriccio_tests capriccio)
 gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# Formatting is part of the suite, as STYLE.md asks of CI.
+add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+set_tests_properties(format PROPERTIES LABELS lint)
+
 add_subdirectory(benchmarks)
