@@ -5,7 +5,7 @@ PRESET ?= $(if $(CI),ci,default)
 BUILD_DIR := $(if $(filter ci,$(PRESET)),build-ci,$(if $(filter debug,$(PRESET)),build-debug,build))
 SAMPLE := $(BUILD_DIR)/samples/city.epix.exr
 
-.PHONY: deps configure build run test format clean
+.PHONY: deps configure build run test gallery format clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -25,6 +25,9 @@ run: build $(SAMPLE)
 
 test: build
 	ctest --preset $(PRESET) -j2
+
+gallery: build
+	bash scripts/make-gallery.sh $(BUILD_DIR)
 
 format:
 	clang-format -i $$(find include src tests -name '*.cpp' -o -name '*.h')
