@@ -67,29 +67,31 @@ double near_depth(const EPix& e) {
     return double(*nth);
 }
 
-/// s over `rect`, from the depth, with edge-aware box smoothing of radius setup.radius.
-Window<float> make_s(const EPix& e, const Setup& st, Rect rect, int threads) {
-    Window<float> s(rect, kNaN);
+/// s over `rect` into `s` (whose rect contains `rect`), from the depth, with edge-aware box
+/// smoothing of radius setup.radius.
+void make_s(const EPix& e, const Setup& st, Rect rect, int threads, Window<float>& s) {
     const Rect image = Rect::of_size(e.width(), e.height());
     const int r = st.radius;
+    const int off = rect.x0 - s.rect().x0;
+    const bool persp = st.perspective;
     if (r == 0) {
         parallel_for(
             rect.y0, rect.y1,
             [&](int y0, int y1) {
                 for (int y = y0; y < y1; ++y) {
-                    const float* d = e.depth.row(y).data();
-                    float* o = s.row(y);
-                    for (int x = rect.x0; x < rect.x1; ++x)
-                        o[x - rect.x0] = to_s(d[x], st.perspective);
+                    const float* d = e.depth.row(y).data() + rect.x0;
+                    float* o = s.row(y) + off;
+                    const int n = rect.width();
+                    for (int i = 0; i < n; ++i)
+                        o[i] = to_s(d[i], persp);
                 }
             },
             threads);
-        return s;
+        return;
     }
     // Neighbours within this of the centre (in s) are averaged; beyond it they are another
     // surface. Both passes use the same rule, so the result is a function of the depth alone.
     const float q = st.quantum;
-    const bool persp = st.perspective;
     auto tolerance = [q, persp](float c) {
         return persp ? 3.0f * q * c * c + 0.01f * c : 3.0f * q + 0.01f * std::abs(c);
     };
@@ -99,18 +101,19 @@ Window<float> make_s(const EPix& e, const Setup& st, Rect rect, int threads) {
         hrect.y0, hrect.y1,
         [&](int y0, int y1) {
             std::vector<float> line(static_cast<std::size_t>(hrect.width()));
+            float* l = line.data();
             for (int y = y0; y < y1; ++y) {
                 const float* d = e.depth.row(y).data();
                 for (int x = hrect.x0; x < hrect.x1; ++x)
-                    line[std::size_t(x - hrect.x0)] = to_s(d[x], persp);
+                    l[x - hrect.x0] = to_s(d[x], persp);
                 float* o = hs.row(y);
                 for (int x = rect.x0; x < rect.x1; ++x) {
-                    const float c = line[std::size_t(x - hrect.x0)];
+                    const float c = l[x - hrect.x0];
                     const float tol = tolerance(c);
                     float sum = 0, n = 0;
                     const int a = std::max(hrect.x0, x - r), b = std::min(hrect.x1 - 1, x + r);
                     for (int k = a; k <= b; ++k) {
-                        const float v = line[std::size_t(k - hrect.x0)];
+                        const float v = l[k - hrect.x0];
                         const bool in = std::abs(v - c) <= tol; // false for NaN
                         sum += in ? v : 0.0f;
                         n += in ? 1.0f : 0.0f;
@@ -120,28 +123,39 @@ Window<float> make_s(const EPix& e, const Setup& st, Rect rect, int threads) {
             }
         },
         threads);
+    // Vertical pass, row-wise: each output accumulates rows a..b in the same order as a column
+    // loop would, so the sums are identical.
     parallel_for(
         rect.y0, rect.y1,
         [&](int y0, int y1) {
+            const int n = rect.width();
+            std::vector<float> sums(static_cast<std::size_t>(n)), counts(sums.size()),
+                tols(sums.size());
+            float* sm = sums.data();
+            float* cn = counts.data();
+            float* tl = tols.data();
             for (int y = y0; y < y1; ++y) {
-                float* o = s.row(y);
-                const int a = std::max(hrect.y0, y - r), b = std::min(hrect.y1 - 1, y + r);
-                for (int x = rect.x0; x < rect.x1; ++x) {
-                    const float c = hs.at(x, y);
-                    const float tol = tolerance(c);
-                    float sum = 0, n = 0;
-                    for (int k = a; k <= b; ++k) {
-                        const float v = hs.at(x, k);
-                        const bool in = std::abs(v - c) <= tol;
-                        sum += in ? v : 0.0f;
-                        n += in ? 1.0f : 0.0f;
-                    }
-                    o[x - rect.x0] = c == c ? sum / n : kNaN;
+                const float* c = hs.row(y);
+                for (int i = 0; i < n; ++i) {
+                    tl[i] = tolerance(c[i]);
+                    sm[i] = 0.0f;
+                    cn[i] = 0.0f;
                 }
+                const int a = std::max(hrect.y0, y - r), b = std::min(hrect.y1 - 1, y + r);
+                for (int k = a; k <= b; ++k) {
+                    const float* v = hs.row(k);
+                    for (int i = 0; i < n; ++i) {
+                        const bool in = std::abs(v[i] - c[i]) <= tl[i];
+                        sm[i] += in ? v[i] : 0.0f;
+                        cn[i] += in ? 1.0f : 0.0f;
+                    }
+                }
+                float* o = s.row(y) + off;
+                for (int i = 0; i < n; ++i)
+                    o[i] = c[i] == c[i] ? sm[i] / cn[i] : kNaN;
             }
         },
         threads);
-    return s;
 }
 
 /// Strength in [0, 1] of the depth discontinuity between p and its neighbour q; kNoPair when
@@ -174,12 +188,6 @@ inline float gradient(float m2, float m1, float s, float p1, float p2, bool c_mm
     return central ? 0.5f * (p1 - m1) : after ? p1 - s : c_m ? s - m1 : 0.0f;
 }
 
-inline glm::vec3 camera_point(const Setup& st, float u, float v, float s) noexcept {
-    const float z = st.perspective ? 1.0f / s : s;
-    const float rx = (u - st.cx) / st.fx, ry = -(v - st.cy) / st.fy;
-    return st.perspective ? glm::vec3(rx * z, ry * z, z) : glm::vec3(rx, ry, z);
-}
-
 inline std::uint8_t to_byte(float v) noexcept {
     return std::uint8_t(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
 }
@@ -210,104 +218,180 @@ Setup make_setup(const EPix& e, const GeometryOptions& o) {
     return st;
 }
 
+namespace {
+/// Scratch storage kept per calling thread between derivations: the windows are large, and
+/// fresh allocations of them are dominated by page faults.
+struct Scratch {
+    std::vector<float> s, jr, jd;
+    std::vector<glm::vec3> nd, nf;
+};
+Scratch& scratch() {
+    static thread_local Scratch sc;
+    return sc;
+}
+} // namespace
+
 void derive_pixels(Geometry& g, const EPix& e, const Setup& st, Rect out) {
     const Rect image = Rect::of_size(e.width(), e.height());
     out = out.intersected(image);
     if (out.empty())
         return;
     const int threads = g.options.threads;
+    const int iw = image.x1, ih = image.y1;
+    const bool persp = st.perspective;
     const Rect srect = out.dilated(kHalo).intersected(image);
-    const Window<float> s = make_s(e, st, srect, threads);
-    auto s_at = [&](int x, int y) { return srect.contains(x, y) ? s.at(x, y) : kNaN; };
+    // s with a NaN border of 2: reads outside srect see NaN, as if clipped.
+    Scratch& sc = scratch();
+    Window<float> s(srect.dilated(2), kNaN, std::move(sc.s));
+    make_s(e, st, srect, threads, s);
+    const int sx0 = s.rect().x0;
+    auto srow = [&](int y) { return s.row(y) - sx0; }; // indexed by x
 
     // Pass A: discontinuity strength of the pairs (p, p + x) and (p, p + y).
     const Rect arect = out.dilated(3).intersected(image);
-    Window<float> jr(arect.dilated(3), kNoPair), jd(arect.dilated(3), kNoPair);
+    Window<float> jr(arect.dilated(3), kNoPair, std::move(sc.jr));
+    Window<float> jd(arect.dilated(3), kNoPair, std::move(sc.jd));
+    const int jx0 = jr.rect().x0;
     parallel_for(
         arect.y0, arect.y1,
         [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = arect.x0; x < arect.x1; ++x) {
-                    const float sp = s_at(x, y);
-                    jr.at(x, y) = x + 1 < image.x1
-                                      ? pair_strength(s_at(x - 1, y), sp, s_at(x + 1, y),
-                                                      s_at(x + 2, y), st.fx, st)
-                                      : kNoPair;
-                    jd.at(x, y) = y + 1 < image.y1
-                                      ? pair_strength(s_at(x, y - 1), sp, s_at(x, y + 1),
-                                                      s_at(x, y + 2), st.fy, st)
-                                      : kNoPair;
+            for (int y = y0; y < y1; ++y) {
+                const float* sm = srow(y - 1);
+                const float* sp = srow(y);
+                const float* s1 = srow(y + 1);
+                const float* s2 = srow(y + 2);
+                float* r = jr.row(y) - jx0;
+                float* d = jd.row(y) - jx0;
+                const int xr = std::min(arect.x1, iw - 1);
+                for (int x = arect.x0; x < xr; ++x)
+                    r[x] = pair_strength(sp[x - 1], sp[x], sp[x + 1], sp[x + 2], st.fx, st);
+                for (int x = std::max(xr, arect.x0); x < arect.x1; ++x)
+                    r[x] = kNoPair;
+                if (y + 1 < ih) {
+                    for (int x = arect.x0; x < arect.x1; ++x)
+                        d[x] = pair_strength(sm[x], sp[x], s1[x], s2[x], st.fy, st);
+                } else {
+                    for (int x = arect.x0; x < arect.x1; ++x)
+                        d[x] = kNoPair;
                 }
+            }
         },
         threads);
 
     // Pass B: normals from the depth, and the final normals (imported where asked and present).
     const Rect nrect = out.dilated(1).intersected(image);
-    Window<glm::vec3> nd(nrect.dilated(1), glm::vec3(0.0f)), nf(nrect.dilated(1), glm::vec3(0.0f));
+    Window<glm::vec3> nd(nrect.dilated(1), glm::vec3(0.0f), std::move(sc.nd));
+    Window<glm::vec3> nf(nrect.dilated(1), glm::vec3(0.0f), std::move(sc.nf));
+    const int nx0 = nd.rect().x0;
     const bool imported = g.options.normal_source == NormalSource::Auto && e.normal.has_value();
     const float tol_fp = 0.02f + st.quantum * 0.5f * (st.fx + st.fy);
+    const glm::mat3 n2w = st.normal_to_world;
     parallel_for(
         nrect.y0, nrect.y1,
         [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
+            for (int y = y0; y < y1; ++y) {
+                const float* sv[5] = {srow(y - 2), srow(y - 1), srow(y), srow(y + 1), srow(y + 2)};
+                const float* s0 = sv[2];
+                const float* r = jr.row(y) - jx0;
+                const float* dv[4] = {jd.row(y - 2) - jx0, jd.row(y - 1) - jx0, jd.row(y) - jx0,
+                                      jd.row(y + 1) - jx0};
+                glm::vec3* ndr = nd.row(y) - nx0;
+                glm::vec3* nfr = nf.row(y) - nx0;
+                const glm::vec3* imp = imported ? e.normal->row(y).data() : nullptr;
+                const float v = float(y) + 0.5f;
+                const float vterm = v - st.cy;
                 for (int x = nrect.x0; x < nrect.x1; ++x) {
-                    const float sp = s.at(x, y);
-                    const float tol = st.perspective ? tol_fp * sp / st.fx : tol_fp / st.fx;
-                    const float gu =
-                        gradient(s_at(x - 2, y), s_at(x - 1, y), sp, s_at(x + 1, y), s_at(x + 2, y),
-                                 continuous(jr.at(x - 2, y)), continuous(jr.at(x - 1, y)),
-                                 continuous(jr.at(x, y)), continuous(jr.at(x + 1, y)), tol);
-                    const float gv =
-                        gradient(s_at(x, y - 2), s_at(x, y - 1), sp, s_at(x, y + 1), s_at(x, y + 2),
-                                 continuous(jd.at(x, y - 2)), continuous(jd.at(x, y - 1)),
-                                 continuous(jd.at(x, y)), continuous(jd.at(x, y + 1)), tol);
-                    const float u = float(x) + 0.5f, v = float(y) + 0.5f;
-                    const glm::vec3 ncam =
-                        st.perspective ? -glm::vec3(gu * st.fx, -gv * st.fy,
-                                                    sp - gu * (u - st.cx) - gv * (v - st.cy))
-                                       : glm::vec3(gu * st.fx, -gv * st.fy, -1.0f);
-                    const glm::vec3 nw = st.normal_to_world * ncam;
+                    const float sp = s0[x];
+                    const float tol = persp ? tol_fp * sp / st.fx : tol_fp / st.fx;
+                    const float gu = gradient(s0[x - 2], s0[x - 1], sp, s0[x + 1], s0[x + 2],
+                                              continuous(r[x - 2]), continuous(r[x - 1]),
+                                              continuous(r[x]), continuous(r[x + 1]), tol);
+                    const float gv = gradient(sv[0][x], sv[1][x], sp, sv[3][x], sv[4][x],
+                                              continuous(dv[0][x]), continuous(dv[1][x]),
+                                              continuous(dv[2][x]), continuous(dv[3][x]), tol);
+                    const float u = float(x) + 0.5f;
+                    const glm::vec3 ncam = persp ? -glm::vec3(gu * st.fx, -gv * st.fy,
+                                                              sp - gu * (u - st.cx) - gv * vterm)
+                                                 : glm::vec3(gu * st.fx, -gv * st.fy, -1.0f);
+                    const glm::vec3 nw = n2w * ncam;
                     const float len2 = glm::dot(nw, nw);
                     const bool valid = sp == sp && len2 > 0.0f;
                     const glm::vec3 n = valid ? nw / std::sqrt(len2) : glm::vec3(0.0f);
-                    nd.at(x, y) = n;
-                    glm::vec3 m = imported ? e.normal->at(x, y) : glm::vec3(0.0f);
+                    ndr[x] = n;
+                    glm::vec3 m = imported ? imp[x] : glm::vec3(0.0f);
                     const float ml2 = glm::dot(m, m);
                     m = ml2 > 0.25f ? m / std::sqrt(ml2) : n;
-                    nf.at(x, y) = valid ? m : glm::vec3(0.0f);
+                    nfr[x] = valid ? m : glm::vec3(0.0f);
                 }
+            }
         },
         threads);
 
     // Pass C: the stored buffers inside `out`.
     const float cos_curv = 1.0f - std::cos(float(20.0 * M_PI / 180.0));
     const float cos_disagree = float(std::cos(kNormalDisagreementDeg * M_PI / 180.0));
+    // Per-column and per-row camera ray terms, exactly as camera_point computes them.
+    std::vector<float> rx_tab(std::size_t(out.width() + 2));
+    for (int x = out.x0 - 1; x <= out.x1; ++x)
+        rx_tab[std::size_t(x - out.x0 + 1)] = (float(x) + 0.5f - st.cx) / st.fx;
+    const float* rxt = rx_tab.data() - (out.x0 - 1); // indexed by x
+    const glm::mat3 c2w = st.camera_to_world;
+    const int w = g.width();
     parallel_for(
         out.y0, out.y1,
         [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
+            for (int y = y0; y < y1; ++y) {
+                const float* s0 = srow(y);
+                const float* su = srow(y - 1);
+                const float* sd = srow(y + 1);
+                const float* r = jr.row(y) - jx0;
+                const float* d0 = jd.row(y) - jx0;
+                const float* du = jd.row(y - 1) - jx0;
+                const glm::vec3* n0 = nf.row(y) - nx0;
+                const glm::vec3* nu = nf.row(y - 1) - nx0;
+                const glm::vec3* ndn = nf.row(y + 1) - nx0;
+                const glm::vec3* ndr = nd.row(y) - nx0;
+                const float ry0 = -((float(y) + 0.5f) - st.cy) / st.fy;
+                const float ryu = -((float(y - 1) + 0.5f) - st.cy) / st.fy;
+                const float ryd = -((float(y + 1) + 0.5f) - st.cy) / st.fy;
+                const std::uint32_t* mat = e.material.row(y).data();
+                const std::uint32_t* matu = y > 0 ? e.material.row(y - 1).data() : mat;
+                const std::uint32_t* matd = y + 1 < ih ? e.material.row(y + 1).data() : mat;
+                const std::size_t ro = std::size_t(y) * std::size_t(w);
+                float* curv = g.curvature.data() + ro;
+                glm::vec3* nout = g.normal.data() + ro;
+                std::uint8_t* silo = g.silhouette.data() + ro;
+                std::uint8_t* cro = g.crease.data() + ro;
+                std::uint8_t* mato = g.material_edge.data() + ro;
+                std::uint8_t* dis = imported ? g.normal_disagrees.data() + ro : nullptr;
                 for (int x = out.x0; x < out.x1; ++x) {
-                    const float sp = s.at(x, y);
+                    const float sp = s0[x];
                     const bool valid = sp == sp;
-                    const glm::vec3 n = nf.at(x, y);
-                    const float j[4] = {jr.at(x, y), jr.at(x - 1, y), jd.at(x, y), jd.at(x, y - 1)};
-                    const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+                    const glm::vec3 n = n0[x];
+                    const float j[4] = {r[x], r[x - 1], d0[x], du[x]};
+                    const float sn[4] = {s0[x + 1], s0[x - 1], sd[x], su[x]};
+                    const glm::vec3 nn[4] = {n0[x + 1], n0[x - 1], ndn[x], nu[x]};
+                    const float rxq[4] = {rxt[x + 1], rxt[x - 1], rxt[x], rxt[x]};
+                    const float ryq[4] = {ry0, ry0, ryd, ryu};
                     float sil = 0, crease = 0;
-                    const glm::vec3 pc = camera_point(st, float(x) + 0.5f, float(y) + 0.5f, sp);
+                    const float zp = persp ? 1.0f / sp : sp;
+                    const glm::vec3 pc =
+                        persp ? glm::vec3(rxt[x] * zp, ry0 * zp, zp) : glm::vec3(rxt[x], ry0, zp);
                     float kappa[2] = {0, 0};
                     bool ok[4];
                     glm::vec3 nq[4], dp[4];
                     for (int k = 0; k < 4; ++k) {
-                        const int qx = x + dx[k], qy = y + dy[k];
                         sil = std::max(sil, j[k]);
                         const bool cont = continuous(j[k]);
-                        nq[k] = cont ? nf.at(qx, qy) : n;
+                        nq[k] = cont ? nn[k] : n;
                         const float c = 1.0f - glm::dot(n, nq[k]);
                         crease = std::max(crease, cont ? c : 0.0f);
                         ok[k] = cont && c < cos_curv;
-                        const float sq = cont ? s.at(qx, qy) : sp;
-                        dp[k] = st.camera_to_world *
-                                (camera_point(st, float(qx) + 0.5f, float(qy) + 0.5f, sq) - pc);
+                        const float sq = cont ? sn[k] : sp;
+                        const float zq = persp ? 1.0f / sq : sq;
+                        const glm::vec3 pq = persp ? glm::vec3(rxq[k] * zq, ryq[k] * zq, zq)
+                                                   : glm::vec3(rxq[k], ryq[k], zq);
+                        dp[k] = c2w * (pq - pc);
                     }
                     for (int a = 0; a < 2; ++a) {
                         const int f = 2 * a, b = 2 * a + 1; // forward, backward neighbour
@@ -321,26 +405,28 @@ void derive_pixels(Geometry& g, const EPix& e, const Setup& st, Rect out) {
                         kappa[a] = (ok[f] || ok[b]) && l2 > 0.0f ? glm::dot(dn, dpos) / l2 : 0.0f;
                     }
                     const int axes = int(ok[0] || ok[1]) + int(ok[2] || ok[3]);
-                    g.curvature.at(x, y) =
-                        valid && axes > 0 ? (kappa[0] + kappa[1]) / float(axes) : 0.0f;
-                    g.normal.at(x, y) = n;
-                    g.silhouette.at(x, y) = valid ? to_byte(sil) : 0;
+                    curv[x] = valid && axes > 0 ? (kappa[0] + kappa[1]) / float(axes) : 0.0f;
+                    nout[x] = n;
+                    silo[x] = valid ? to_byte(sil) : 0;
                     const std::uint8_t cr = valid ? to_byte(std::sqrt(std::max(crease, 0.0f))) : 0;
-                    g.crease.at(x, y) = cr;
-                    const std::uint32_t mat = e.material.at(x, y);
-                    bool mat_edge = false;
-                    for (int k = 0; k < 4; ++k) {
-                        const int qx = x + dx[k], qy = y + dy[k];
-                        mat_edge =
-                            mat_edge || (image.contains(qx, qy) && e.material.at(qx, qy) != mat);
-                    }
-                    g.material_edge.at(x, y) = mat_edge ? 255 : 0;
+                    cro[x] = cr;
+                    const std::uint32_t m = mat[x];
+                    const bool mat_edge = (x + 1 < iw && mat[x + 1] != m) ||
+                                          (x > 0 && mat[x - 1] != m) || matd[x] != m ||
+                                          matu[x] != m;
+                    mato[x] = mat_edge ? 255 : 0;
                     if (imported)
-                        g.normal_disagrees.at(x, y) = valid && sil < 0.5f && cr < 77 &&
-                                                      glm::dot(n, nd.at(x, y)) < cos_disagree;
+                        dis[x] =
+                            valid && sil < 0.5f && cr < 77 && glm::dot(n, ndr[x]) < cos_disagree;
                 }
+            }
         },
         threads);
+    sc.s = s.release();
+    sc.jr = jr.release();
+    sc.jd = jd.release();
+    sc.nd = nd.release();
+    sc.nf = nf.release();
 }
 
 } // namespace geometry_detail

@@ -2,6 +2,7 @@
 // Internals shared by the geometry kernels: a padded window buffer and the tolerances that
 // follow from the camera and the depth's quantisation.
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include <glm/mat3x3.hpp>
@@ -18,6 +19,13 @@ public:
     Window(Rect rect, T fill)
         : m_rect(rect), m_stride(rect.width()),
           m_data(std::size_t(rect.width()) * std::size_t(rect.height()), fill) {}
+    /// The same, reusing `storage` (whose capacity avoids a fresh allocation and page faults).
+    Window(Rect rect, T fill, std::vector<T>&& storage)
+        : m_rect(rect), m_stride(rect.width()), m_data(std::move(storage)) {
+        m_data.assign(std::size_t(rect.width()) * std::size_t(rect.height()), fill);
+    }
+    /// Gives the storage back for reuse.
+    std::vector<T> release() noexcept { return std::move(m_data); }
     const Rect& rect() const noexcept { return m_rect; }
     /// Row `y`, indexed by x − rect().x0.
     T* row(int y) noexcept { return m_data.data() + std::size_t(y - m_rect.y0) * m_stride; }

@@ -72,7 +72,11 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
 
     // Runs per row and the vertical connections, in parallel.
     std::vector<std::vector<Run>> runs(static_cast<std::size_t>(h));
-    std::vector<std::uint8_t> down(std::size_t(w) * std::size_t(h), 0);
+    // Reused between calls: a fresh buffer of the image's size costs page faults.
+    // (A local reference, so that the workers of parallel_for see this thread's buffer.)
+    static thread_local std::vector<std::uint8_t> down_storage;
+    std::vector<std::uint8_t>& down = down_storage;
+    down.assign(std::size_t(w) * std::size_t(h), 0);
     parallel_for(
         0, h,
         [&](int y0, int y1) {
@@ -88,11 +92,14 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                         glm::dot(n[x], n[x]) > 0.5f && std::abs(kappa[x]) * fp < curve_per_px;
                 }
             };
+            if (y0 < y1)
+                flat_of(y0, flat);
             for (int y = y0; y < y1; ++y) {
                 const glm::vec3* n = g.normal.row(y).data();
                 const std::uint8_t* sil = g.silhouette.row(y).data();
                 const float* d = e.depth.row(y).data();
-                flat_of(y, flat);
+                if (y > y0)
+                    flat.swap(flat_next); // flat_next holds row y, computed for row y − 1
                 if (y + 1 < h) {
                     flat_of(y + 1, flat_next);
                     const glm::vec3* nn = g.normal.row(y + 1).data();
