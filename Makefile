@@ -20,8 +20,11 @@ $(SAMPLE): build
 	mkdir -p $(dir $(SAMPLE))
 	$(BUILD_DIR)/capriccio sample city -o $(SAMPLE)
 
+# Opens the application on the sample; without a display it describes the sample instead.
 run: build $(SAMPLE)
 	$(BUILD_DIR)/capriccio info $(SAMPLE)
+	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then $(BUILD_DIR)/capriccio-app $(SAMPLE); \
+	else echo "no display: run $(BUILD_DIR)/capriccio-app $(SAMPLE) on a desktop"; fi
 
 test: build
 	ctest --preset $(PRESET) -j2

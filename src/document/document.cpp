@@ -121,7 +121,7 @@ void Document::run(const Operation& op, Entry& entry) {
     std::vector<int> ids{int(DocumentPlane::Canvas)};
     if (accumulate)
         ids.push_back(int(DocumentPlane::Accumulation));
-    TileRecorder recorder(planes_of(ids), ids);
+    TileRecorder recorder(planes_of(ids), ids, &m_tile_pool);
     const paint::LockSources sources = lock_sources();
     // Capture the locks before recording anything, so a missing source leaves no trace.
     (void)paint::capture_lock(op.paint.locks, sources,
@@ -145,11 +145,24 @@ void Document::run(const Operation& op, Entry& entry) {
         }
     entry.tiles = recorder.take();
     entry.bytes = entry.tiles.bytes();
+    m_tile_pool_bytes = 0;
+    for (const std::vector<std::byte>& d : m_tile_pool)
+        m_tile_pool_bytes += d.capacity();
 }
 
 void Document::apply(const Operation& op) {
-    for (std::size_t i = m_cursor; i < m_entries.size(); ++i)
+    // The redo steps go; their tile buffers are kept (up to a bound) for the next operations,
+    // which then neither allocate nor fault in fresh pages.
+    constexpr std::size_t kPoolBytes = std::size_t(256) << 20;
+    const std::size_t pool_cap = std::min(kPoolBytes, m_settings.memory_budget);
+    for (std::size_t i = m_cursor; i < m_entries.size(); ++i) {
         m_history_bytes -= i >= m_floor ? m_entries[i].bytes : 0;
+        for (std::vector<std::byte>& d : m_entries[i].tiles.data)
+            if (m_tile_pool_bytes + d.capacity() <= pool_cap) {
+                m_tile_pool_bytes += d.capacity();
+                m_tile_pool.push_back(std::move(d));
+            }
+    }
     m_entries.erase(m_entries.begin() + std::ptrdiff_t(m_cursor), m_entries.end());
     Entry entry;
     entry.op = op;

@@ -44,8 +44,9 @@ void TileSnapshot::swap_with(std::span<const PlaneBytes> planes) noexcept {
     }
 }
 
-TileRecorder::TileRecorder(std::vector<PlaneBytes> planes, std::vector<int> plane_ids)
-    : m_planes(std::move(planes)), m_plane_ids(std::move(plane_ids)) {
+TileRecorder::TileRecorder(std::vector<PlaneBytes> planes, std::vector<int> plane_ids,
+                           BufferPool* pool)
+    : m_planes(std::move(planes)), m_plane_ids(std::move(plane_ids)), m_pool(pool) {
     assert(!m_planes.empty() && m_planes.size() == m_plane_ids.size());
     m_width = m_planes.front().width;
     m_height = m_planes.front().height;
@@ -74,6 +75,13 @@ void TileRecorder::before_write(const Rect& rect) {
             if (!saved.empty())
                 continue;
             const Rect t = tile_rect(index);
+            if (m_pool) {
+                const std::lock_guard<std::mutex> guard(m_pool_mutex);
+                if (!m_pool->empty()) {
+                    saved = std::move(m_pool->back());
+                    m_pool->pop_back();
+                }
+            }
             saved.resize(std::size_t(t.width()) * std::size_t(t.height()) * pixel_bytes);
             copy_tile(m_planes, t, saved.data(), false);
         }

@@ -75,9 +75,26 @@ void CanvasSurface::draw_dab(const Dab& dab) {
         m_row_c.resize(n);
         m_row_colour.resize(n);
     }
+    // A paper dab covers a disc: each row only needs the span where the coverage may be
+    // non-zero. Outside it the coverage is 0, which leaves the stroke alpha and the canvas
+    // exactly as they are, so skipping those pixels changes no byte. The span is widened by a
+    // pixel on each side to stay clear of rounding.
+    const float reach = f.radius_px * f.edge + 1.0f;
     for (int y = b.y0; y < b.y1; ++y) {
-        dab_coverage_row(f, y, b.x0, b.x1, m_row_a.data());
-        composite_span(y, b.x0, b.x1, m_row_a.data(), dab.opacity, dab.flow, m_row_b.data(),
+        int x0 = b.x0, x1 = b.x1;
+        if (!f.perspective) {
+            const float dy = float(y) + 0.5f - f.cy;
+            const float h2 = reach * reach - dy * dy;
+            if (h2 <= 0.0f)
+                continue;
+            const float half = std::sqrt(h2) + 1.0f;
+            x0 = std::max(x0, int(std::floor(f.cx - half)));
+            x1 = std::min(x1, int(std::ceil(f.cx + half)));
+            if (x0 >= x1)
+                continue;
+        }
+        dab_coverage_row(f, y, x0, x1, m_row_a.data());
+        composite_span(y, x0, x1, m_row_a.data(), dab.opacity, dab.flow, m_row_b.data(),
                        m_row_c.data(), m_row_colour.data());
     }
 }
@@ -103,14 +120,15 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads) {
                                         (ty + 1) * kFillTile}
                                        .intersected({0, 0, w, h});
                     const int n = t.width();
-                    float any = 0;
+                    // An integer reduction (a float max one does not vectorise).
+                    int any = 0;
                     for (int yy = t.y0; yy < t.y1; ++yy) {
                         float* m = mask.data() + std::size_t(yy - t.y0) * kFillTile;
                         lock_mask_row(m_lock, m_sources, yy, t.x0, t.x1, m);
                         for (int i = 0; i < n; ++i)
-                            any = std::max(any, m[i]);
+                            any |= int(m[i] > 0.0f);
                     }
-                    if (any <= 0)
+                    if (!any)
                         continue;
                     if (m_observer)
                         m_observer->before_write(t);

@@ -1,7 +1,9 @@
 #include "capriccio/paint/dab_footprint.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -185,7 +187,10 @@ void dab_coverage_row(const DabFootprint& f, int y, int x0, int x1, float* out) 
         const float pz = ov.z + u * f.ou.z + s * (dv.z + u * f.du.z);
         // Rays that meet the plane behind the eye (or never) are pushed out; NaN gives 0 below.
         const float q0 = (px * px + py * py + pz * pz) * inv_r2;
-        const float q = s > 0.0f ? q0 : kFar;
+        // `s > 0 ? q0 : kFar` as a bit select, which GCC vectorises (the ternary it does not).
+        const std::uint32_t front = 0u - std::uint32_t(s > 0.0f);
+        const float q = std::bit_cast<float>((std::bit_cast<std::uint32_t>(q0) & front) |
+                                             (std::bit_cast<std::uint32_t>(kFar) & ~front));
         out[i] = coverage(q, edge, inv_soft);
     }
 }

@@ -3,6 +3,7 @@
 #include "capriccio/core/error.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 
@@ -122,8 +123,12 @@ void lock_mask_row(const CapturedLock& lock, const LockSources& s, int y, int x0
                 const std::uint32_t* ids = cov.ids[std::size_t(r)].row(y).data() + x0;
                 const float* c = cov.coverage[std::size_t(r)].row(y).data() + x0;
                 const std::uint32_t key = lock.material_key;
-                for (int i = 0; i < n; ++i)
-                    acc[i] += ids[i] == key ? c[i] : 0.0f;
+                // `ids[i] == key ? c[i] : 0` as a bit mask: GCC will not if-convert the
+                // conditional load, and the masked value is the same bits.
+                for (int i = 0; i < n; ++i) {
+                    const std::uint32_t keep = 0u - std::uint32_t(ids[i] == key);
+                    acc[i] += std::bit_cast<float>(std::bit_cast<std::uint32_t>(c[i]) & keep);
+                }
             }
             for (int i = 0; i < n; ++i)
                 acc[i] = std::min(acc[i], 1.0f);
@@ -147,8 +152,9 @@ void lock_mask_row(const CapturedLock& lock, const LockSources& s, int y, int x0
         const Rgba k = lock.colour_key;
         const float tol = lock.colour_tolerance;
         for (int i = 0; i < n; ++i) {
-            const float d = std::max(
-                {std::fabs(px[i].r - k.r), std::fabs(px[i].g - k.g), std::fabs(px[i].b - k.b)});
+            // Same as std::max({r, g, b}) (first largest), without the initializer list.
+            const float d = std::max(std::max(std::fabs(px[i].r - k.r), std::fabs(px[i].g - k.g)),
+                                     std::fabs(px[i].b - k.b));
             out[i] = d <= tol ? out[i] : 0.0f;
         }
     }

@@ -94,6 +94,9 @@ private:
     std::size_t m_cursor = 0; ///< entries [0, m_cursor) are applied
     std::size_t m_floor = 0;  ///< entries below this have no undo data left
     std::size_t m_history_bytes = 0;
+    /// Tile buffers of discarded redo steps, reused by the next operations (not history).
+    TileRecorder::BufferPool m_tile_pool;
+    std::size_t m_tile_pool_bytes = 0;
 };
 
 } // namespace capriccio

@@ -3,6 +3,7 @@
 /// mechanism undoes canvas, depth, material and whatever plane comes later.
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
 #include <span>
 #include <vector>
 
@@ -43,8 +44,12 @@ struct TileSnapshot {
 /// be called concurrently for rectangles that share no tile (as fills do).
 class TileRecorder final : public paint::WriteObserver {
 public:
-    /// `planes` all have the same size; `plane_ids` names them for the snapshot.
-    TileRecorder(std::vector<PlaneBytes> planes, std::vector<int> plane_ids);
+    /// Spare tile buffers a recorder may reuse instead of allocating (and faulting in) new ones.
+    using BufferPool = std::vector<std::vector<std::byte>>;
+    /// `planes` all have the same size; `plane_ids` names them for the snapshot. `pool`, when
+    /// given, must outlive the recorder; buffers are taken from its back.
+    TileRecorder(std::vector<PlaneBytes> planes, std::vector<int> plane_ids,
+                 BufferPool* pool = nullptr);
     void before_write(const Rect& rect) override;
     /// Tiles recorded so far, ascending.
     std::vector<int> touched_tiles() const;
@@ -58,6 +63,8 @@ private:
     std::vector<int> m_plane_ids;
     int m_width = 0, m_height = 0, m_tiles_x = 0, m_tiles_y = 0;
     std::vector<std::vector<std::byte>> m_saved; ///< per tile; empty until recorded
+    BufferPool* m_pool = nullptr;
+    std::mutex m_pool_mutex; ///< fills record tiles from several threads
 };
 
 /// Copies (or, with `swap`, exchanges) the bytes of tile rectangle `rect` of every plane with

@@ -1,0 +1,338 @@
+#include "app.h"
+
+#include "capriccio/core/error.h"
+#include "capriccio/paint/dab_footprint.h"
+#include "gl.h"
+#include "glfw_callbacks.h"
+#include "pixel_info.h"
+
+#include <algorithm>
+#include <cmath>
+#include <new>
+#include <utility>
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+namespace capriccio::app {
+namespace {
+
+/// The one line a failure shows, whatever was thrown.
+template <class F>
+std::optional<std::string> error_of(F&& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return std::string(e.what());
+    } catch (const std::bad_alloc&) {
+        return std::string("out of memory");
+    } catch (const std::exception& e) {
+        return std::string("unexpected error: ") + e.what();
+    }
+    return std::nullopt;
+}
+
+Plane<std::uint32_t> widened(const Plane<std::uint16_t>& ids) {
+    Plane<std::uint32_t> out(ids.width(), ids.height());
+    std::copy(ids.pixels().begin(), ids.pixels().end(), out.pixels().begin());
+    return out;
+}
+
+Operation release_operation() {
+    Operation op;
+    op.kind = OperationKind::ReleaseAccumulation;
+    return op;
+}
+
+} // namespace
+
+App::App(const AppOptions& options)
+    : m_window(options.width, options.height, "Capriccio", options.vsync),
+      m_imgui(m_window.handle()) {
+    install_input_callbacks(m_window.handle(), m_input);
+    m_last_frame_time = glfwGetTime();
+    if (options.file)
+        start_open({.path = *options.file});
+    else
+        start_open({.sample = options.sample});
+}
+
+App::~App() {
+    // Workers may still hold the document; let them finish before the GL objects go.
+    m_open_job.wait();
+    m_geometry_job.wait();
+}
+
+void App::run() {
+    while (!should_close())
+        frame();
+}
+
+bool App::run_until_idle(int max_frames) {
+    // The first frame handles the queued input, which may start a job.
+    frame();
+    for (int i = 0; i < max_frames && (busy() || m_geometry_wanted); ++i)
+        frame();
+    // One more, so that what the jobs delivered is drawn.
+    frame();
+    return !busy();
+}
+
+Screenshot App::capture_frame() {
+    run_frame(true);
+    return std::exchange(m_capture, {});
+}
+
+void App::frame() {
+    run_frame(false);
+}
+
+void App::run_frame(bool capture) {
+    glfwPollEvents();
+    poll_jobs();
+    const glm::dvec2 window = m_window.size();
+    const glm::ivec2 framebuffer = m_window.framebuffer_size();
+    m_imgui.begin_frame(m_input.state());
+    m_input.end_frame();
+    m_layout = layout_window(window, ImGui::GetFrameHeight());
+    m_view.set_viewport(m_layout.canvas);
+
+    const UiCapture capture_state{.mouse = popup_open() || ImGui::IsAnyItemActive(),
+                                  .keyboard = ImGui::GetIO().WantTextInput};
+    for (const InputEvent& e : m_input.take())
+        m_tools.handle(e, capture_state);
+    for (const Command& c : m_tools.take_commands())
+        execute(c);
+    m_painter.flush();
+    update_pixel_text();
+
+    std::vector<Command> commands;
+    const PanelContext context = panel_context();
+    draw_menu_bar(m_ui, context, commands);
+    draw_toolbox(m_layout.toolbox, m_ui, context, commands);
+    draw_info_bar(m_layout.info_bar, context);
+    draw_popups(m_ui, commands);
+    draw_brush_cursor();
+    for (const Command& c : commands)
+        execute(c);
+
+    if (auto message = m_painter.take_error())
+        set_status(*message, true);
+    if (m_document) {
+        m_canvas_texture.mark_dirty(m_painter.take_changed());
+        m_canvas_texture.upload(m_document->canvas());
+    }
+    update_inspection();
+    const bool inspecting = m_ui.view_mode != ViewMode::Colour && m_inspection_shown;
+    CanvasTexture& shown = inspecting ? m_inspection_texture : m_canvas_texture;
+    if (m_view.zoom() < 1.0)
+        shown.update_mipmaps();
+    m_canvas_view.draw(shown, m_view, window, framebuffer, inspecting);
+    m_imgui.end_frame();
+    if (capture)
+        m_capture = read_framebuffer(framebuffer.x, framebuffer.y);
+    m_window.swap_buffers();
+
+    const double now = glfwGetTime();
+    m_frame_ms = 0.9 * m_frame_ms + 0.1 * (now - m_last_frame_time) * 1000.0;
+    m_last_frame_time = now;
+}
+
+void App::execute(const Command& command) {
+    switch (command.kind) {
+    case CommandKind::Undo:
+        m_painter.undo();
+        break;
+    case CommandKind::Redo:
+        m_painter.redo();
+        break;
+    case CommandKind::FitView:
+        m_view.fit();
+        break;
+    case CommandKind::ActualPixels:
+        m_view.actual_pixels();
+        break;
+    case CommandKind::ZoomIn:
+        m_view.zoom_steps(m_view.viewport().centre(), 2);
+        break;
+    case CommandKind::ZoomOut:
+        m_view.zoom_steps(m_view.viewport().centre(), -2);
+        break;
+    case CommandKind::SelectBrush:
+        m_ui.brush.tool = Tool::Brush;
+        break;
+    case CommandKind::SelectEraser:
+        m_ui.brush.tool = Tool::Eraser;
+        break;
+    case CommandKind::BrushSmaller:
+        scale_brush(m_ui.brush, 1 / kBrushSizeStep);
+        break;
+    case CommandKind::BrushLarger:
+        scale_brush(m_ui.brush, kBrushSizeStep);
+        break;
+    case CommandKind::Open:
+        start_open({.path = command.argument});
+        break;
+    case CommandKind::OpenSample:
+        start_open({.sample = command.argument});
+        break;
+    case CommandKind::ShowOpenDialog:
+        m_ui.show_open_dialog = true;
+        break;
+    case CommandKind::ReleaseAccumulation:
+        m_painter.apply(release_operation());
+        break;
+    case CommandKind::Quit:
+        m_window.request_close();
+        break;
+    }
+}
+
+void App::start_open(DocumentSource source) {
+    if (m_open_job.running()) {
+        set_status("Still opening " + m_opening_label + "; try again when it is open", true);
+        return;
+    }
+    m_opening_label = source.label();
+    set_status("Opening " + m_opening_label + "...", false);
+    m_open_job.start([source = std::move(source)] { return open_document(source); });
+}
+
+void App::poll_jobs() {
+    if (m_open_job.ready()) {
+        std::optional<OpenedDocument> opened;
+        const auto failure = error_of([&] { opened = m_open_job.take(); });
+        if (failure) {
+            m_ui.error_popup = *failure;
+            set_status(*failure, true);
+        } else if (const auto refused = error_of([&] { install(std::move(*opened)); })) {
+            m_ui.error_popup = *refused;
+            set_status(*refused, true);
+        }
+    }
+    if (m_geometry_job.ready()) {
+        std::optional<DerivedGeometry> derived;
+        if (const auto failure = error_of([&] { derived = m_geometry_job.take(); }))
+            set_status("Geometry: " + *failure, true);
+        else if (derived->document == m_document) {
+            m_geometry = std::make_unique<Geometry>(std::move(derived->geometry));
+            m_document->set_plane_ids(m_geometry->plane_id);
+            m_document->set_orientation_ids(widened(m_geometry->orientation_id));
+            m_inspection_shown.reset();
+            if (!m_status_is_error)
+                set_status("Opened " + m_source.label(), false);
+        }
+    }
+    if (m_geometry_wanted && !m_geometry_job.running() && m_document) {
+        m_geometry_wanted = false;
+        m_geometry_job.start([document = m_document] {
+            return DerivedGeometry{document, derive_document_geometry(*document)};
+        });
+    }
+}
+
+void App::install(OpenedDocument opened) {
+    const int w = opened.document->canvas().width(), h = opened.document->canvas().height();
+    // The texture first: an image too large for this OpenGL leaves the current document open.
+    CanvasTexture texture;
+    texture.allocate(w, h);
+    m_tools.release_all();
+    m_canvas_texture = std::move(texture);
+    m_document = std::move(opened.document);
+    m_source = std::move(opened.source);
+    m_painter.set_document(m_document.get());
+    m_geometry.reset();
+    m_geometry_wanted = true;
+    m_inspection_shown.reset();
+    if (needs_geometry(m_ui.view_mode))
+        m_ui.view_mode = ViewMode::Colour;
+    m_view.set_image_size(w, h);
+    m_window.set_title("Capriccio - " + m_source.label());
+    std::string message = "Opened " + m_source.label() + "; deriving geometry...";
+    if (!opened.warnings.empty())
+        message += " (" + opened.warnings.front() +
+                   (opened.warnings.size() > 1 ? " and more warnings)" : ")");
+    set_status(std::move(message), false);
+}
+
+void App::set_status(std::string message, bool error) {
+    m_status = std::move(message);
+    m_status_is_error = error;
+}
+
+void App::update_pixel_text() {
+    m_pixel_text.clear();
+    const glm::dvec2 cursor = m_input.state().cursor;
+    if (!m_document || !m_view.viewport().contains(cursor))
+        return;
+    if (const auto info = pixel_info(*m_document, m_geometry.get(), m_view.screen_to_image(cursor)))
+        m_pixel_text = format_pixel_info(*info);
+}
+
+void App::update_inspection() {
+    const ViewMode mode = m_ui.view_mode;
+    if (mode == ViewMode::Colour || !m_document || m_inspection_shown == mode)
+        return;
+    if (needs_geometry(mode) && !m_geometry) {
+        m_inspection_shown.reset();
+        return;
+    }
+    const auto failure = error_of([&] {
+        const Plane<Rgba> image = view_mode_image(mode, m_document->input(), m_document->depth(),
+                                                  m_document->material(), m_geometry.get());
+        if (m_inspection_texture.width() != image.width() ||
+            m_inspection_texture.height() != image.height())
+            m_inspection_texture.allocate(image.width(), image.height());
+        m_inspection_texture.mark_all_dirty();
+        m_inspection_texture.upload(image);
+        m_inspection_shown = mode;
+    });
+    if (failure) {
+        set_status(*failure, true);
+        m_ui.view_mode = ViewMode::Colour;
+    }
+}
+
+void App::draw_brush_cursor() {
+    const glm::dvec2 cursor = m_input.state().cursor;
+    if (!m_document || !m_view.viewport().contains(cursor) || popup_open())
+        return;
+    if (m_tools.space_held() || m_tools.panning()) {
+        ImGui::SetMouseCursor(ImGuiMouseCursor_Hand);
+        return;
+    }
+    const paint::Brush& b = m_ui.brush.brush;
+    double radius = b.radius * m_view.zoom();
+    if (b.space == paint::BrushSpace::Perspective) {
+        const glm::dvec2 p = m_view.screen_to_image(cursor);
+        const int x = int(std::floor(p.x)), y = int(std::floor(p.y));
+        const float ppu =
+            m_document->depth().contains(x, y)
+                ? paint::pixels_per_unit(m_document->input().camera, m_document->depth(), x, y)
+                : 0.0f;
+        radius *= ppu;
+    }
+    ImDrawList* draw = ImGui::GetBackgroundDrawList();
+    const ImVec2 c(float(cursor.x), float(cursor.y));
+    const float r = float(std::clamp(radius, 1.0, 4000.0));
+    // Dark under light, so the outline shows on any picture.
+    draw->AddCircle(c, r + 1, IM_COL32(0, 0, 0, 160), 0, 1.5f);
+    draw->AddCircle(c, r, IM_COL32(255, 255, 255, 220), 0, 1.0f);
+    draw->AddLine(ImVec2(c.x - 4, c.y), ImVec2(c.x + 5, c.y), IM_COL32(255, 255, 255, 200));
+    draw->AddLine(ImVec2(c.x, c.y - 4), ImVec2(c.x, c.y + 5), IM_COL32(255, 255, 255, 200));
+}
+
+PanelContext App::panel_context() const {
+    return {.document = m_document.get(),
+            .geometry = m_geometry.get(),
+            .document_label = m_source.label(),
+            .opening = m_open_job.running(),
+            .deriving = m_geometry_job.running() || m_geometry_wanted,
+            .zoom = m_view.zoom(),
+            .frame_ms = m_frame_ms,
+            .pixel_text = m_pixel_text,
+            .status = m_status,
+            .status_is_error = m_status_is_error};
+}
+
+} // namespace capriccio::app

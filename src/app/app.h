@@ -1,0 +1,119 @@
+#pragma once
+/// The Capriccio desktop application: one window with the canvas view and its panels.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "background_job.h"
+#include "canvas_texture.h"
+#include "canvas_view.h"
+#include "command.h"
+#include "document_painter.h"
+#include "document_source.h"
+#include "imgui_layer.h"
+#include "input_event.h"
+#include "panels.h"
+#include "screenshot.h"
+#include "tool_controller.h"
+#include "ui_state.h"
+#include "view_transform.h"
+#include "window.h"
+
+namespace capriccio::app {
+
+struct AppOptions {
+    /// The file to open; without one, the built-in sample `sample`.
+    std::optional<std::filesystem::path> file{};
+    std::string sample = "city";
+    int width = 1280, height = 800; ///< window size, screen units
+    bool vsync = true;              ///< off for scripts and tests: frames as fast as they go
+};
+
+/// Owns the window, the document and everything shown. Each `frame()` polls the window's input,
+/// hands it to the tool controller (or Dear ImGui), carries out the commands, uploads what
+/// changed and draws. Loading and deriving geometry run on worker threads; painting runs on the
+/// UI thread. The accessors are for scripts and tests.
+class App {
+public:
+    /// Opens the window (throws Error without a display or OpenGL 3.3) and starts opening the
+    /// file or the sample.
+    explicit App(const AppOptions& options);
+    ~App();
+    App(const App&) = delete;
+    App& operator=(const App&) = delete;
+
+    /// Runs frames until the window is closed.
+    void run();
+    /// One frame: input, commands, UI, upload, draw, swap.
+    void frame();
+    /// Runs frames until nothing is loading or deriving, at most `max_frames`; true when idle.
+    bool run_until_idle(int max_frames = 3000);
+    /// Runs one frame and returns its framebuffer, read before the swap.
+    Screenshot capture_frame();
+    /// Carries out `command` now, as a shortcut, menu or panel would.
+    void execute(const Command& command);
+    bool should_close() const noexcept { return m_window.should_close(); }
+    bool busy() const noexcept { return m_open_job.running() || m_geometry_job.running(); }
+
+    GLFWwindow* window_handle() const noexcept { return m_window.handle(); }
+    const ViewTransform& view() const noexcept { return m_view; }
+    const Layout& layout() const noexcept { return m_layout; }
+    /// The open document; null until the first one has loaded.
+    const Document* document() const noexcept { return m_document.get(); }
+    const DocumentSource& document_source() const noexcept { return m_source; }
+    const Geometry* geometry() const noexcept { return m_geometry.get(); }
+    UiState& ui() noexcept { return m_ui; }
+    const ToolController& tools() const noexcept { return m_tools; }
+    const CanvasTexture& canvas_texture() const noexcept { return m_canvas_texture; }
+    /// The info bar's text about the pixel under the cursor (empty off the image).
+    const std::string& pixel_text() const noexcept { return m_pixel_text; }
+    const std::string& status() const noexcept { return m_status; }
+    bool status_is_error() const noexcept { return m_status_is_error; }
+
+private:
+    struct DerivedGeometry {
+        std::shared_ptr<Document> document;
+        Geometry geometry;
+    };
+    void start_open(DocumentSource source);
+    void poll_jobs();
+    void install(OpenedDocument opened);
+    void set_status(std::string message, bool error);
+    void update_pixel_text();
+    void update_inspection();
+    void draw_brush_cursor();
+    void run_frame(bool capture);
+    PanelContext panel_context() const;
+
+    InputQueue m_input; ///< before the window: its callbacks point here until the window is gone
+    Window m_window;
+    ImGuiLayer m_imgui;
+    CanvasView m_canvas_view;
+    CanvasTexture m_canvas_texture;
+    CanvasTexture m_inspection_texture;
+    std::optional<ViewMode> m_inspection_shown; ///< what m_inspection_texture holds
+
+    UiState m_ui;
+    ViewTransform m_view;
+    Layout m_layout;
+    DocumentPainter m_painter{m_ui.brush};
+    ToolController m_tools{m_view, m_painter};
+
+    std::shared_ptr<Document> m_document;
+    DocumentSource m_source;
+    std::unique_ptr<Geometry> m_geometry;
+    bool m_geometry_wanted = false;
+    BackgroundJob<OpenedDocument> m_open_job;
+    BackgroundJob<DerivedGeometry> m_geometry_job;
+    std::string m_opening_label;
+
+    std::string m_pixel_text;
+    std::string m_status;
+    bool m_status_is_error = false;
+    double m_last_frame_time = 0;
+    double m_frame_ms = 0;
+    Screenshot m_capture;
+};
+
+} // namespace capriccio::app

@@ -1,0 +1,58 @@
+#include "brush_state.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace capriccio::app {
+
+void scale_brush(BrushState& state, float factor) noexcept {
+    const bool paper = state.brush.space == paint::BrushSpace::Paper;
+    state.brush.radius =
+        std::clamp(state.brush.radius * factor, paper ? kMinPaperRadius : kMinPerspectiveRadius,
+                   paper ? kMaxPaperRadius : kMaxPerspectiveRadius);
+}
+
+Operation stroke_operation(const BrushState& state, std::vector<paint::StrokeSample> samples,
+                           std::uint64_t seed) {
+    // Assigned field by field: Operation's strings have no default member initialisers, and a
+    // designated initialiser that leaves them out warns.
+    Operation op;
+    op.kind = OperationKind::Stroke;
+    op.paint.mode = state.tool == Tool::Eraser ? paint::PaintMode::Erase : state.mode;
+    op.paint.locks = state.locks;
+    op.colour.kind = ColourKind::Flat;
+    op.colour.flat = {state.colour.r, state.colour.g, state.colour.b, 1};
+    op.brush = state.brush;
+    op.samples = std::move(samples);
+    op.seed = seed;
+    return op;
+}
+
+Rect operation_bounds(const Operation& op, int width, int height) {
+    const Rect image = Rect::of_size(width, height);
+    switch (op.kind) {
+    case OperationKind::Checkpoint:
+    case OperationKind::ReleaseAccumulation:
+        return {};
+    case OperationKind::Fill:
+        return image;
+    case OperationKind::Stroke:
+        break;
+    }
+    if (op.brush.space != paint::BrushSpace::Paper)
+        return image;
+    Rect bounds;
+    for (const paint::StrokeSample& s : op.samples) {
+        const float r = op.brush.radius * std::max(op.brush.pressure_to_size(s.pressure), 0.0f) *
+                            (1 + std::abs(op.brush.jitter)) +
+                        2; // the anti-aliased rim and rounding
+        bounds = bounds.united({.x0 = int(std::floor(s.x - r)),
+                                .y0 = int(std::floor(s.y - r)),
+                                .x1 = int(std::ceil(s.x + r)) + 1,
+                                .y1 = int(std::ceil(s.y + r)) + 1});
+    }
+    return bounds.intersected(image);
+}
+
+} // namespace capriccio::app

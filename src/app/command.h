@@ -1,0 +1,32 @@
+#pragma once
+/// What the user asked the application to do, from a shortcut, a menu or a panel. The frame loop
+/// carries commands out in one place, whatever produced them.
+#include <string>
+
+namespace capriccio::app {
+
+enum class CommandKind {
+    Undo,
+    Redo,
+    FitView,        ///< Ctrl+0
+    ActualPixels,   ///< Ctrl+1: 100 %
+    ZoomIn,         ///< Ctrl+= about the viewport's centre
+    ZoomOut,        ///< Ctrl+-
+    SelectBrush,    ///< B
+    SelectEraser,   ///< E
+    BrushSmaller,   ///< [
+    BrushLarger,    ///< ]
+    Open,           ///< opens `argument` (a file path) in the background
+    OpenSample,     ///< opens the built-in sample scene `argument`
+    ShowOpenDialog, ///< Ctrl+O
+    ReleaseAccumulation,
+    Quit, ///< Ctrl+Q
+};
+
+struct Command {
+    CommandKind kind = CommandKind::Undo;
+    std::string argument{};
+    bool operator==(const Command&) const = default;
+};
+
+} // namespace capriccio::app

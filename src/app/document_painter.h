@@ -1,0 +1,64 @@
+#pragma once
+/// The StrokeSink that paints on a Document: the one place where the app calls the painting
+/// engine and its history.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "brush_state.h"
+#include "capriccio/core/rect.h"
+#include "capriccio/document/document.h"
+#include "stroke_sink.h"
+
+namespace capriccio::app {
+
+/// Paints strokes on the current document with the current brush, and undoes and redoes.
+///
+/// The Document applies whole operations, so a stroke in progress is shown by re-applying it
+/// with every sample so far, once per frame (`flush`): undo the partial stroke, apply the longer
+/// one. The history then holds one entry per finished stroke. Every change is reported as a
+/// rectangle of the canvas, so that only those tiles are uploaded.
+class DocumentPainter final : public StrokeSink {
+public:
+    /// `brush` must outlive the painter; it is read when a stroke is applied.
+    explicit DocumentPainter(const BrushState& brush) : m_brush(brush) {}
+
+    /// Paints on `document` from now on (null: nothing); a stroke in progress is dropped.
+    void set_document(Document* document);
+
+    void begin_stroke(const paint::StrokeSample& first) override;
+    void add_sample(const paint::StrokeSample& sample) override;
+    void end_stroke() override;
+    void cancel_stroke() override;
+
+    /// Applies the samples received since the last call. Call once per frame.
+    void flush();
+    bool undo();
+    bool redo();
+    /// Applies a non-stroke operation (a release of the accumulation lock, say).
+    void apply(const Operation& op);
+
+    bool stroking() const noexcept { return m_stroking; }
+    /// The canvas rectangle changed since the last call (empty when none).
+    Rect take_changed() noexcept;
+    /// The message of an operation the document refused since the last call (a plane lock
+    /// without plane ids, say).
+    std::optional<std::string> take_error();
+
+private:
+    void reapply();
+
+    const BrushState& m_brush;
+    Document* m_document = nullptr;
+    bool m_stroking = false;
+    bool m_applied = false; ///< the partial stroke is in the document
+    bool m_pending = false; ///< samples arrived since it was applied
+    std::vector<paint::StrokeSample> m_samples;
+    BrushState m_stroke_brush; ///< the brush when the stroke began: it stays for the stroke
+    std::uint64_t m_seed = 0;
+    Rect m_changed;
+    std::optional<std::string> m_error;
+};
+
+} // namespace capriccio::app

@@ -1,0 +1,53 @@
+#include "capriccio/samples/sample_scenes.h"
+#include "panels.h"
+
+#include <string>
+
+#include <imgui.h>
+
+namespace capriccio::app {
+
+void draw_menu_bar(UiState& ui, const PanelContext& context, std::vector<Command>& commands) {
+    if (!ImGui::BeginMainMenuBar())
+        return;
+    auto item = [&](const char* label, const char* shortcut, CommandKind kind,
+                    bool enabled = true) {
+        if (ImGui::MenuItem(label, shortcut, false, enabled))
+            commands.push_back({.kind = kind});
+    };
+    if (ImGui::BeginMenu("File")) {
+        item("Open...", "Ctrl+O", CommandKind::ShowOpenDialog, !context.opening);
+        if (ImGui::BeginMenu("Open sample", !context.opening)) {
+            for (const std::string& name : sample_scene_names())
+                if (ImGui::MenuItem(name.c_str()))
+                    commands.push_back({.kind = CommandKind::OpenSample, .argument = name});
+            ImGui::EndMenu();
+        }
+        ImGui::Separator();
+        item("Quit", "Ctrl+Q", CommandKind::Quit);
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Edit")) {
+        const Document* d = context.document;
+        item("Undo", "Ctrl+Z", CommandKind::Undo, d && d->can_undo());
+        item("Redo", "Ctrl+Shift+Z", CommandKind::Redo, d && d->can_redo());
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+        item("Fit", "Ctrl+0", CommandKind::FitView);
+        item("100%", "Ctrl+1", CommandKind::ActualPixels);
+        item("Zoom in", "Ctrl+=", CommandKind::ZoomIn);
+        item("Zoom out", "Ctrl+-", CommandKind::ZoomOut);
+        ImGui::Separator();
+        for (ViewMode mode : kViewModes) {
+            const bool enabled = !needs_geometry(mode) || context.geometry;
+            if (ImGui::MenuItem(std::string(view_mode_label(mode)).c_str(), nullptr,
+                                ui.view_mode == mode, enabled))
+                ui.view_mode = mode;
+        }
+        ImGui::EndMenu();
+    }
+    ImGui::EndMainMenuBar();
+}
+
+} // namespace capriccio::app

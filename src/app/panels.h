@@ -1,0 +1,34 @@
+#pragma once
+/// The Dear ImGui panels around the canvas: menu bar, toolbox, info bar and the popups.
+#include <vector>
+
+#include "command.h"
+#include "ui_state.h"
+#include "view_transform.h"
+
+namespace capriccio::app {
+
+/// The window's layout for one frame, in window coordinates.
+struct Layout {
+    ScreenRect menu_bar, toolbox, canvas, info_bar;
+};
+
+/// Width of the toolbox, screen units.
+inline constexpr double kToolboxWidth = 300;
+
+/// Splits a window of `size` around the canvas; `line_height` is ImGui's frame height.
+Layout layout_window(glm::dvec2 size, double line_height) noexcept;
+
+/// The main menu bar: File, Edit, View.
+void draw_menu_bar(UiState& ui, const PanelContext& context, std::vector<Command>& commands);
+/// The toolbox: document, view, tool, brush, locks, history.
+void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& context,
+                  std::vector<Command>& commands);
+/// The line under the canvas: the pixel under the cursor, then the status message.
+void draw_info_bar(const ScreenRect& area, const PanelContext& context);
+/// The Open popup and the error popup.
+void draw_popups(UiState& ui, std::vector<Command>& commands);
+/// True while a popup (menu or modal) is open: the canvas then leaves the mouse alone.
+bool popup_open() noexcept;
+
+} // namespace capriccio::app

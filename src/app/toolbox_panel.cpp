@@ -1,0 +1,184 @@
+#include "capriccio/paint/paint_mode.h"
+#include "panels.h"
+
+#include <string>
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+namespace capriccio::app {
+namespace {
+
+constexpr paint::PaintMode kBrushModes[] = {paint::PaintMode::Gouache,  paint::PaintMode::Ink,
+                                            paint::PaintMode::Lighten,  paint::PaintMode::Darken,
+                                            paint::PaintMode::Multiply, paint::PaintMode::Screen,
+                                            paint::PaintMode::Restore};
+
+void document_section(const PanelContext& context) {
+    if (!context.document) {
+        ImGui::TextUnformatted(context.opening ? "Opening..." : "No document");
+        return;
+    }
+    const EPix& e = context.document->input();
+    ImGui::TextWrapped("%s", context.document_label.c_str());
+    ImGui::TextWrapped("%d x %d, %s camera, %u materials", e.width(), e.height(),
+                       e.camera.kind() == ProjectionKind::Perspective ? "perspective"
+                                                                      : "orthographic",
+                       e.materials.size());
+    if (context.deriving)
+        ImGui::TextDisabled("Deriving geometry...");
+    else if (context.geometry)
+        ImGui::Text("%zu planes, %zu orientations", context.geometry->planes.size() - 1,
+                    context.geometry->orientations.size() - 1);
+}
+
+void view_section(UiState& ui, const PanelContext& context, std::vector<Command>& commands) {
+    const std::string current(view_mode_label(ui.view_mode));
+    if (ImGui::BeginCombo("Show", current.c_str())) {
+        for (ViewMode mode : kViewModes) {
+            const bool available = !needs_geometry(mode) || context.geometry;
+            std::string label(view_mode_label(mode));
+            if (!available)
+                label += context.deriving ? " (deriving...)" : " (no geometry)";
+            ImGui::BeginDisabled(!available);
+            if (ImGui::Selectable(label.c_str(), mode == ui.view_mode))
+                ui.view_mode = mode;
+            ImGui::EndDisabled();
+        }
+        ImGui::EndCombo();
+    }
+    ImGui::TextWrapped("%s", std::string(view_mode_legend(ui.view_mode)).c_str());
+    ImGui::Text("Zoom %.1f%%", context.zoom * 100);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Fit"))
+        commands.push_back({.kind = CommandKind::FitView});
+    ImGui::SameLine();
+    if (ImGui::SmallButton("100%"))
+        commands.push_back({.kind = CommandKind::ActualPixels});
+    ImGui::SameLine();
+    if (ImGui::SmallButton("-"))
+        commands.push_back({.kind = CommandKind::ZoomOut});
+    ImGui::SameLine();
+    if (ImGui::SmallButton("+"))
+        commands.push_back({.kind = CommandKind::ZoomIn});
+}
+
+void brush_section(BrushState& b, std::vector<Command>& commands) {
+    if (ImGui::RadioButton("Brush (B)", b.tool == Tool::Brush))
+        commands.push_back({.kind = CommandKind::SelectBrush});
+    ImGui::SameLine();
+    if (ImGui::RadioButton("Eraser (E)", b.tool == Tool::Eraser))
+        commands.push_back({.kind = CommandKind::SelectEraser});
+    ImGui::BeginDisabled(b.tool == Tool::Eraser);
+    const std::string mode(paint::paint_mode_name(b.mode));
+    if (ImGui::BeginCombo("Mode", mode.c_str())) {
+        for (paint::PaintMode m : kBrushModes)
+            if (ImGui::Selectable(std::string(paint::paint_mode_name(m)).c_str(), m == b.mode))
+                b.mode = m;
+        ImGui::EndCombo();
+    }
+    // The widget edits what the eye sees (sRGB); the brush keeps scene-linear colour.
+    float srgb[3] = {linear_to_srgb(b.colour.r), linear_to_srgb(b.colour.g),
+                     linear_to_srgb(b.colour.b)};
+    if (ImGui::ColorEdit3("Colour", srgb))
+        b.colour = {srgb_to_linear(srgb[0]), srgb_to_linear(srgb[1]), srgb_to_linear(srgb[2])};
+    ImGui::EndDisabled();
+
+    int space = b.brush.space == paint::BrushSpace::Paper ? 0 : 1;
+    if (ImGui::Combo("Space", &space, "Paper\0Perspective\0")) {
+        const auto s = space == 0 ? paint::BrushSpace::Paper : paint::BrushSpace::Perspective;
+        if (s != b.brush.space) {
+            b.brush.space = s;
+            // A radius in pixels means nothing in metres: start each space from a usable size.
+            b.brush.radius = s == paint::BrushSpace::Paper ? 12.0f : 0.25f;
+        }
+    }
+    if (b.brush.space == paint::BrushSpace::Paper)
+        ImGui::SliderFloat("Size", &b.brush.radius, kMinPaperRadius, 500, "%.1f px",
+                           ImGuiSliderFlags_Logarithmic);
+    else
+        ImGui::SliderFloat("Size", &b.brush.radius, 0.01f, 10, "%.3f units",
+                           ImGuiSliderFlags_Logarithmic);
+    ImGui::SliderFloat("Hardness", &b.brush.hardness, 0, 1, "%.2f");
+    ImGui::SliderFloat("Opacity", &b.brush.opacity, 0, 1, "%.2f");
+    ImGui::SliderFloat("Flow", &b.brush.flow, 0.01f, 1, "%.2f");
+    ImGui::SliderFloat("Spacing", &b.brush.spacing, 0.02f, 2, "%.2f", ImGuiSliderFlags_Logarithmic);
+}
+
+void locks_section(paint::LockSpec& locks, const PanelContext& context,
+                   std::vector<Command>& commands) {
+    ImGui::Checkbox("Auto", &locks.automatic);
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("The plane under the first pixel, else its material, else background");
+    ImGui::SameLine();
+    ImGui::Checkbox("Material", &locks.material);
+    const bool has_planes = context.geometry != nullptr;
+    ImGui::BeginDisabled(!has_planes);
+    ImGui::Checkbox("Plane", &locks.plane);
+    ImGui::SameLine();
+    ImGui::Checkbox("Orientation", &locks.orientation);
+    ImGui::EndDisabled();
+    ImGui::Checkbox("Colour##lock", &locks.colour);
+    ImGui::SameLine();
+    ImGui::Checkbox("Background", &locks.background);
+    if (locks.colour)
+        ImGui::SliderFloat("Tolerance", &locks.colour_tolerance, 0.001f, 1, "%.3f",
+                           ImGuiSliderFlags_Logarithmic);
+    ImGui::Checkbox("Depth range", &locks.depth_range);
+    if (locks.depth_range) {
+        ImGui::SliderFloat("Nearer", &locks.depth_below, 0, 100, "%.2f",
+                           ImGuiSliderFlags_Logarithmic);
+        ImGui::SliderFloat("Farther", &locks.depth_above, 0, 100, "%.2f",
+                           ImGuiSliderFlags_Logarithmic);
+    }
+    ImGui::Checkbox("Accumulation", &locks.accumulation);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Release"))
+        commands.push_back({.kind = CommandKind::ReleaseAccumulation});
+}
+
+void history_section(const PanelContext& context, std::vector<Command>& commands) {
+    const Document* d = context.document;
+    ImGui::BeginDisabled(!d || !d->can_undo());
+    if (ImGui::Button("Undo"))
+        commands.push_back({.kind = CommandKind::Undo});
+    ImGui::EndDisabled();
+    ImGui::SameLine();
+    ImGui::BeginDisabled(!d || !d->can_redo());
+    if (ImGui::Button("Redo"))
+        commands.push_back({.kind = CommandKind::Redo});
+    ImGui::EndDisabled();
+    if (d)
+        ImGui::Text("%zu operations, %.1f MB of undo", d->operations().size(),
+                    double(d->history_bytes()) / (1024.0 * 1024.0));
+}
+
+} // namespace
+
+void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& context,
+                  std::vector<Command>& commands) {
+    ImGui::SetNextWindowPos(ImVec2(float(area.x), float(area.y)));
+    ImGui::SetNextWindowSize(ImVec2(float(area.width), float(area.height)));
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize |
+                                   ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar |
+                                   ImGuiWindowFlags_NoBringToFrontOnFocus;
+    if (ImGui::Begin("Toolbox", nullptr, flags)) {
+        ImGui::PushItemWidth(-90);
+        if (ImGui::CollapsingHeader("Document", ImGuiTreeNodeFlags_DefaultOpen))
+            document_section(context);
+        if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen))
+            view_section(ui, context, commands);
+        if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen))
+            brush_section(ui.brush, commands);
+        if (ImGui::CollapsingHeader("Locks", ImGuiTreeNodeFlags_DefaultOpen))
+            locks_section(ui.brush.locks, context, commands);
+        if (ImGui::CollapsingHeader("History", ImGuiTreeNodeFlags_DefaultOpen))
+            history_section(context, commands);
+        ImGui::Separator();
+        ImGui::TextDisabled("%.1f ms per frame", context.frame_ms);
+        ImGui::PopItemWidth();
+    }
+    ImGui::End();
+}
+
+} // namespace capriccio::app

@@ -1,0 +1,36 @@
+#pragma once
+/// What the panels edit and show. Plain values; the App owns them.
+#include <string>
+
+#include "brush_state.h"
+#include "capriccio/document/document.h"
+#include "capriccio/geometry/geometry.h"
+#include "view_mode.h"
+
+namespace capriccio::app {
+
+/// What the user set in the UI.
+struct UiState {
+    BrushState brush;
+    ViewMode view_mode = ViewMode::Colour;
+    bool show_open_dialog = false;  ///< opens the File > Open popup on the next frame
+    std::string open_path{};        ///< the Open popup's text field
+    std::string error_popup{};      ///< a message waiting to be shown in the error popup
+    bool error_popup_shown = false; ///< the error popup was drawn in the last frame
+};
+
+/// What the panels show about the application this frame.
+struct PanelContext {
+    const Document* document = nullptr;
+    const Geometry* geometry = nullptr;
+    std::string document_label{};
+    bool opening = false;  ///< a document is loading
+    bool deriving = false; ///< the geometry is being derived
+    double zoom = 1;
+    double frame_ms = 0;
+    std::string pixel_text{}; ///< the pixel under the cursor, or empty
+    std::string status{};     ///< the last message, shown in the info bar
+    bool status_is_error = false;
+};
+
+} // namespace capriccio::app

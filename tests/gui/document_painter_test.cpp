@@ -1,0 +1,131 @@
+// Strokes through the app's painter: re-applying a growing stroke each frame ends exactly where
+// one application of the whole stroke does; undo and redo report what they change.
+#include "capriccio/samples/sample_scenes.h"
+#include "document_painter.h"
+
+#include <gtest/gtest.h>
+
+namespace capriccio::app {
+namespace {
+
+Document small_document() {
+    return Document(render_sample_scene("boxes", {.width = 160, .height = 100, .threads = 1}));
+}
+
+std::vector<paint::StrokeSample> line(float x0, float y0, float x1, float y1, int n) {
+    std::vector<paint::StrokeSample> s;
+    for (int i = 0; i <= n; ++i) {
+        const float t = float(i) / float(n);
+        s.push_back({.x = x0 + (x1 - x0) * t, .y = y0 + (y1 - y0) * t, .time = 0.01 * i});
+    }
+    return s;
+}
+
+TEST(DocumentPainter, FrameByFrameEqualsOneStroke) {
+    BrushState brush;
+    brush.brush.radius = 5;
+    brush.colour = {1, 0, 0};
+    const auto samples = line(20, 30, 120, 60, 12);
+
+    Document live = small_document();
+    DocumentPainter painter(brush);
+    painter.set_document(&live);
+    painter.begin_stroke(samples[0]);
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+        painter.add_sample(samples[i]);
+        if (i % 3 == 0)
+            painter.flush(); // a frame
+    }
+    painter.end_stroke();
+
+    Document once = small_document();
+    once.apply(stroke_operation(brush, samples, 1));
+    EXPECT_EQ(live.canvas(), once.canvas());
+    EXPECT_EQ(live.operations().size(), 1u);
+    EXPECT_NE(live.canvas(), live.input().colour);
+
+    const Rect changed = painter.take_changed();
+    EXPECT_TRUE(changed.contains(20, 30) && changed.contains(120, 60));
+    EXPECT_FALSE(changed.contains(5, 90));
+    for (int y = 0; y < live.canvas().height(); ++y)
+        for (int x = 0; x < live.canvas().width(); ++x) {
+            if (!changed.contains(x, y)) {
+                ASSERT_EQ(live.canvas().at(x, y), live.input().colour.at(x, y)) << x << "," << y;
+            }
+        }
+
+    EXPECT_TRUE(painter.undo());
+    EXPECT_EQ(live.canvas(), live.input().colour);
+    EXPECT_TRUE(painter.take_changed().contains(70, 45));
+    EXPECT_TRUE(painter.redo());
+    EXPECT_EQ(live.canvas(), once.canvas());
+}
+
+TEST(DocumentPainter, CancelTakesTheStrokeBack) {
+    BrushState brush;
+    Document d = small_document();
+    DocumentPainter painter(brush);
+    painter.set_document(&d);
+    const auto samples = line(10, 10, 60, 60, 5);
+    painter.begin_stroke(samples[0]);
+    painter.add_sample(samples[1]);
+    painter.flush();
+    EXPECT_NE(d.canvas(), d.input().colour);
+    painter.cancel_stroke();
+    EXPECT_EQ(d.canvas(), d.input().colour);
+    EXPECT_FALSE(d.can_undo());
+}
+
+TEST(DocumentPainter, ARefusedStrokeLeavesAMessageAndNoTrace) {
+    BrushState brush;
+    brush.locks.plane = true; // the document has no plane ids
+    Document d = small_document();
+    DocumentPainter painter(brush);
+    painter.set_document(&d);
+    painter.begin_stroke({.x = 50, .y = 50});
+    painter.flush();
+    EXPECT_FALSE(painter.stroking());
+    const auto message = painter.take_error();
+    ASSERT_TRUE(message);
+    EXPECT_NE(message->find("plane"), std::string::npos) << *message;
+    EXPECT_EQ(d.canvas(), d.input().colour);
+}
+
+TEST(BrushState, BoundsOfOperations) {
+    BrushState b;
+    b.brush.radius = 4;
+    const Operation op = stroke_operation(b, {{.x = 10, .y = 10}, {.x = 20, .y = 12}}, 1);
+    const Rect r = operation_bounds(op, 100, 100);
+    EXPECT_LE(r.x0, 6);
+    EXPECT_LE(r.y0, 6);
+    EXPECT_GE(r.x1, 25);
+    EXPECT_GE(r.y1, 17);
+    EXPECT_LE(r.x1, 30);
+    Operation other;
+    other.kind = OperationKind::Checkpoint;
+    EXPECT_EQ(operation_bounds(other, 100, 100), Rect{});
+    other.kind = OperationKind::Fill;
+    EXPECT_EQ(operation_bounds(other, 100, 50), Rect::of_size(100, 50));
+    b.brush.space = paint::BrushSpace::Perspective;
+    EXPECT_EQ(operation_bounds(stroke_operation(b, op.samples, 1), 100, 50),
+              Rect::of_size(100, 50));
+}
+
+TEST(BrushState, SizeStepsStayInRange) {
+    BrushState b;
+    for (int i = 0; i < 100; ++i)
+        scale_brush(b, kBrushSizeStep);
+    EXPECT_EQ(b.brush.radius, kMaxPaperRadius);
+    for (int i = 0; i < 100; ++i)
+        scale_brush(b, 1 / kBrushSizeStep);
+    EXPECT_EQ(b.brush.radius, kMinPaperRadius);
+}
+
+TEST(BrushState, TheEraserErases) {
+    BrushState b;
+    b.tool = Tool::Eraser;
+    EXPECT_EQ(stroke_operation(b, {}, 1).paint.mode, paint::PaintMode::Erase);
+}
+
+} // namespace
+} // namespace capriccio::app

@@ -1,0 +1,466 @@
+// The application in a real window (under Xvfb with Mesa's software OpenGL), driven through the
+// same GLFW callback functions that a real mouse and keyboard reach. Every check reads back the
+// framebuffer as well as the app's state.
+#include "app.h"
+#include "capriccio/core/colour.h"
+#include "capriccio/core/error.h"
+#include "capriccio/io/epix_file.h"
+#include "capriccio/samples/sample_scenes.h"
+#include "glfw_callbacks.h"
+#include "script.h"
+
+#include <GLFW/glfw3.h>
+#include <OpenImageIO/imageio.h>
+#include <glm/common.hpp>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+
+namespace capriccio::app {
+namespace {
+
+App* g_app = nullptr;
+
+/// One App for the whole suite: opening a window and the sample takes a while.
+class AppEnvironment final : public ::testing::Environment {
+public:
+    void SetUp() override {
+        try {
+            m_app = std::make_unique<App>(AppOptions{.vsync = false});
+        } catch (const Error& e) {
+            GTEST_SKIP() << "no window (run under xvfb-run): " << e.what();
+        }
+        g_app = m_app.get();
+    }
+    void TearDown() override {
+        g_app = nullptr;
+        m_app.reset();
+    }
+
+private:
+    std::unique_ptr<App> m_app;
+};
+
+[[maybe_unused]] ::testing::Environment* const g_environment =
+    ::testing::AddGlobalTestEnvironment(new AppEnvironment);
+
+using Rgb8 = std::array<int, 3>;
+
+/// The largest difference of any channel between two images of the same size.
+float max_difference(const Plane<Rgba>& a, const Plane<Rgba>& b) {
+    float m = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const Rgba p = a.pixels()[i], q = b.pixels()[i];
+        m = std::max({m, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
+                      std::abs(p.a - q.a)});
+    }
+    return m;
+}
+
+/// "N pixels differ, in [x0, x1) x [y0, y1)", or "" when the planes are equal.
+std::string difference(const Plane<Rgba>& a, const Plane<Rgba>& b) {
+    Rect r;
+    std::size_t n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width(); ++x)
+            if (!(a.at(x, y) == b.at(x, y))) {
+                ++n;
+                r = r.united({x, y, x + 1, y + 1});
+            }
+    if (n == 0)
+        return "";
+    return std::to_string(n) + " pixels differ, in [" + std::to_string(r.x0) + ", " +
+           std::to_string(r.x1) + ") x [" + std::to_string(r.y0) + ", " + std::to_string(r.y1) +
+           ")";
+}
+
+Rgb8 srgb8(const Rgba& linear) {
+    auto enc = [](float v) {
+        return int(std::lround(std::clamp(linear_to_srgb(std::clamp(v, 0.0f, 1.0f)), 0.0f, 1.0f) *
+                               255.0f));
+    };
+    return {enc(linear.r), enc(linear.g), enc(linear.b)};
+}
+
+Rgb8 display8(const Rgba& display) {
+    auto enc = [](float v) { return int(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+    return {enc(display.r), enc(display.g), enc(display.b)};
+}
+
+Rgb8 pixel(const Screenshot& s, int x, int y) {
+    const std::uint8_t* p = s.at(x, y);
+    return {p[0], p[1], p[2]};
+}
+
+::testing::AssertionResult near(const Rgb8& actual, const Rgb8& expected, int tolerance = 2) {
+    for (int k = 0; k < 3; ++k)
+        if (std::abs(actual[std::size_t(k)] - expected[std::size_t(k)]) > tolerance)
+            return ::testing::AssertionFailure()
+                   << "(" << actual[0] << "," << actual[1] << "," << actual[2] << ") vs expected ("
+                   << expected[0] << "," << expected[1] << "," << expected[2] << ")";
+    return ::testing::AssertionSuccess();
+}
+
+class AppTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        if (!g_app)
+            GTEST_SKIP() << "no window";
+        app = g_app;
+        window = app->window_handle();
+        if (!app->document() || !app->document_source().path.empty() ||
+            app->document_source().sample != "city") {
+            app->execute({.kind = CommandKind::OpenSample, .argument = "city"});
+            ASSERT_TRUE(app->run_until_idle());
+        }
+        ASSERT_TRUE(app->run_until_idle()); // the geometry too
+        app->ui() = UiState{};
+        park_cursor();
+        key(GLFW_KEY_0, kModCtrl);
+        ASSERT_TRUE(app->view().fitted());
+        ASSERT_EQ(difference(app->document()->canvas(), app->document()->input().colour), "")
+            << "a previous test left paint behind";
+    }
+
+    /// Over the toolbox, so that the brush outline is not in the pictures.
+    void park_cursor() { move({60, 760}); }
+    void move(glm::dvec2 p) {
+        on_cursor_pos(window, p.x, p.y);
+        app->frame();
+    }
+    void key(int k, int mods) {
+        if (mods & kModCtrl)
+            on_key(window, GLFW_KEY_LEFT_CONTROL, 0, GLFW_PRESS, 0);
+        if (mods & kModShift)
+            on_key(window, GLFW_KEY_LEFT_SHIFT, 0, GLFW_PRESS, mods & kModCtrl);
+        on_key(window, k, 0, GLFW_PRESS, mods);
+        app->frame();
+        on_key(window, k, 0, GLFW_RELEASE, mods);
+        if (mods & kModShift)
+            on_key(window, GLFW_KEY_LEFT_SHIFT, 0, GLFW_RELEASE, mods);
+        if (mods & kModCtrl)
+            on_key(window, GLFW_KEY_LEFT_CONTROL, 0, GLFW_RELEASE, mods);
+        app->frame();
+    }
+    void drag(int button, glm::dvec2 from, glm::dvec2 to, int steps = 10) {
+        move(from);
+        on_mouse_button(window, button, GLFW_PRESS, 0);
+        app->frame();
+        for (int i = 1; i <= steps; ++i)
+            move(from + (to - from) * (double(i) / steps));
+        on_mouse_button(window, button, GLFW_RELEASE, 0);
+        app->frame();
+    }
+    /// A capture with the cursor parked.
+    Screenshot shot() {
+        park_cursor();
+        return app->capture_frame();
+    }
+    /// The canvas colour a window pixel shows at a zoom of 1 or more (nearest sampling).
+    Rgb8 expected_at(int sx, int sy) const {
+        const glm::dvec2 p = app->view().screen_to_image({sx + 0.5, sy + 0.5});
+        return srgb8(app->document()->canvas().at(int(std::floor(p.x)), int(std::floor(p.y))));
+    }
+    /// True when window pixel (sx, sy) lies well inside one image pixel (not on a boundary).
+    bool well_inside(int sx, int sy) const {
+        const glm::dvec2 p = app->view().screen_to_image({sx + 0.5, sy + 0.5});
+        const glm::dvec2 f = p - glm::floor(p);
+        const double margin = 0.5 / app->view().zoom();
+        return f.x > margin / 2 && f.x < 1 - margin / 2 && f.y > margin / 2 &&
+               f.y < 1 - margin / 2 && app->view().image_rect().contains({sx + 0.5, sy + 0.5});
+    }
+    /// Checks every `step`-th window pixel of the canvas viewport that shows the image against
+    /// `expected` (display-referred when `display`, else the canvas through sRGB).
+    void expect_framebuffer_shows(const Screenshot& s, int step, const Plane<Rgba>& expected,
+                                  bool display) {
+        const ScreenRect vp = app->view().viewport();
+        int checked = 0;
+        for (int y = int(vp.y) + 1; y < int(vp.y + vp.height) - 1; y += step)
+            for (int x = int(vp.x) + 1; x < int(vp.x + vp.width) - 1; x += step) {
+                if (!well_inside(x, y))
+                    continue;
+                const glm::dvec2 p = glm::floor(app->view().screen_to_image({x + 0.5, y + 0.5}));
+                const Rgba& c = expected.at(int(p.x), int(p.y));
+                ASSERT_TRUE(near(pixel(s, x, y), display ? display8(c) : srgb8(c)))
+                    << "window pixel " << x << "," << y << ", image pixel " << p.x << "," << p.y;
+                ++checked;
+            }
+        EXPECT_GT(checked, 100);
+    }
+    void expect_framebuffer_shows_canvas(const Screenshot& s, int step) {
+        expect_framebuffer_shows(s, step, app->document()->canvas(), false);
+    }
+
+    App* app = nullptr;
+    GLFWwindow* window = nullptr;
+};
+
+TEST_F(AppTest, OpensTheSampleAndShowsItThroughSrgb) {
+    const Document* d = app->document();
+    ASSERT_TRUE(d);
+    EXPECT_EQ(d->canvas().width(), 960);
+    EXPECT_EQ(d->canvas().height(), 600);
+    ASSERT_TRUE(app->geometry());
+    const Screenshot s = shot();
+    ASSERT_EQ(s.width, 1280);
+    ASSERT_EQ(s.height, 800);
+    // The sky at the top of the canvas, in the colour the sRGB transfer gives.
+    const ScreenRect r = app->view().image_rect();
+    const int sx = int(r.x + r.width / 2), sy = int(r.y + 4);
+    EXPECT_TRUE(near(pixel(s, sx, sy), expected_at(sx, sy)));
+    const Rgba sky = d->canvas().at(480, 3);
+    EXPECT_GT(sky.b, sky.r); // it is a sky
+    expect_framebuffer_shows_canvas(s, 37);
+    // The toolbox is drawn left of the canvas, not the desk colour.
+    const Layout& l = app->layout();
+    EXPECT_EQ(l.canvas.x, kToolboxWidth);
+    EXPECT_LE(r.x, l.canvas.x + l.canvas.width);
+    EXPECT_GE(r.x, l.canvas.x);
+}
+
+TEST_F(AppTest, InfoBarDescribesThePixelUnderTheCursor) {
+    const glm::dvec2 street = app->view().image_to_screen({480.5, 500.5});
+    move(street);
+    const std::string& text = app->pixel_text();
+    EXPECT_NE(text.find("x 480  y 500"), std::string::npos) << text;
+    EXPECT_NE(text.find("material Street"), std::string::npos) << text;
+    EXPECT_NE(text.find("world ("), std::string::npos) << text;
+    EXPECT_NE(text.find("plane "), std::string::npos) << text;
+    // The text is drawn: the info bar has light glyph pixels on its dark background.
+    const Screenshot s = app->capture_frame();
+    const ScreenRect bar = app->layout().info_bar;
+    int light = 0;
+    for (int y = int(bar.y); y < int(bar.y + bar.height); ++y)
+        for (int x = 0; x < 500; ++x)
+            light += pixel(s, x, y)[0] > 180;
+    EXPECT_GT(light, 100);
+    move(app->view().image_to_screen({480.5, 3.5}));
+    EXPECT_NE(app->pixel_text().find("depth none"), std::string::npos) << app->pixel_text();
+    park_cursor();
+    EXPECT_TRUE(app->pixel_text().empty());
+}
+
+TEST_F(AppTest, WheelZoomsAboutTheCursor) {
+    const glm::dvec2 cursor{811, 377};
+    const double z0 = app->view().zoom();
+    move(cursor);
+    const glm::dvec2 under = app->view().screen_to_image(cursor);
+    on_scroll(window, 0, ViewTransform::kStepsPerOctave);
+    app->frame();
+    EXPECT_DOUBLE_EQ(app->view().zoom(), 2 * z0);
+    EXPECT_NEAR(app->view().screen_to_image(cursor).x, under.x, 1e-9);
+    EXPECT_NEAR(app->view().screen_to_image(cursor).y, under.y, 1e-9);
+    expect_framebuffer_shows_canvas(shot(), 23);
+    // The limits: 1/16 shows the whole image small, in the middle of the desk.
+    move(cursor);
+    on_scroll(window, 0, -100);
+    app->frame();
+    EXPECT_DOUBLE_EQ(app->view().zoom(), ViewTransform::kMinZoom);
+    const Screenshot s = shot();
+    const ScreenRect vp = app->view().viewport();
+    const Rgb8 desk = display8({CanvasView::kDesk[0], CanvasView::kDesk[1], CanvasView::kDesk[2]});
+    EXPECT_TRUE(near(pixel(s, int(vp.x + 5), int(vp.y + 5)), desk, 1));
+    EXPECT_TRUE(near(pixel(s, int(vp.x + vp.width - 5), int(vp.y + vp.height - 5)), desk, 1));
+    move(cursor);
+    on_scroll(window, 0, 100);
+    app->frame();
+    EXPECT_DOUBLE_EQ(app->view().zoom(), ViewTransform::kMaxZoom);
+    expect_framebuffer_shows_canvas(shot(), 7);
+}
+
+TEST_F(AppTest, FitAndActualPixelsShortcuts) {
+    key(GLFW_KEY_1, kModCtrl);
+    EXPECT_EQ(app->view().zoom(), 1.0);
+    EXPECT_EQ(app->view().origin(), glm::round(app->view().origin()));
+    const Screenshot s = shot();
+    // At 100 % every window pixel is one image pixel.
+    const ScreenRect vp = app->view().viewport();
+    for (int y = int(vp.y); y < int(vp.y + vp.height); y += 13)
+        for (int x = int(vp.x); x < int(vp.x + vp.width); x += 13) {
+            if (app->view().image_rect().contains({x + 0.5, y + 0.5})) {
+                ASSERT_TRUE(near(pixel(s, x, y), expected_at(x, y))) << x << "," << y;
+            }
+        }
+    key(GLFW_KEY_0, kModCtrl);
+    EXPECT_TRUE(app->view().fitted());
+    EXPECT_DOUBLE_EQ(app->view().zoom(), app->view().fit_zoom());
+}
+
+TEST_F(AppTest, MiddleDragAndSpaceDragPan) {
+    key(GLFW_KEY_1, kModCtrl);
+    const Screenshot before = shot();
+    const glm::dvec2 o = app->view().origin();
+    drag(GLFW_MOUSE_BUTTON_MIDDLE, {700, 400}, {737, 377}, 5);
+    EXPECT_EQ(app->view().origin(), o + glm::dvec2(37, -23));
+    const Screenshot after = shot();
+    // The picture moved by exactly the drag: compare the shifted framebuffers.
+    for (int y = 200; y < 600; y += 7)
+        for (int x = 500; x < 1100; x += 7)
+            ASSERT_EQ(pixel(after, x + 37, y - 23), pixel(before, x, y)) << x << "," << y;
+    // Space held turns the left button into a pan, and paints nothing.
+    on_key(window, GLFW_KEY_SPACE, 0, GLFW_PRESS, 0);
+    drag(GLFW_MOUSE_BUTTON_LEFT, {737, 377}, {700, 400}, 5);
+    on_key(window, GLFW_KEY_SPACE, 0, GLFW_RELEASE, 0);
+    app->frame();
+    EXPECT_EQ(app->view().origin(), o);
+    EXPECT_FALSE(app->document()->can_undo());
+}
+
+TEST_F(AppTest, AStrokePaintsUnderTheCursorAndUndoRedoRestore) {
+    key(GLFW_KEY_1, kModCtrl);
+    app->ui().brush.colour = {1, 0, 0};
+    app->ui().brush.brush.radius = 6;
+    key(GLFW_KEY_B, 0);
+    const std::uint64_t uploaded = app->canvas_texture().uploaded_pixels();
+    const glm::dvec2 a{650, 300}, b{900, 420};
+    drag(GLFW_MOUSE_BUTTON_LEFT, a, b, 20);
+    const Document& d = *app->document();
+    EXPECT_EQ(d.operations().size(), 1u) << "one history entry per stroke";
+    EXPECT_TRUE(d.can_undo());
+    // Paint landed under the stroke...
+    const glm::dvec2 mid = (a + b) / 2.0;
+    for (const glm::dvec2 p : {a, mid, b}) {
+        const glm::dvec2 q = app->view().screen_to_image(p);
+        const Rgba c = d.canvas().at(int(q.x), int(q.y));
+        EXPECT_NEAR(c.r, 1, 1e-3);
+        EXPECT_NEAR(c.g, 0, 1e-3);
+    }
+    // ...and nowhere far from it.
+    const glm::dvec2 far = app->view().screen_to_image({650, 500});
+    EXPECT_EQ(d.canvas().at(int(far.x), int(far.y)), d.input().colour.at(int(far.x), int(far.y)));
+    // Only the tiles under the stroke were uploaded, frame after frame.
+    const std::uint64_t sent = app->canvas_texture().uploaded_pixels() - uploaded;
+    EXPECT_GT(sent, 0u);
+    EXPECT_LT(sent, 960u * 600u * 2u);
+    Screenshot s = shot();
+    EXPECT_TRUE(near(pixel(s, int(mid.x), int(mid.y)), {255, 0, 0}));
+    expect_framebuffer_shows_canvas(s, 11);
+
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(d.canvas(), d.input().colour);
+    s = shot();
+    EXPECT_TRUE(near(pixel(s, int(mid.x), int(mid.y)), expected_at(int(mid.x), int(mid.y))));
+    EXPECT_FALSE(near(pixel(s, int(mid.x), int(mid.y)), {255, 0, 0}, 30));
+
+    key(GLFW_KEY_Z, kModCtrl | kModShift);
+    const glm::dvec2 q = app->view().screen_to_image(mid);
+    EXPECT_NEAR(d.canvas().at(int(q.x), int(q.y)).r, 1, 1e-3);
+    EXPECT_TRUE(near(pixel(shot(), int(mid.x), int(mid.y)), {255, 0, 0}));
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(d.canvas(), d.input().colour);
+}
+
+TEST_F(AppTest, TheEraserBringsBackTheInput) {
+    key(GLFW_KEY_1, kModCtrl);
+    app->ui().brush.colour = {0, 0, 1};
+    drag(GLFW_MOUSE_BUTTON_LEFT, {700, 350}, {850, 350});
+    const Document& d = *app->document();
+    ASSERT_NE(d.canvas(), d.input().colour);
+    key(GLFW_KEY_E, 0);
+    EXPECT_EQ(app->ui().brush.tool, Tool::Eraser);
+    key(GLFW_KEY_RIGHT_BRACKET, 0);
+    key(GLFW_KEY_RIGHT_BRACKET, 0);
+    EXPECT_FLOAT_EQ(app->ui().brush.brush.radius, 12 * kBrushSizeStep * kBrushSizeStep);
+    app->ui().brush.brush.hardness = 1;
+    drag(GLFW_MOUSE_BUTTON_LEFT, {690, 350}, {860, 350}, 30);
+    // Not bit-exact: on its anti-aliased rim the eraser blends the input with itself,
+    // U·(1 − k) + U·k, which rounds in the last place.
+    EXPECT_LT(max_difference(d.canvas(), d.input().colour), 1e-6f)
+        << difference(d.canvas(), d.input().colour);
+    key(GLFW_KEY_Z, kModCtrl);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(d.canvas(), d.input().colour);
+    EXPECT_FALSE(d.can_undo());
+}
+
+TEST_F(AppTest, AFileThatFailsToLoadKeepsTheDocument) {
+    const Document* before = app->document();
+    const char* paths[] = {"/nonexistent/missing.epix.exr"};
+    on_drop(window, 1, paths);
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_EQ(app->document(), before);
+    EXPECT_EQ(app->document()->canvas(), app->document()->input().colour);
+    EXPECT_TRUE(app->status_is_error());
+    EXPECT_NE(app->status().find("missing.epix.exr"), std::string::npos) << app->status();
+    EXPECT_EQ(app->ui().error_popup, app->status());
+    app->frame();
+    EXPECT_TRUE(app->ui().error_popup_shown);
+    // The modal holds the mouse: a drag over the canvas paints nothing.
+    drag(GLFW_MOUSE_BUTTON_LEFT, {700, 350}, {850, 350});
+    EXPECT_FALSE(app->document()->can_undo());
+    // Enter dismisses it, through ImGui's keyboard path.
+    key(GLFW_KEY_ENTER, 0);
+    app->frame();
+    EXPECT_FALSE(app->ui().error_popup_shown);
+    EXPECT_TRUE(app->ui().error_popup.empty());
+    EXPECT_EQ(app->view().image_width(), 960);
+}
+
+TEST_F(AppTest, ADroppedFileReplacesTheDocument) {
+    const auto dir = std::filesystem::temp_directory_path() / "capriccio-gui-test";
+    std::filesystem::create_directories(dir);
+    const auto file = dir / "boxes.epix.exr";
+    save_epix(render_sample_scene("boxes", {.width = 320, .height = 200}), file);
+    const std::string path = file.string();
+    const char* paths[] = {path.c_str()};
+    on_drop(window, 1, paths);
+    ASSERT_TRUE(app->run_until_idle());
+    ASSERT_TRUE(app->document());
+    EXPECT_FALSE(app->status_is_error()) << app->status();
+    EXPECT_EQ(app->document()->canvas().width(), 320);
+    EXPECT_EQ(app->document_source().path, file);
+    EXPECT_TRUE(app->view().fitted());
+    EXPECT_EQ(app->view().image_width(), 320);
+    ASSERT_TRUE(app->geometry());
+    EXPECT_EQ(app->geometry()->width(), 320);
+    expect_framebuffer_shows_canvas(shot(), 17);
+}
+
+TEST_F(AppTest, InspectionViewsShowWhatThePixelsKnow) {
+    const Document& d = *app->document();
+    const Geometry* g = app->geometry();
+    ASSERT_TRUE(g);
+    for (ViewMode mode : {ViewMode::Depth, ViewMode::Materials, ViewMode::Normals, ViewMode::Planes,
+                          ViewMode::Edges}) {
+        SCOPED_TRACE(std::string(view_mode_label(mode)));
+        app->ui().view_mode = mode;
+        const Screenshot s = shot();
+        const Plane<Rgba> expected = view_mode_image(mode, d.input(), d.depth(), d.material(), g);
+        expect_framebuffer_shows(s, 19, expected, true);
+    }
+    app->ui().view_mode = ViewMode::Colour;
+    expect_framebuffer_shows_canvas(shot(), 41);
+}
+
+TEST_F(AppTest, ScriptModeWritesTheScreenshot) {
+    const auto out = std::filesystem::temp_directory_path() / "capriccio-gui-test" / "smoke.png";
+    std::filesystem::remove(out);
+    const std::string command = std::string("\"") + CAPRICCIO_APP + "\" --script \"" +
+                                CAPRICCIO_SOURCE_DIR + "/tests/gui/scripts/smoke.script\"" +
+                                " --screenshot \"" + out.string() + "\"";
+    ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    auto in = OIIO::ImageInput::open(out.string());
+    ASSERT_TRUE(in) << OIIO::geterror();
+    const OIIO::ImageSpec& spec = in->spec();
+    ASSERT_EQ(spec.width, 1280);
+    ASSERT_EQ(spec.height, 800);
+    std::vector<std::uint8_t> rgb(std::size_t(spec.width) * std::size_t(spec.height) * 3);
+    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, rgb.data()));
+    auto at = [&](int x, int y) {
+        const std::size_t i = (std::size_t(y) * std::size_t(spec.width) + std::size_t(x)) * 3;
+        return Rgb8{rgb[i], rgb[i + 1], rgb[i + 2]};
+    };
+    // The script painted with the default brush from (700, 300) to (900, 360) at 100 %.
+    const BrushState brush;
+    EXPECT_TRUE(near(at(800, 330), srgb8({brush.colour.r, brush.colour.g, brush.colour.b, 1})));
+    // Far from the stroke, the sample as this app shows it (same layout, same 100 % view).
+    key(GLFW_KEY_1, kModCtrl);
+    EXPECT_TRUE(near(at(700, 500), expected_at(700, 500)));
+}
+
+} // namespace
+} // namespace capriccio::app
