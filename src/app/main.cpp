@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
                    "Write the window as a PNG before exiting (after --script / --frames)");
     cli.add_option("--size", size, "Window size in screen units, e.g. --size 1280 800")
         ->expected(2);
+    bool interactive = false;
+    cli.add_flag("--interactive", interactive,
+                 "With --screenshot: take input until the window is closed, then write it");
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -41,13 +44,17 @@ int main(int argc, char** argv) {
             options.width = size[0];
             options.height = size[1];
         }
-        const bool unattended = !script.empty() || frames > 0 || !screenshot.empty();
+        const bool unattended =
+            !interactive && (!script.empty() || frames > 0 || !screenshot.empty());
         options.vsync = !unattended;
         // Read the script first: a typo should fail before a window opens.
         const auto steps = script.empty() ? std::vector<ScriptStep>{} : load_script(script);
         App app(options);
         if (!unattended) {
             app.run();
+            // What the window showed when it was closed (for tests driving it with real events).
+            if (!screenshot.empty())
+                write_screenshot(app.capture_frame(), screenshot);
             return 0;
         }
         app.run_until_idle();

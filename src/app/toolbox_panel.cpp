@@ -9,6 +9,12 @@
 namespace capriccio::app {
 namespace {
 
+/// Remembers where the last item was drawn, under `label`.
+void note_widget(UiState& ui, const char* label) {
+    const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
+    ui.widgets[label] = {lo.x, lo.y, hi.x - lo.x, hi.y - lo.y};
+}
+
 constexpr paint::PaintMode kBrushModes[] = {paint::PaintMode::Gouache,  paint::PaintMode::Ink,
                                             paint::PaintMode::Lighten,  paint::PaintMode::Darken,
                                             paint::PaintMode::Multiply, paint::PaintMode::Screen,
@@ -52,9 +58,11 @@ void view_section(UiState& ui, const PanelContext& context, std::vector<Command>
     ImGui::SameLine();
     if (ImGui::SmallButton("Fit"))
         commands.push_back({.kind = CommandKind::FitView});
+    note_widget(ui, "Fit");
     ImGui::SameLine();
     if (ImGui::SmallButton("100%"))
         commands.push_back({.kind = CommandKind::ActualPixels});
+    note_widget(ui, "100%");
     ImGui::SameLine();
     if (ImGui::SmallButton("-"))
         commands.push_back({.kind = CommandKind::ZoomOut});
@@ -63,12 +71,15 @@ void view_section(UiState& ui, const PanelContext& context, std::vector<Command>
         commands.push_back({.kind = CommandKind::ZoomIn});
 }
 
-void brush_section(BrushState& b, std::vector<Command>& commands) {
+void brush_section(UiState& ui, std::vector<Command>& commands) {
+    BrushState& b = ui.brush;
     if (ImGui::RadioButton("Brush (B)", b.tool == Tool::Brush))
         commands.push_back({.kind = CommandKind::SelectBrush});
+    note_widget(ui, "Brush (B)");
     ImGui::SameLine();
     if (ImGui::RadioButton("Eraser (E)", b.tool == Tool::Eraser))
         commands.push_back({.kind = CommandKind::SelectEraser});
+    note_widget(ui, "Eraser (E)");
     ImGui::BeginDisabled(b.tool == Tool::Eraser);
     const std::string mode(paint::paint_mode_name(b.mode));
     if (ImGui::BeginCombo("Mode", mode.c_str())) {
@@ -137,17 +148,19 @@ void locks_section(paint::LockSpec& locks, const PanelContext& context,
         commands.push_back({.kind = CommandKind::ReleaseAccumulation});
 }
 
-void history_section(const PanelContext& context, std::vector<Command>& commands) {
+void history_section(UiState& ui, const PanelContext& context, std::vector<Command>& commands) {
     const Document* d = context.document;
     ImGui::BeginDisabled(!d || !d->can_undo());
     if (ImGui::Button("Undo"))
         commands.push_back({.kind = CommandKind::Undo});
     ImGui::EndDisabled();
+    note_widget(ui, "Undo");
     ImGui::SameLine();
     ImGui::BeginDisabled(!d || !d->can_redo());
     if (ImGui::Button("Redo"))
         commands.push_back({.kind = CommandKind::Redo});
     ImGui::EndDisabled();
+    note_widget(ui, "Redo");
     if (d)
         ImGui::Text("%zu operations, %.1f MB of undo", d->operations().size(),
                     double(d->history_bytes()) / (1024.0 * 1024.0));
@@ -169,11 +182,11 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
         if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen))
             view_section(ui, context, commands);
         if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen))
-            brush_section(ui.brush, commands);
+            brush_section(ui, commands);
         if (ImGui::CollapsingHeader("Locks", ImGuiTreeNodeFlags_DefaultOpen))
             locks_section(ui.brush.locks, context, commands);
         if (ImGui::CollapsingHeader("History", ImGuiTreeNodeFlags_DefaultOpen))
-            history_section(context, commands);
+            history_section(ui, context, commands);
         ImGui::Separator();
         ImGui::TextDisabled("%.1f ms per frame", context.frame_ms);
         ImGui::PopItemWidth();

@@ -1,11 +1,13 @@
 #pragma once
 /// What the panels edit and show. Plain values; the App owns them.
+#include <map>
 #include <string>
 
 #include "brush_state.h"
 #include "capriccio/document/document.h"
 #include "capriccio/geometry/geometry.h"
 #include "view_mode.h"
+#include "view_transform.h"
 
 namespace capriccio::app {
 
@@ -17,6 +19,9 @@ struct UiState {
     std::string open_path{};        ///< the Open popup's text field
     std::string error_popup{};      ///< a message waiting to be shown in the error popup
     bool error_popup_shown = false; ///< the error popup was drawn in the last frame
+    /// Where some toolbox controls were drawn in the last frame, by label ("100%", "Fit",
+    /// "Brush (B)", "Eraser (E)", "Undo", "Redo"): for tests that click them.
+    std::map<std::string, ScreenRect> widgets{};
 };
 
 /// What the panels show about the application this frame.

@@ -1,6 +1,7 @@
 #include "io/exr_reader.h"
 
 #include "capriccio/core/error.h"
+#include "io/import_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -28,16 +29,7 @@ bool is_exr_file(const std::filesystem::path& path) {
 
 ExrReader::ExrReader(const std::filesystem::path& path) : m_path(path) {
     const std::string p = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-        throw FileError(p, "no such file");
-    if (std::filesystem::is_directory(path, ec))
-        throw FileError(p, "is a folder, not a file");
-    {
-        std::ifstream probe(path, std::ios::binary);
-        if (!probe)
-            throw FileError(p, "cannot be opened for reading");
-    }
+    check_readable_file(path);
     if (!is_exr_file(path))
         throw FormatError(p, "not an OpenEXR file");
     m_input = OIIO::ImageInput::open(p);

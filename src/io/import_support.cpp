@@ -4,8 +4,20 @@
 
 #include <cmath>
 #include <cstddef>
+#include <fstream>
 
 namespace capriccio::io {
+
+void check_readable_file(const std::filesystem::path& path) {
+    const std::string p = path.string();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+        throw FileError(p, "no such file");
+    if (std::filesystem::is_directory(path, ec))
+        throw FileError(p, "is a folder, not a file");
+    if (!std::ifstream(path, std::ios::binary))
+        throw FileError(p, "cannot be opened for reading");
+}
 
 void sanitize_depth(Plane<float>& depth, float background, LoadReport& report) {
     std::size_t nan = 0, negative = 0;

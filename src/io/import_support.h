@@ -10,6 +10,9 @@
 
 namespace capriccio::io {
 
+/// Throws FileError when `path` is missing, a folder, or cannot be opened for reading.
+void check_readable_file(const std::filesystem::path& path);
+
 /// Turns values that are not a surface into +inf: NaN, zero or negative values (reported in
 /// `report.warnings` with their count, as broken data), and values at or beyond `background`
 /// (a renderer's "no hit" marker such as Cycles' 1e10, not reported).

@@ -1,6 +1,7 @@
 #include "io/intrinsics_json.h"
 
 #include "capriccio/core/error.h"
+#include "io/import_support.h"
 
 #include <array>
 #include <cmath>
@@ -18,11 +19,8 @@ constexpr std::uintmax_t kMaxJsonBytes = 1 << 20;
 
 std::string read_text(const std::filesystem::path& path) {
     const std::string p = path.string();
+    check_readable_file(path);
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-        throw FileError(p, "no such file");
-    if (std::filesystem::is_directory(path, ec))
-        throw FileError(p, "is a folder, not a file");
     const std::uintmax_t size = std::filesystem::file_size(path, ec);
     if (!ec && size > kMaxJsonBytes)
         throw FormatError(p, "is " + std::to_string(size) +

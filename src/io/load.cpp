@@ -6,6 +6,7 @@
 #include "io/exr_import.h"
 #include "io/exr_reader.h"
 #include "io/image_depth_import.h"
+#include "io/import_support.h"
 
 #include <algorithm>
 #include <fstream>
@@ -24,13 +25,7 @@ std::string lower_extension(const std::filesystem::path& p) {
 
 LoadResult load(const std::filesystem::path& path, const LoadOptions& options) {
     const std::string p = path.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-        throw FileError(p, "no such file");
-    if (std::filesystem::is_directory(path, ec))
-        throw FileError(p, "is a folder, not a file");
-    if (!std::ifstream(path, std::ios::binary))
-        throw FileError(p, "cannot be opened for reading");
+    io::check_readable_file(path);
     const std::string ext = lower_extension(path);
     if (ext == ".epx" || ext == ".epp")
         throw FormatError(p, "Informatix Piranesi EPix (.epx/.epp) is a proprietary format with "

@@ -436,30 +436,106 @@ TEST_F(AppTest, InspectionViewsShowWhatThePixelsKnow) {
     expect_framebuffer_shows_canvas(shot(), 41);
 }
 
+/// An RGB PNG as 8-bit pixels; empty when it cannot be read.
+struct Png {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgb{};
+    Rgb8 at(int x, int y) const {
+        const std::size_t i = (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3;
+        return {rgb[i], rgb[i + 1], rgb[i + 2]};
+    }
+};
+
+Png read_png(const std::filesystem::path& path) {
+    Png png;
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in)
+        return png;
+    png.width = in->spec().width;
+    png.height = in->spec().height;
+    png.rgb.resize(std::size_t(png.width) * std::size_t(png.height) * 3);
+    if (!in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, png.rgb.data()))
+        png.rgb.clear();
+    return png;
+}
+
+std::filesystem::path scratch() {
+    const auto dir = std::filesystem::temp_directory_path() / "capriccio-gui-test";
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+TEST_F(AppTest, ToolboxControlsAnswerClicksThroughTheInputPath) {
+    auto click = [&](const std::string& label) {
+        ASSERT_TRUE(app->ui().widgets.count(label)) << label;
+        move(app->ui().widgets.at(label).centre());
+        on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+        app->frame();
+        on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+        app->frame();
+    };
+    click("100%");
+    EXPECT_EQ(app->view().zoom(), 1.0);
+    click("Eraser (E)");
+    EXPECT_EQ(app->ui().brush.tool, Tool::Eraser);
+    click("Brush (B)");
+    EXPECT_EQ(app->ui().brush.tool, Tool::Brush);
+    click("Fit");
+    EXPECT_TRUE(app->view().fitted());
+    EXPECT_FALSE(app->document()->can_undo()) << "a click on the toolbox painted";
+}
+
 TEST_F(AppTest, ScriptModeWritesTheScreenshot) {
-    const auto out = std::filesystem::temp_directory_path() / "capriccio-gui-test" / "smoke.png";
+    const auto out = scratch() / "smoke.png";
     std::filesystem::remove(out);
     const std::string command = std::string("\"") + CAPRICCIO_APP + "\" --script \"" +
                                 CAPRICCIO_SOURCE_DIR + "/tests/gui/scripts/smoke.script\"" +
                                 " --screenshot \"" + out.string() + "\"";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
-    auto in = OIIO::ImageInput::open(out.string());
-    ASSERT_TRUE(in) << OIIO::geterror();
-    const OIIO::ImageSpec& spec = in->spec();
-    ASSERT_EQ(spec.width, 1280);
-    ASSERT_EQ(spec.height, 800);
-    std::vector<std::uint8_t> rgb(std::size_t(spec.width) * std::size_t(spec.height) * 3);
-    ASSERT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, rgb.data()));
-    auto at = [&](int x, int y) {
-        const std::size_t i = (std::size_t(y) * std::size_t(spec.width) + std::size_t(x)) * 3;
-        return Rgb8{rgb[i], rgb[i + 1], rgb[i + 2]};
-    };
+    const Png png = read_png(out);
+    ASSERT_EQ(png.width, 1280);
+    ASSERT_EQ(png.height, 800);
+    ASSERT_FALSE(png.rgb.empty());
     // The script painted with the default brush from (700, 300) to (900, 360) at 100 %.
     const BrushState brush;
-    EXPECT_TRUE(near(at(800, 330), srgb8({brush.colour.r, brush.colour.g, brush.colour.b, 1})));
+    const Rgb8 paint = srgb8({brush.colour.r, brush.colour.g, brush.colour.b, 1});
+    EXPECT_TRUE(near(png.at(800, 330), paint));
     // Far from the stroke, the sample as this app shows it (same layout, same 100 % view).
     key(GLFW_KEY_1, kModCtrl);
-    EXPECT_TRUE(near(at(700, 500), expected_at(700, 500)));
+    EXPECT_TRUE(near(png.at(700, 500), expected_at(700, 500)));
+}
+
+TEST_F(AppTest, RealXEventsClickPaintAndUndo) {
+    if (std::system("command -v xdotool > /dev/null 2>&1") != 0)
+        GTEST_SKIP() << "xdotool is not installed";
+    // The other process draws the same toolbox: its 100% button is where ours is.
+    app->frame();
+    const glm::dvec2 button = app->ui().widgets.at("100%").centre();
+    const BrushState brush;
+    const Rgb8 paint = srgb8({brush.colour.r, brush.colour.g, brush.colour.b, 1});
+    key(GLFW_KEY_1, kModCtrl); // what the click does, so that expected_at() applies
+    for (const int undo : {0, 1}) {
+        SCOPED_TRACE(undo ? "with Ctrl+Z" : "without Ctrl+Z");
+        const auto out = scratch() / ("xdotool-" + std::to_string(undo) + ".png");
+        std::filesystem::remove(out);
+        const std::string command =
+            std::string("bash \"") + CAPRICCIO_SOURCE_DIR + "/tests/gui/xdotool_stroke.sh\" \"" +
+            CAPRICCIO_APP + "\" \"" + out.string() + "\" " + std::to_string(undo) + " " +
+            std::to_string(int(button.x)) + " " + std::to_string(int(button.y));
+        ASSERT_EQ(std::system(command.c_str()), 0) << command;
+        const Png png = read_png(out);
+        ASSERT_EQ(png.width, 1280);
+        ASSERT_FALSE(png.rgb.empty());
+        // The click made it 100 %: the picture matches ours pixel for pixel away from the stroke.
+        for (const glm::ivec2 p :
+             {glm::ivec2(700, 500), glm::ivec2(400, 150), glm::ivec2(1200, 650)})
+            EXPECT_TRUE(near(png.at(p.x, p.y), expected_at(p.x, p.y))) << p.x << "," << p.y;
+        // The stroke is there, or Ctrl+Z took it away.
+        if (undo)
+            EXPECT_TRUE(near(png.at(800, 330), expected_at(800, 330)));
+        else
+            EXPECT_TRUE(near(png.at(800, 330), paint));
+    }
 }
 
 } // namespace
