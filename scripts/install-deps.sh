@@ -8,7 +8,7 @@ packages=(
     libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev
     libgtest-dev libgmock-dev libbenchmark-dev
     libglfw3-dev libimgui-dev libstb-dev libgl-dev
-    xvfb xauth libgl1-mesa-dri
+    xvfb xauth libgl1-mesa-dri xdotool
 )
 missing=()
 for p in "${packages[@]}"; do
