@@ -54,7 +54,8 @@ target_link_libraries(capriccio-app PRIVATE capriccio_app_lib capriccio_options 
 if(CAPRICCIO_TESTS)
     find_package(GTest CONFIG REQUIRED)
     include(GoogleTest)
-    file(GLOB CAPRICCIO_GUI_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/gui/gui_*.cpp)
+    file(GLOB CAPRICCIO_GUI_TEST_SOURCES CONFIGURE_DEPENDS
+        ${PROJECT_SOURCE_DIR}/tests/gui/gui_*.cpp)
     file(GLOB CAPRICCIO_APP_TEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/gui/*.cpp)
     list(REMOVE_ITEM CAPRICCIO_APP_TEST_SOURCES ${CAPRICCIO_GUI_TEST_SOURCES})
 

@@ -111,7 +111,7 @@ void App::run_frame(bool capture) {
     draw_menu_bar(m_ui, context, commands);
     draw_toolbox(m_layout.toolbox, m_ui, context, commands);
     draw_info_bar(m_layout.info_bar, context);
-    draw_popups(m_ui, commands);
+    draw_popups(m_ui, context, commands);
     draw_brush_cursor();
     for (const Command& c : commands)
         execute(c);
@@ -219,6 +219,7 @@ void App::poll_jobs() {
             m_document->set_plane_ids(m_geometry->plane_id);
             m_document->set_orientation_ids(widened(m_geometry->orientation_id));
             m_inspection_shown.reset();
+            m_window.set_title("Capriccio - " + m_source.label());
             if (!m_status_is_error)
                 set_status("Opened " + m_source.label(), false);
         }
@@ -247,7 +248,8 @@ void App::install(OpenedDocument opened) {
     if (needs_geometry(m_ui.view_mode))
         m_ui.view_mode = ViewMode::Colour;
     m_view.set_image_size(w, h);
-    m_window.set_title("Capriccio - " + m_source.label());
+    // The title says when the document is fully ready (scripts driving the window wait for it).
+    m_window.set_title("Capriccio - " + m_source.label() + " - deriving geometry");
     std::string message = "Opened " + m_source.label() + "; deriving geometry...";
     if (!opened.warnings.empty())
         message += " (" + opened.warnings.front() +

@@ -27,7 +27,7 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
 /// The line under the canvas: the pixel under the cursor, then the status message.
 void draw_info_bar(const ScreenRect& area, const PanelContext& context);
 /// The Open popup and the error popup.
-void draw_popups(UiState& ui, std::vector<Command>& commands);
+void draw_popups(UiState& ui, const PanelContext& context, std::vector<Command>& commands);
 /// True while a popup (menu or modal) is open: the canvas then leaves the mouse alone.
 bool popup_open() noexcept;
 

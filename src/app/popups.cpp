@@ -5,7 +5,7 @@
 
 namespace capriccio::app {
 
-void draw_popups(UiState& ui, std::vector<Command>& commands) {
+void draw_popups(UiState& ui, const PanelContext& context, std::vector<Command>& commands) {
     if (ui.show_open_dialog) {
         ImGui::OpenPopup("Open");
         ui.show_open_dialog = false;
@@ -39,7 +39,8 @@ void draw_popups(UiState& ui, std::vector<Command>& commands) {
         if (ui.error_popup.empty())
             ImGui::CloseCurrentPopup();
         ImGui::TextUnformatted(ui.error_popup.c_str());
-        ImGui::TextDisabled("The current document is unchanged.");
+        if (context.document)
+            ImGui::TextDisabled("The current document is unchanged.");
         if (ImGui::Button("OK") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Enter)) ||
             ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) {
             ui.error_popup.clear();

@@ -54,7 +54,10 @@ void view_section(UiState& ui, const PanelContext& context, std::vector<Command>
         ImGui::EndCombo();
     }
     ImGui::TextWrapped("%s", std::string(view_mode_legend(ui.view_mode)).c_str());
-    ImGui::Text("Zoom %.1f%%", context.zoom * 100);
+    if (context.document)
+        ImGui::Text("Zoom %.1f%%", context.zoom * 100);
+    else
+        ImGui::TextDisabled("Zoom");
     ImGui::SameLine();
     if (ImGui::SmallButton("Fit"))
         commands.push_back({.kind = CommandKind::FitView});

@@ -522,14 +522,28 @@ TEST_F(AppTest, RealXEventsClickPaintAndUndo) {
             std::string("bash \"") + CAPRICCIO_SOURCE_DIR + "/tests/gui/xdotool_stroke.sh\" \"" +
             CAPRICCIO_APP + "\" \"" + out.string() + "\" " + std::to_string(undo) + " " +
             std::to_string(int(button.x)) + " " + std::to_string(int(button.y));
-        ASSERT_EQ(std::system(command.c_str()), 0) << command;
+        // Our own window hides meanwhile, so that it cannot take the other's pointer events.
+        glfwHideWindow(window);
+        const int status = std::system(command.c_str());
+        glfwShowWindow(window);
+        app->frame();
+        ASSERT_EQ(status, 0) << command;
         const Png png = read_png(out);
         ASSERT_EQ(png.width, 1280);
         ASSERT_FALSE(png.rgb.empty());
         // The click made it 100 %: the picture matches ours pixel for pixel away from the stroke.
-        for (const glm::ivec2 p :
-             {glm::ivec2(700, 500), glm::ivec2(400, 150), glm::ivec2(1200, 650)})
-            EXPECT_TRUE(near(png.at(p.x, p.y), expected_at(p.x, p.y))) << p.x << "," << p.y;
+        const ScreenRect r = app->view().image_rect();
+        const ScreenRect stroke{680, 280, 240, 100};
+        int mismatches = 0, checked = 0;
+        for (int y = int(r.y); y < int(r.y + r.height); y += 17)
+            for (int x = int(r.x); x < int(r.x + r.width); x += 17) {
+                if (stroke.contains({x, y}))
+                    continue;
+                mismatches += !near(png.at(x, y), expected_at(x, y));
+                ++checked;
+            }
+        EXPECT_GT(checked, 1000);
+        EXPECT_EQ(mismatches, 0);
         // The stroke is there, or Ctrl+Z took it away.
         if (undo)
             EXPECT_TRUE(near(png.at(800, 330), expected_at(800, 330)));

@@ -9,8 +9,12 @@ app=$1 out=$2 undo=$3 bx=$4 by=$5
 "$app" --interactive --screenshot "$out" --size 1280 800 &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true' EXIT
-# The title names the document once it is open.
-wid=$(timeout 60 xdotool search --sync --name 'Capriccio - city \(built-in sample\)' | head -n1)
+# This process's window (the test's own may have the same title), once its title says that the
+# document is open and its geometry derived.
+title='Capriccio - city \(built-in sample\)$'
+wid=$(timeout 60 xdotool search --sync --all --pid "$pid" --name "$title" | head -n1)
+# With no window manager, raise and focus it by hand: pointer and keys then reach it.
+xdotool windowraise "$wid"
 xdotool windowfocus --sync "$wid" 2>/dev/null || true
 xdotool mousemove --window "$wid" "$bx" "$by"
 sleep 0.2
