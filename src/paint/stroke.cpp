@@ -1,7 +1,7 @@
 #include "capriccio/paint/stroke.h"
 
+#include "capriccio/core/random.h"
 #include "capriccio/paint/surface.h"
-#include "paint/random.h"
 
 #include <algorithm>
 #include <cmath>
@@ -32,7 +32,7 @@ Dab make_dab(const Brush& brush, const StrokeSample& s, int index, std::uint64_t
             .space = brush.space,
             .index = index};
     if (brush.jitter > 0) {
-        DabRandom random(seed, std::uint64_t(index));
+        SplitMix64 random = random_stream(seed, std::uint64_t(index));
         // A uniform point in the unit disc, by angle and square-rooted radius.
         const double angle = 6.283185307179586 * random.uniform();
         const double r = std::sqrt(random.uniform()) * double(brush.jitter * radius_px);

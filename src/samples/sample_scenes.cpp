@@ -1,6 +1,7 @@
 #include "capriccio/samples/sample_scenes.h"
 
 #include "capriccio/core/error.h"
+#include "capriccio/core/random.h"
 #include "samples/sample_scene.h"
 
 #include <algorithm>
@@ -38,29 +39,6 @@ constexpr std::array kCatalogue{
     CatalogueEntry{"Marble", {{0.78f, 0.76f, 0.72f}}, {1.00f, 0.70f, 0.85f}},
     CatalogueEntry{"Lead", {{0.22f, 0.25f, 0.27f}}, {0.30f, 0.50f, 0.55f}},
     CatalogueEntry{"Water", {{0.03f, 0.08f, 0.10f}, 0.30f}, {0.05f, 0.25f, 0.90f}},
-};
-
-/// Deterministic, platform-independent random numbers (SplitMix64): the standard library's
-/// distributions differ between implementations.
-class Random {
-public:
-    explicit Random(std::uint64_t seed) : m_state(seed) {}
-    /// Uniform in [0, 1).
-    double uniform() noexcept {
-        std::uint64_t z = (m_state += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        z ^= z >> 31;
-        return double(z >> 11) * 0x1.0p-53;
-    }
-    double uniform(double lo, double hi) noexcept { return lo + (hi - lo) * uniform(); }
-    /// Uniform integer in [lo, hi].
-    int integer(int lo, int hi) noexcept {
-        return std::min(hi, lo + int(uniform() * double(hi - lo + 1)));
-    }
-
-private:
-    std::uint64_t m_state;
 };
 
 /// Collects primitives, dense material ids (in order of first use) and one object per primitive.
@@ -217,7 +195,7 @@ Scene courtyard(const SampleOptions& o) {
 /// camera to a domed building, with a tall building in the right foreground.
 Scene city(const SampleOptions& o) {
     Builder b("city");
-    Random rng(0x5eed'0000'0000ull ^ o.seed);
+    SplitMix64 rng(0x5eed'0000'0000ull ^ o.seed);
     constexpr double avenue = 8;   // half width of the avenue's roadway
     constexpr double street = 12;  // roadway of the other streets
     constexpr double block_x = 40; // block footprints, pavement included
