@@ -1,6 +1,7 @@
 #include "app.h"
 
 #include "capriccio/core/error.h"
+#include "capriccio/document/document_geometry.h"
 #include "capriccio/paint/dab_footprint.h"
 #include "gl.h"
 #include "glfw_callbacks.h"
@@ -30,12 +31,6 @@ std::optional<std::string> error_of(F&& f) {
         return std::string("unexpected error: ") + e.what();
     }
     return std::nullopt;
-}
-
-Plane<std::uint32_t> widened(const Plane<std::uint16_t>& ids) {
-    Plane<std::uint32_t> out(ids.width(), ids.height());
-    std::copy(ids.pixels().begin(), ids.pixels().end(), out.pixels().begin());
-    return out;
 }
 
 Operation release_operation() {
@@ -216,8 +211,7 @@ void App::poll_jobs() {
             set_status("Geometry: " + *failure, true);
         else if (derived->document == m_document) {
             m_geometry = std::make_unique<Geometry>(std::move(derived->geometry));
-            m_document->set_plane_ids(m_geometry->plane_id);
-            m_document->set_orientation_ids(widened(m_geometry->orientation_id));
+            attach_geometry(*m_document, *m_geometry);
             m_inspection_shown.reset();
             m_window.set_title("Capriccio - " + m_source.label());
             if (!m_status_is_error)
