@@ -14,9 +14,12 @@ option(CAPRICCIO_BENCHMARKS "Build the benchmarks" OFF)
 # can vectorise"); GCC's -O2 cost model ("very cheap") refuses row loops of unknown length, so
 # the dynamic model is asked for everywhere. Measured on the paint kernels: a locked dab went
 # from 44 to 15 us. The shipped binary keeps the x86-64 baseline (no -march).
+# Designated initialisers that leave members at their defaults are the style (effect and
+# parameter declarations), so -Wextra's missing-field-initializers is turned off.
 add_library(capriccio_options INTERFACE)
 target_compile_options(capriccio_options INTERFACE
-    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -fno-math-errno
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    -Wno-missing-field-initializers -fno-math-errno
     -ftree-vectorize -fvect-cost-model=dynamic
     $<$<BOOL:${CAPRICCIO_WERROR}>:-Werror>)
 target_compile_definitions(capriccio_options INTERFACE CAPRICCIO_VERSION="${PROJECT_VERSION}")
@@ -35,9 +38,10 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 
-# libcapriccio: the core, io and sample modules. Never includes OpenGL, GLFW or ImGui.
+# libcapriccio: the core, io, sample, geometry, paint, effect and document modules. Never includes OpenGL, GLFW or ImGui.
 file(GLOB CAPRICCIO_CORE_SOURCES CONFIGURE_DEPENDS
-    src/core/*.cpp src/geometry/*.cpp src/io/*.cpp src/samples/*.cpp src/paint/*.cpp src/document/*.cpp)
+    src/core/*.cpp src/geometry/*.cpp src/io/*.cpp src/samples/*.cpp src/paint/*.cpp src/effects/*.cpp
+    src/document/*.cpp)
 add_library(capriccio_core STATIC ${CAPRICCIO_CORE_SOURCES})
 target_include_directories(capriccio_core PUBLIC include PRIVATE src)
 target_link_libraries(capriccio_core

@@ -210,8 +210,8 @@ void App::poll_jobs() {
         if (const auto failure = error_of([&] { derived = m_geometry_job.take(); }))
             set_status("Geometry: " + *failure, true);
         else if (derived->document == m_document) {
-            m_geometry = std::make_unique<Geometry>(std::move(derived->geometry));
-            attach_geometry(*m_document, *m_geometry);
+            m_geometry = std::make_shared<const Geometry>(std::move(derived->geometry));
+            attach_geometry(*m_document, m_geometry);
             m_inspection_shown.reset();
             m_window.set_title("Capriccio - " + m_source.label());
             if (!m_status_is_error)

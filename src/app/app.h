@@ -102,7 +102,7 @@ private:
 
     std::shared_ptr<Document> m_document;
     DocumentSource m_source;
-    std::unique_ptr<Geometry> m_geometry;
+    std::shared_ptr<const Geometry> m_geometry;
     bool m_geometry_wanted = false;
     BackgroundJob<OpenedDocument> m_open_job;
     BackgroundJob<DerivedGeometry> m_geometry_job;

@@ -25,5 +25,7 @@ void add_sample_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_inspect_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_effects_command(CLI::App& app);
+void add_fill_command(CLI::App& app);
 
 } // namespace capriccio::cli

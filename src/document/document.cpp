@@ -1,6 +1,8 @@
 #include "capriccio/document/document.h"
 
 #include "capriccio/core/error.h"
+#include "capriccio/effects/effect.h"
+#include "capriccio/geometry/geometry.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/paint/colour_source.h"
 
@@ -32,6 +34,13 @@ void Document::set_plane_ids(std::optional<Plane<std::uint32_t>> ids) {
 void Document::set_orientation_ids(std::optional<Plane<std::uint32_t>> ids) {
     check_ids(ids, m_input, "orientation");
     m_orientation_ids = std::move(ids);
+}
+
+void Document::set_geometry(std::shared_ptr<const Geometry> geometry) {
+    if (geometry &&
+        (geometry->width() != m_input.width() || geometry->height() != m_input.height()))
+        throw ParameterError("the geometry does not have the image's size");
+    m_geometry = std::move(geometry);
 }
 
 paint::LockSources Document::lock_sources() const noexcept {
@@ -114,6 +123,19 @@ void Document::run(const Operation& op, Entry& entry) {
         if (!source)
             throw ParameterError("no checkpoint named '" + op.colour.checkpoint + "'");
         colour = std::make_unique<paint::ImageColour>(*source);
+        break;
+    }
+    case ColourKind::Effect: {
+        const effects::EffectContext context{
+            .input = m_input,
+            .canvas = m_canvas,
+            .depth = m_depth,
+            .material = m_material,
+            .geometry = m_geometry.get(),
+            .colour = {op.colour.flat.r, op.colour.flat.g, op.colour.flat.b},
+            .seed = op.seed,
+            .threads = m_settings.threads};
+        colour = effects::make_effect(op.colour.effect, context, op.colour.params);
         break;
     }
     }
@@ -230,6 +252,7 @@ Document Document::replayed() const {
     Document doc(m_input, m_settings);
     doc.m_plane_ids = m_plane_ids;
     doc.m_orientation_ids = m_orientation_ids;
+    doc.m_geometry = m_geometry;
     for (const Operation& op : operations())
         doc.apply(op);
     return doc;

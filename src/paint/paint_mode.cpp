@@ -26,6 +26,13 @@ std::string_view paint_mode_name(PaintMode mode) noexcept {
     return "unknown";
 }
 
+std::optional<PaintMode> parse_paint_mode(std::string_view name) noexcept {
+    for (int m = 0; m <= int(PaintMode::Restore); ++m)
+        if (paint_mode_name(PaintMode(m)) == name)
+            return PaintMode(m);
+    return std::nullopt;
+}
+
 namespace {
 
 /// The mode's target B(U, C) for one pixel, channels in u[0..4), c[0..4), b[0..4).

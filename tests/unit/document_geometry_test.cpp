@@ -34,7 +34,7 @@ bool pixel_changed(const Document& d, int x, int y) {
 
 TEST(DocumentGeometry, PlaneLockedStrokeAcrossPlanesPaintsOnlyTheFirst) {
     Document doc(render_sample_scene("boxes", {.width = 320, .height = 200}));
-    const Geometry g = attach_geometry(doc);
+    const Geometry& g = *attach_geometry(doc); // the document keeps it
     // Find a row that crosses at least two planes, and start the stroke on the first.
     for (int y = 190; y > 10; y -= 5) {
         std::set<std::uint32_t> planes;
@@ -68,7 +68,7 @@ TEST(DocumentGeometry, PlaneLockedStrokeAcrossPlanesPaintsOnlyTheFirst) {
 
 TEST(DocumentGeometry, OrientationFillPaintsEveryPlaneFacingThatWayAndNoOther) {
     Document doc(render_sample_scene("boxes", {.width = 320, .height = 200}));
-    const Geometry g = attach_geometry(doc);
+    const Geometry& g = *attach_geometry(doc); // the document keeps it
     // The bottom centre is the ground, facing up like the tops of the boxes.
     const int x = 160, y = 195;
     const std::uint16_t up = g.orientation_id.at(x, y);

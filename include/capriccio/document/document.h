@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,8 @@
 #include "capriccio/paint/lock.h"
 
 namespace capriccio {
+
+struct Geometry;
 
 struct DocumentSettings {
     /// Most bytes the undo history keeps; the oldest steps are dropped beyond it.
@@ -45,6 +48,10 @@ public:
     /// have the image's size; empty removes them.
     void set_plane_ids(std::optional<Plane<std::uint32_t>> ids);
     void set_orientation_ids(std::optional<Plane<std::uint32_t>> ids);
+    /// The derived geometry the effects read (normals, planes, edges); null removes it. Its size
+    /// must be the image's. See attach_geometry, which sets the ids with it.
+    void set_geometry(std::shared_ptr<const Geometry> geometry);
+    const Geometry* geometry() const noexcept { return m_geometry.get(); }
     /// The lock sources over the document's current planes.
     paint::LockSources lock_sources() const noexcept;
 
@@ -89,6 +96,7 @@ private:
     Plane<float> m_accumulation;
     Plane<float> m_scratch; ///< stroke alpha of strokes without the accumulation lock; zero
     std::optional<Plane<std::uint32_t>> m_plane_ids, m_orientation_ids;
+    std::shared_ptr<const Geometry> m_geometry;
     std::map<std::string, Plane<Rgba>> m_checkpoints;
     std::deque<Entry> m_entries;
     std::size_t m_cursor = 0; ///< entries [0, m_cursor) are applied

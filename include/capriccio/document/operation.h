@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "capriccio/core/colour.h"
+#include "capriccio/effects/parameter.h"
 #include "capriccio/paint/brush.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/paint/stroke.h"
@@ -19,17 +20,20 @@ enum class OperationKind {
     ReleaseAccumulation, ///< ends the accumulation lock: later strokes build up afresh
 };
 
-/// Where the paint's colour comes from; the effect library will add its effects here.
+/// Where the paint's colour comes from.
 enum class ColourKind {
     Flat,       ///< `flat` everywhere
     PickUp,     ///< the input image's own colour at each pixel (restore: from the input)
     Checkpoint, ///< the colour of checkpoint `checkpoint` (restore: from that checkpoint)
+    Effect,     ///< effect `effect` of the library with `params`; `flat` is its current colour
 };
 
 struct ColourSpec {
     ColourKind kind = ColourKind::Flat;
     Rgba flat{1, 1, 1, 1}; ///< straight scene-linear RGB; `a` scales the effect
     std::string checkpoint;
+    std::string effect;           ///< Effect: its registry name
+    effects::EffectParams params; ///< Effect: its parameters (defaults fill the rest)
     bool operator==(const ColourSpec&) const = default;
 };
 

@@ -1,5 +1,6 @@
 #pragma once
 /// How paint combines with the canvas under it.
+#include <optional>
 #include <string_view>
 
 #include "capriccio/core/colour.h"
@@ -22,6 +23,8 @@ enum class PaintMode {
 
 /// The mode's name, lower case ("gouache", ...), for recipes and messages.
 std::string_view paint_mode_name(PaintMode mode) noexcept;
+/// The mode named `name` (as paint_mode_name writes it), or nothing.
+std::optional<PaintMode> parse_paint_mode(std::string_view name) noexcept;
 
 /// Composites one row span in place: canvas[i] = mode(canvas[i], colour[i], effect[i]).
 /// Branch-free per pixel; `effect` is in [0, 1].

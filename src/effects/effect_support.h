@@ -1,0 +1,45 @@
+#pragma once
+// Small helpers shared by the effects' own files (internal to src/effects).
+#include <algorithm>
+#include <cstdint>
+#include <memory>
+
+#include "capriccio/core/colour.h"
+#include "capriccio/core/plane.h"
+#include "capriccio/effects/effect.h"
+
+namespace capriccio::effects {
+
+/// A premultiplied pixel as straight RGB (black where alpha is 0).
+inline Rgb straight(const Rgba& p) noexcept {
+    const float inv = p.a > 0.0f ? 1.0f / p.a : 0.0f;
+    return {p.r * inv, p.g * inv, p.b * inv};
+}
+
+/// Rec.709 luminance of straight linear RGB.
+inline float luminance(const Rgb& c) noexcept {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
+
+inline float lerp(float a, float b, float t) noexcept {
+    return a + (b - a) * t;
+}
+inline Rgb lerp(const Rgb& a, const Rgb& b, float t) noexcept {
+    return {lerp(a.r, b.r, t), lerp(a.g, b.g, t), lerp(a.b, b.b, t)};
+}
+
+/// A colour source that keeps its own copy of an image and returns it row by row.
+class OwnedImageColour final : public paint::ColourSource {
+public:
+    explicit OwnedImageColour(Plane<Rgba> image) : m_image(std::move(image)) {}
+    void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
+        const Rgba* row = m_image.row(y).data();
+        std::copy(row + x0, row + x1, out);
+    }
+    const Plane<Rgba>& image() const noexcept { return m_image; }
+
+private:
+    Plane<Rgba> m_image;
+};
+
+} // namespace capriccio::effects
