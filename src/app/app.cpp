@@ -13,6 +13,7 @@
 #include <utility>
 
 #include <GLFW/glfw3.h>
+#include <fmt/format.h>
 #include <imgui.h>
 
 namespace capriccio::app {
@@ -99,6 +100,8 @@ void App::run_frame(bool capture) {
     for (const Command& c : m_tools.take_commands())
         execute(c);
     m_painter.flush();
+    if (const auto pick = m_painter.take_pick())
+        pick_point(*pick);
     update_pixel_text();
 
     std::vector<Command> commands;
@@ -158,6 +161,16 @@ void App::execute(const Command& command) {
         break;
     case CommandKind::SelectEraser:
         m_ui.brush.tool = Tool::Eraser;
+        break;
+    case CommandKind::SelectFill:
+        m_ui.brush.tool = Tool::Fill;
+        break;
+    case CommandKind::PickPoint:
+        if (m_ui.brush.tool != Tool::PickPoint)
+            m_ui.brush.tool_before_pick = m_ui.brush.tool;
+        m_ui.brush.tool = Tool::PickPoint;
+        m_ui.brush.picking = command.argument;
+        set_status("Click the surface for " + command.argument, false);
         break;
     case CommandKind::BrushSmaller:
         scale_brush(m_ui.brush, 1 / kBrushSizeStep);
@@ -224,6 +237,23 @@ void App::poll_jobs() {
             return DerivedGeometry{document, derive_document_geometry(*document)};
         });
     }
+}
+
+void App::pick_point(const paint::StrokeSample& at) {
+    BrushState& b = m_ui.brush;
+    b.tool = b.tool_before_pick;
+    const int x = int(std::floor(at.x)), y = int(std::floor(at.y));
+    const Plane<float>& depth = m_document->depth();
+    if (x < 0 || y < 0 || x >= depth.width() || y >= depth.height() ||
+        !std::isfinite(depth.at(x, y))) {
+        set_status("No surface there to pick for " + b.picking, true);
+        return;
+    }
+    const glm::dvec3 p = m_document->input().camera.pixel_centre_world(x, y, depth.at(x, y));
+    b.effect_params[b.effect].set(b.picking, p);
+    set_status(
+        fmt::format("{} = {:.3f}, {:.3f}, {:.3f} (pixel {}, {})", b.picking, p.x, p.y, p.z, x, y),
+        false);
 }
 
 void App::install(OpenedDocument opened) {

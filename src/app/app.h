@@ -79,6 +79,8 @@ private:
     void start_open(DocumentSource source);
     void poll_jobs();
     void install(OpenedDocument opened);
+    /// Sets the Point parameter being picked to the surface under `at`, and restores the tool.
+    void pick_point(const paint::StrokeSample& at);
     void set_status(std::string message, bool error);
     void update_pixel_text();
     void update_inspection();

@@ -13,19 +13,43 @@ void scale_brush(BrushState& state, float factor) noexcept {
                    paper ? kMaxPaperRadius : kMaxPerspectiveRadius);
 }
 
-Operation stroke_operation(const BrushState& state, std::vector<paint::StrokeSample> samples,
-                           std::uint64_t seed) {
-    // Assigned field by field: Operation's strings have no default member initialisers, and a
-    // designated initialiser that leaves them out warns.
+const effects::EffectParams& current_params(const BrushState& state) {
+    static const effects::EffectParams none;
+    auto it = state.effect_params.find(state.effect);
+    return it == state.effect_params.end() ? none : it->second;
+}
+
+namespace {
+
+/// The colour, mode and locks of every operation the toolbox makes.
+Operation painting_operation(const BrushState& state, OperationKind kind, std::uint64_t seed) {
     Operation op;
-    op.kind = OperationKind::Stroke;
+    op.kind = kind;
     op.paint.mode = state.tool == Tool::Eraser ? paint::PaintMode::Erase : state.mode;
     op.paint.locks = state.locks;
-    op.colour.kind = ColourKind::Flat;
+    op.colour.kind = ColourKind::Effect;
+    op.colour.effect = state.effect;
+    op.colour.params = current_params(state);
     op.colour.flat = {state.colour.r, state.colour.g, state.colour.b, 1};
+    op.seed = seed;
+    return op;
+}
+
+} // namespace
+
+Operation fill_operation(const BrushState& state, float x, float y, std::uint64_t seed) {
+    Operation op = painting_operation(state, OperationKind::Fill, seed);
+    op.fill_x = x;
+    op.fill_y = y;
+    op.fill_opacity = state.fill_opacity;
+    return op;
+}
+
+Operation stroke_operation(const BrushState& state, std::vector<paint::StrokeSample> samples,
+                           std::uint64_t seed) {
+    Operation op = painting_operation(state, OperationKind::Stroke, seed);
     op.brush = state.brush;
     op.samples = std::move(samples);
-    op.seed = seed;
     return op;
 }
 

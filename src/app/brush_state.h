@@ -1,19 +1,27 @@
 #pragma once
 /// The brush the toolbox edits, and the document operation a stroke with it becomes.
 #include <cstdint>
+#include <map>
+#include <string>
 #include <vector>
 
 #include "capriccio/core/colour.h"
 #include "capriccio/core/rect.h"
 #include "capriccio/document/document.h"
 #include "capriccio/document/operation.h"
+#include "capriccio/effects/parameter.h"
 #include "capriccio/paint/brush.h"
 #include "capriccio/paint/lock.h"
 #include "capriccio/paint/paint_mode.h"
 
 namespace capriccio::app {
 
-enum class Tool { Brush, Eraser };
+enum class Tool {
+    Brush,     ///< strokes with the current effect
+    Eraser,    ///< strokes back to the input
+    Fill,      ///< a click fills what the locks select there with the current effect
+    PickPoint, ///< a click sets the Point parameter `BrushState::picking`, then the tool returns
+};
 
 /// Everything a stroke takes from the toolbox. Plain value.
 struct BrushState {
@@ -22,8 +30,20 @@ struct BrushState {
     Rgb colour{0.60f, 0.12f, 0.05f};                   ///< scene-linear
     paint::PaintMode mode = paint::PaintMode::Gouache; ///< for the brush; the eraser erases
     paint::LockSpec locks;
+    std::string effect = "colour"; ///< the effect of the brush and the fill
+    /// What the user set for each effect (keys left out take their defaults).
+    std::map<std::string, effects::EffectParams> effect_params{};
+    float fill_opacity = 1;
+    std::string picking{}; ///< PickPoint: the parameter a click sets
+    Tool tool_before_pick = Tool::Brush;
     bool operator==(const BrushState&) const = default;
 };
+
+/// The parameters the user set for the current effect.
+const effects::EffectParams& current_params(const BrushState& state);
+
+/// The fill operation of a click at image pixel coordinates (x, y).
+Operation fill_operation(const BrushState& state, float x, float y, std::uint64_t seed);
 
 /// The radius step of [ and ].
 inline constexpr float kBrushSizeStep = 1.25f;

@@ -14,6 +14,8 @@ enum class CommandKind {
     ZoomOut,        ///< Ctrl+-
     SelectBrush,    ///< B
     SelectEraser,   ///< E
+    SelectFill,     ///< F (Shift+F in Krita; Photoshop's G): the fill tool
+    PickPoint,      ///< the next click sets the current effect's Point parameter `argument`
     BrushSmaller,   ///< [
     BrushLarger,    ///< ]
     Open,           ///< opens `argument` (a file path) in the background

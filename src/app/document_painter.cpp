@@ -17,6 +17,14 @@ void DocumentPainter::set_document(Document* document) {
 void DocumentPainter::begin_stroke(const paint::StrokeSample& first) {
     if (!m_document)
         return;
+    if (m_brush.tool == Tool::PickPoint) {
+        m_pick = first;
+        return;
+    }
+    if (m_brush.tool == Tool::Fill) {
+        apply(fill_operation(m_brush, first.x, first.y, ++m_seed));
+        return;
+    }
     m_stroking = true;
     m_applied = false;
     m_pending = true;
@@ -114,6 +122,10 @@ void DocumentPainter::apply(const Operation& op) {
 
 Rect DocumentPainter::take_changed() noexcept {
     return std::exchange(m_changed, Rect{});
+}
+
+std::optional<paint::StrokeSample> DocumentPainter::take_pick() noexcept {
+    return std::exchange(m_pick, std::nullopt);
 }
 
 std::optional<std::string> DocumentPainter::take_error() {

@@ -13,7 +13,8 @@
 
 namespace capriccio::app {
 
-/// Paints strokes on the current document with the current brush, and undoes and redoes.
+/// Paints strokes on the current document with the current brush, and undoes and redoes. With
+/// the Fill tool a press fills at once; with PickPoint it only records where it was.
 ///
 /// The Document applies whole operations, so a stroke in progress is shown by re-applying it
 /// with every sample so far, once per frame (`flush`): undo the partial stroke, apply the longer
@@ -42,6 +43,8 @@ public:
     bool stroking() const noexcept { return m_stroking; }
     /// The canvas rectangle changed since the last call (empty when none).
     Rect take_changed() noexcept;
+    /// The image pixel of the last click with the PickPoint tool, once.
+    std::optional<paint::StrokeSample> take_pick() noexcept;
     /// The message of an operation the document refused since the last call (a plane lock
     /// without plane ids, say).
     std::optional<std::string> take_error();
@@ -59,6 +62,7 @@ private:
     std::uint64_t m_seed = 0;
     Rect m_changed;
     std::optional<std::string> m_error;
+    std::optional<paint::StrokeSample> m_pick;
 };
 
 } // namespace capriccio::app

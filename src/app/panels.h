@@ -1,5 +1,6 @@
 #pragma once
 /// The Dear ImGui panels around the canvas: menu bar, toolbox, info bar and the popups.
+#include <string>
 #include <vector>
 
 #include "command.h"
@@ -24,6 +25,10 @@ void draw_menu_bar(UiState& ui, const PanelContext& context, std::vector<Command
 /// The toolbox: document, view, tool, brush, locks, history.
 void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& context,
                   std::vector<Command>& commands);
+/// Remembers where the last ImGui item was drawn, under `label` (UiState::widgets).
+void note_widget(UiState& ui, const std::string& label);
+/// The toolbox's effect list and the current effect's parameters.
+void effect_section(UiState& ui, std::vector<Command>& commands);
 /// The line under the canvas: the pixel under the cursor, then the status message.
 void draw_info_bar(const ScreenRect& area, const PanelContext& context);
 /// The Open popup and the error popup.

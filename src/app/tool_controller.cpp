@@ -145,6 +145,10 @@ void ToolController::on_key(const InputEvent& e, const UiCapture& capture) {
         if (!repeat)
             command(CommandKind::SelectEraser);
         break;
+    case GLFW_KEY_F:
+        if (!repeat)
+            command(CommandKind::SelectFill);
+        break;
     case GLFW_KEY_LEFT_BRACKET:
         command(CommandKind::BrushSmaller);
         break;

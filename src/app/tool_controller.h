@@ -20,8 +20,8 @@ struct UiCapture {
 /// - left: a stroke (to the StrokeSink); with space held, a pan;
 /// - middle: a pan; wheel: zoom about the cursor; right: reserved for training the tool.
 /// Shortcuts (Photoshop / Krita): Ctrl+Z undo, Ctrl+Shift+Z and Ctrl+Y redo, Ctrl+0 fit, Ctrl+1
-/// 100 %, Ctrl+= / Ctrl+- zoom, Ctrl+O open, Ctrl+Q quit, B brush, E eraser, [ and ] brush size.
-/// A file dropped on the window is opened.
+/// 100 %, Ctrl+= / Ctrl+- zoom, Ctrl+O open, Ctrl+Q quit, B brush, E eraser, F fill, [ and ] brush
+/// size. A file dropped on the window is opened.
 class ToolController {
 public:
     /// `view` and `sink` must outlive the controller.

@@ -7,13 +7,13 @@
 #include <imgui.h>
 
 namespace capriccio::app {
-namespace {
 
-/// Remembers where the last item was drawn, under `label`.
-void note_widget(UiState& ui, const char* label) {
+void note_widget(UiState& ui, const std::string& label) {
     const ImVec2 lo = ImGui::GetItemRectMin(), hi = ImGui::GetItemRectMax();
     ui.widgets[label] = {lo.x, lo.y, hi.x - lo.x, hi.y - lo.y};
 }
+
+namespace {
 
 constexpr paint::PaintMode kBrushModes[] = {paint::PaintMode::Gouache,  paint::PaintMode::Ink,
                                             paint::PaintMode::Lighten,  paint::PaintMode::Darken,
@@ -83,6 +83,15 @@ void brush_section(UiState& ui, std::vector<Command>& commands) {
     if (ImGui::RadioButton("Eraser (E)", b.tool == Tool::Eraser))
         commands.push_back({.kind = CommandKind::SelectEraser});
     note_widget(ui, "Eraser (E)");
+    ImGui::SameLine();
+    if (ImGui::RadioButton("Fill (F)", b.tool == Tool::Fill))
+        commands.push_back({.kind = CommandKind::SelectFill});
+    note_widget(ui, "Fill (F)");
+    if (b.tool == Tool::PickPoint)
+        ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Click the picture to pick %s",
+                           b.picking.c_str());
+    if (b.tool == Tool::Fill)
+        ImGui::SliderFloat("Fill opacity", &b.fill_opacity, 0, 1, "%.2f");
     ImGui::BeginDisabled(b.tool == Tool::Eraser);
     const std::string mode(paint::paint_mode_name(b.mode));
     if (ImGui::BeginCombo("Mode", mode.c_str())) {
@@ -186,6 +195,8 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
             view_section(ui, context, commands);
         if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen))
             brush_section(ui, commands);
+        if (ImGui::CollapsingHeader("Effect", ImGuiTreeNodeFlags_DefaultOpen))
+            effect_section(ui, commands);
         if (ImGui::CollapsingHeader("Locks", ImGuiTreeNodeFlags_DefaultOpen))
             locks_section(ui.brush.locks, context, commands);
         if (ImGui::CollapsingHeader("History", ImGuiTreeNodeFlags_DefaultOpen))

@@ -20,7 +20,8 @@ struct UiState {
     std::string error_popup{};      ///< a message waiting to be shown in the error popup
     bool error_popup_shown = false; ///< the error popup was drawn in the last frame
     /// Where some toolbox controls were drawn in the last frame, by label ("100%", "Fit",
-    /// "Brush (B)", "Eraser (E)", "Undo", "Redo"): for tests that click them.
+    /// "Brush (B)", "Eraser (E)", "Fill (F)", "Undo", "Redo", "effect:NAME"): for tests that
+    /// click them.
     std::map<std::string, ScreenRect> widgets{};
 };
 

@@ -41,6 +41,7 @@ void Document::set_geometry(std::shared_ptr<const Geometry> geometry) {
         (geometry->width() != m_input.width() || geometry->height() != m_input.height()))
         throw ParameterError("the geometry does not have the image's size");
     m_geometry = std::move(geometry);
+    m_effect_cache = {}; // effects made with the old geometry
 }
 
 paint::LockSources Document::lock_sources() const noexcept {
@@ -125,20 +126,12 @@ void Document::run(const Operation& op, Entry& entry) {
         colour = std::make_unique<paint::ImageColour>(*source);
         break;
     }
-    case ColourKind::Effect: {
-        const effects::EffectContext context{
-            .input = m_input,
-            .canvas = m_canvas,
-            .depth = m_depth,
-            .material = m_material,
-            .geometry = m_geometry.get(),
-            .colour = {op.colour.flat.r, op.colour.flat.g, op.colour.flat.b},
-            .seed = op.seed,
-            .threads = m_settings.threads};
-        colour = effects::make_effect(op.colour.effect, context, op.colour.params);
+    case ColourKind::Effect: // made below, or taken from the cache
         break;
     }
-    }
+    const std::shared_ptr<const paint::ColourSource> effect =
+        op.colour.kind == ColourKind::Effect ? effect_source(op) : nullptr;
+    const paint::ColourSource& source = effect ? *effect : *colour;
     const bool accumulate = op.paint.locks.accumulation;
     std::vector<int> ids{int(DocumentPlane::Canvas)};
     if (accumulate)
@@ -154,7 +147,7 @@ void Document::run(const Operation& op, Entry& entry) {
                                   : op.samples.empty()           ? 0.0f
                                                                  : op.samples.front().y));
     Plane<float>& alpha = accumulate ? m_accumulation : m_scratch;
-    paint::CanvasSurface surface(m_input, sources, m_canvas, alpha, *colour, op.paint, &recorder);
+    paint::CanvasSurface surface(m_input, sources, m_canvas, alpha, source, op.paint, &recorder);
     if (op.kind == OperationKind::Stroke)
         paint::paint_stroke(surface, op.brush, op.samples, op.seed);
     else
@@ -170,6 +163,27 @@ void Document::run(const Operation& op, Entry& entry) {
     m_tile_pool_bytes = 0;
     for (const std::vector<std::byte>& d : m_tile_pool)
         m_tile_pool_bytes += d.capacity();
+}
+
+std::shared_ptr<const paint::ColourSource> Document::effect_source(const Operation& op) {
+    const std::uint64_t state = m_cursor == 0 ? 0 : m_entries[m_cursor - 1].serial;
+    EffectCache& c = m_effect_cache;
+    if (c.source && c.state == state && c.seed == op.seed && c.colour == op.colour)
+        return c.source;
+    const effects::EffectContext context{
+        .input = m_input,
+        .canvas = m_canvas,
+        .depth = m_depth,
+        .material = m_material,
+        .geometry = m_geometry.get(),
+        .colour = {op.colour.flat.r, op.colour.flat.g, op.colour.flat.b},
+        .seed = op.seed,
+        .threads = m_settings.threads};
+    c.source = effects::make_effect(op.colour.effect, context, op.colour.params);
+    c.state = state;
+    c.seed = op.seed;
+    c.colour = op.colour;
+    return c.source;
 }
 
 void Document::apply(const Operation& op) {
@@ -188,6 +202,7 @@ void Document::apply(const Operation& op) {
     m_entries.erase(m_entries.begin() + std::ptrdiff_t(m_cursor), m_entries.end());
     Entry entry;
     entry.op = op;
+    entry.serial = m_next_serial++;
     run(op, entry);
     m_entries.push_back(std::move(entry));
     m_history_bytes += m_entries.back().bytes;

@@ -127,5 +127,62 @@ TEST(BrushState, TheEraserErases) {
     EXPECT_EQ(stroke_operation(b, {}, 1).paint.mode, paint::PaintMode::Erase);
 }
 
+TEST(BrushState, OperationsCarryTheEffectAndItsParameters) {
+    BrushState b;
+    b.effect = "colour";
+    b.effect_params["colour"].set("pick_up", 0.25);
+    b.effect_params["other"].set("x", 1.0);
+    const Operation stroke = stroke_operation(b, {}, 3);
+    EXPECT_EQ(stroke.colour.kind, ColourKind::Effect);
+    EXPECT_EQ(stroke.colour.effect, "colour");
+    EXPECT_EQ(stroke.colour.params.number("pick_up"), 0.25);
+    EXPECT_FALSE(stroke.colour.params.has("x"));
+    b.fill_opacity = 0.5f;
+    const Operation fill = fill_operation(b, 10.5f, 20.5f, 4);
+    EXPECT_EQ(fill.kind, OperationKind::Fill);
+    EXPECT_EQ(fill.fill_opacity, 0.5f);
+    EXPECT_EQ(fill.fill_x, 10.5f);
+    EXPECT_EQ(fill.colour.params, stroke.colour.params);
+}
+
+TEST(DocumentPainter, AFillClickFillsWhatTheLocksSelectAsOneOperation) {
+    BrushState brush;
+    brush.tool = Tool::Fill;
+    brush.colour = {0, 0, 1};
+    brush.locks.material = true;
+    Document doc = small_document();
+    DocumentPainter painter(brush);
+    painter.set_document(&doc);
+    painter.begin_stroke({.x = 80.5f, .y = 95.5f}); // the ground under the boxes
+    painter.end_stroke();
+    ASSERT_EQ(doc.operations().size(), 1u);
+    EXPECT_EQ(doc.operations()[0].kind, OperationKind::Fill);
+    const std::uint32_t ground = doc.material().at(80, 95);
+    for (int y = 0; y < 100; ++y)
+        for (int x = 0; x < 160; ++x) {
+            const bool changed = !(doc.canvas().at(x, y) == doc.input().colour.at(x, y));
+            if (doc.material().at(x, y) != ground) {
+                ASSERT_FALSE(changed) << x << "," << y;
+            }
+        }
+    EXPECT_EQ(doc.canvas().at(80, 95), (Rgba{0, 0, 1, 1}));
+    EXPECT_FALSE(painter.take_changed().empty());
+}
+
+TEST(DocumentPainter, APickClickOnlyRecordsWhere) {
+    BrushState brush;
+    brush.tool = Tool::PickPoint;
+    Document doc = small_document();
+    DocumentPainter painter(brush);
+    painter.set_document(&doc);
+    painter.begin_stroke({.x = 40.5f, .y = 50.5f});
+    painter.end_stroke();
+    EXPECT_TRUE(doc.operations().empty());
+    const auto pick = painter.take_pick();
+    ASSERT_TRUE(pick);
+    EXPECT_EQ(pick->x, 40.5f);
+    EXPECT_FALSE(painter.take_pick());
+}
+
 } // namespace
 } // namespace capriccio::app

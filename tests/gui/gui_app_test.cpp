@@ -485,6 +485,45 @@ TEST_F(AppTest, ToolboxControlsAnswerClicksThroughTheInputPath) {
     EXPECT_FALSE(app->document()->can_undo()) << "a click on the toolbox painted";
 }
 
+TEST_F(AppTest, TheFillToolFillsTheLockedMaterialWithTheChosenEffect) {
+    auto click = [&](glm::dvec2 at) {
+        move(at);
+        on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+        app->frame();
+        on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+        app->frame();
+    };
+    ASSERT_TRUE(app->ui().widgets.count("Fill (F)"));
+    click(app->ui().widgets.at("Fill (F)").centre());
+    ASSERT_EQ(app->ui().brush.tool, Tool::Fill);
+    ASSERT_TRUE(app->ui().widgets.count("effect:colour"));
+    click(app->ui().widgets.at("effect:colour").centre());
+    EXPECT_EQ(app->ui().brush.effect, "colour");
+    app->ui().brush.colour = {0, 1, 0};
+    app->ui().brush.locks.material = true;
+    const glm::dvec2 street = app->view().image_to_screen({480.5, 560.5});
+    click(street);
+    const Document& d = *app->document();
+    ASSERT_EQ(d.operations().size(), 1u);
+    const std::uint32_t material = d.material().at(480, 560);
+    std::size_t filled = 0;
+    for (int y = 0; y < d.canvas().height(); ++y)
+        for (int x = 0; x < d.canvas().width(); ++x) {
+            const bool changed = !(d.canvas().at(x, y) == d.input().colour.at(x, y));
+            filled += changed;
+            if (d.material().at(x, y) != material) {
+                ASSERT_FALSE(changed) << "paint off the locked material at " << x << "," << y;
+            }
+        }
+    EXPECT_GT(filled, 10000u);
+    const Screenshot s = shot();
+    EXPECT_TRUE(near(pixel(s, int(street.x), int(street.y)), {0, 255, 0}));
+    expect_framebuffer_shows_canvas(s, 13);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(d.canvas(), d.input().colour);
+    key(GLFW_KEY_B, 0);
+}
+
 TEST_F(AppTest, ScriptModeWritesTheScreenshot) {
     const auto out = scratch() / "smoke.png";
     std::filesystem::remove(out);

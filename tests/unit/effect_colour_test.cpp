@@ -42,3 +42,23 @@ TEST(ColourEffect, MatchesGolden) {
                                  paint::PaintMode::Gouache, {.material = true}, 80, 90));
     test::expect_matches_golden(doc->canvas(), "effects/colour");
 }
+
+// The document keeps the last effect it made for the state it was made on (a stroke in progress
+// is undone and applied again every frame); a changed canvas below it must make it again.
+TEST(ColourEffect, PickUpFromTheCanvasFollowsTheHistoryUnderIt) {
+    auto doc = test::sample_document("boxes", 64, 40);
+    const Operation pick =
+        test::effect_fill("colour", {{"pick_up", 1.0}, {"from", std::string("canvas")}});
+    doc->apply(test::effect_fill("colour", {}, {1, 0, 0}));
+    doc->apply(pick);
+    EXPECT_EQ(doc->canvas().at(10, 10), (Rgba{1, 0, 0, 1}));
+    ASSERT_TRUE(doc->undo());
+    ASSERT_TRUE(doc->undo());
+    doc->apply(test::effect_fill("colour", {}, {0, 0, 1}));
+    doc->apply(pick);
+    EXPECT_EQ(doc->canvas().at(10, 10), (Rgba{0, 0, 1, 1}));
+    // And the same state again gives the same result as a fresh replay.
+    ASSERT_TRUE(doc->undo());
+    doc->apply(pick);
+    EXPECT_EQ(doc->canvas(), doc->replayed().canvas());
+}

@@ -78,6 +78,7 @@ public:
 private:
     struct Entry {
         Operation op;
+        std::uint64_t serial = 0; ///< unique among the entries ever applied
         TileSnapshot tiles;
         bool checkpoint_existed = false;
         Plane<Rgba> checkpoint_other; ///< the checkpoint's other version, for undo and redo
@@ -87,6 +88,7 @@ private:
     void swap_entry(Entry& entry);
     std::vector<PlaneBytes> planes_of(const std::vector<int>& ids);
     void drop_to_budget();
+    std::shared_ptr<const paint::ColourSource> effect_source(const Operation& op);
 
     EPix m_input;
     DocumentSettings m_settings;
@@ -97,6 +99,15 @@ private:
     Plane<float> m_scratch; ///< stroke alpha of strokes without the accumulation lock; zero
     std::optional<Plane<std::uint32_t>> m_plane_ids, m_orientation_ids;
     std::shared_ptr<const Geometry> m_geometry;
+    /// The last effect made, for the state of the document it was made on: a stroke in progress
+    /// is undone and applied again every frame, and must not remake a blur or a light each time.
+    struct EffectCache {
+        std::uint64_t state = ~std::uint64_t(0); ///< serial of the entry below the operation
+        ColourSpec colour;
+        std::uint64_t seed = 0;
+        std::shared_ptr<const paint::ColourSource> source;
+    } m_effect_cache;
+    std::uint64_t m_next_serial = 1;
     std::map<std::string, Plane<Rgba>> m_checkpoints;
     std::deque<Entry> m_entries;
     std::size_t m_cursor = 0; ///< entries [0, m_cursor) are applied
