@@ -3,6 +3,7 @@
 // library; errors propagate as capriccio::Error to main, which prints one line.
 #include <CLI/CLI.hpp>
 
+#include "capriccio/core/error.h"
 #include "capriccio/io/load.h"
 
 namespace capriccio::cli {
@@ -27,5 +28,6 @@ void add_inspect_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_effects_command(CLI::App& app);
 void add_fill_command(CLI::App& app);
+void add_palette_command(CLI::App& app);
 
 } // namespace capriccio::cli

@@ -1,5 +1,7 @@
 #include "capriccio/io/epix_file.h"
 
+#include "capriccio/io/atomic_file.h"
+
 #include "capriccio/core/error.h"
 #include "io/exr_reader.h"
 #include "io/import_support.h"
@@ -107,11 +109,6 @@ void add_coverage_channels(std::vector<OutChannel>& out, const IdCoverage& c,
     }
 }
 
-std::string temporary_sibling(const std::filesystem::path& path) {
-    std::random_device rd;
-    return path.string() + ".tmp-" + std::to_string(rd()) + ".exr";
-}
-
 } // namespace
 
 void save_epix(const EPix& epix, const std::filesystem::path& path) {
@@ -185,7 +182,7 @@ void save_epix(const EPix& epix, const std::filesystem::path& path) {
             std::memcpy(&data[i * n + c], src + i * channels[c].stride, 4);
     }
 
-    const std::string tmp = temporary_sibling(path);
+    const std::string tmp = temporary_sibling(path).string();
     auto out = OIIO::ImageOutput::create("openexr");
     if (!out)
         throw FileError(path.string(), "OpenEXR writer unavailable: " + OIIO::geterror());

@@ -1,5 +1,7 @@
 #include "capriccio/io/image_export.h"
 
+#include "capriccio/io/atomic_file.h"
+
 #include "capriccio/core/error.h"
 
 #include <OpenImageIO/imageio.h>
@@ -39,8 +41,7 @@ void save_display_image(const Plane<Rgba>& colour, const std::filesystem::path& 
             out[2] = to_byte(p.b + paper);
         }
     }
-    const std::string tmp = path.string() + ".tmp-" + std::to_string(std::random_device{}()) +
-                            path.extension().string();
+    const std::string tmp = temporary_sibling(path).string();
     auto out = OIIO::ImageOutput::create(path.string());
     if (!out)
         throw FileError(path.string(), "no writer for this file type (" + OIIO::geterror() + ")");
