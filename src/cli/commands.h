@@ -29,5 +29,6 @@ void add_export_command(CLI::App& app);
 void add_effects_command(CLI::App& app);
 void add_fill_command(CLI::App& app);
 void add_palette_command(CLI::App& app);
+void add_apply_command(CLI::App& app);
 
 } // namespace capriccio::cli

@@ -3,12 +3,14 @@
 #include "capriccio/core/error.h"
 #include "capriccio/document/document.h"
 #include "capriccio/document/document_geometry.h"
+#include "capriccio/document/recipe.h"
 #include "capriccio/effects/effect.h"
 #include "capriccio/io/epix_file.h"
 #include "capriccio/io/image_export.h"
 #include "commands.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <memory>
 
@@ -79,7 +81,7 @@ bool is_epix_output(const std::string& path) {
 
 void add_fill_command(CLI::App& app) {
     struct Args {
-        std::string input, output, effect = "colour", mode = "gouache";
+        std::string input, output, effect = "colour", mode = "gouache", record;
         std::vector<std::string> settings, locks;
         std::vector<double> colour{1, 1, 1}, at;
         double opacity = 1;
@@ -104,6 +106,8 @@ void add_fill_command(CLI::App& app) {
         ->delimiter(',')
         ->expected(2);
     c->add_option("--opacity", args->opacity, "0 to 1");
+    c->add_option("--record", args->record,
+                  "Append this fill to a recipe (created when absent) for `capriccio apply`");
     args->load.add_to(*c);
     c->callback([args] {
         const effects::EffectInfo* effect = effects::find_effect(args->effect);
@@ -139,7 +143,15 @@ void add_fill_command(CLI::App& app) {
         if (effect->needs_geometry || op.paint.locks.plane || op.paint.locks.orientation ||
             op.paint.locks.automatic)
             attach_geometry(doc);
-        doc.apply(op);
+        if (!args->record.empty()) {
+            Recipe recipe =
+                std::filesystem::exists(args->record) ? read_recipe(args->record) : Recipe{};
+            record_step(recipe, doc, op);
+            doc.apply(op); // before saving the recipe: a refused step is not recorded
+            save_recipe(recipe, args->record);
+        } else {
+            doc.apply(op);
+        }
         if (is_epix_output(args->output)) {
             EPix out = e;
             out.colour = doc.canvas();

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
     capriccio::cli::add_effects_command(app);
     capriccio::cli::add_fill_command(app);
     capriccio::cli::add_palette_command(app);
+    capriccio::cli::add_apply_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

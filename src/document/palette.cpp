@@ -2,11 +2,8 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/effects/effect.h"
-#include "capriccio/io/atomic_file.h"
+#include "capriccio/io/file_io.h"
 #include "json_codec.h"
-
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -101,18 +98,7 @@ PaletteRead parse_palette(const std::string& text, const std::string& source) {
 }
 
 PaletteRead read_palette(const std::filesystem::path& file) {
-    std::error_code ec;
-    const std::uintmax_t size = std::filesystem::file_size(file, ec);
-    if (ec)
-        throw FileError(file.string(), "cannot read the palette: " + ec.message());
-    if (size > kMaxPaletteBytes)
-        throw FormatError(file.string(), "too large for a palette");
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (!in)
-        throw FileError(file.string(), "cannot read the palette");
-    return parse_palette(text.str(), file.string());
+    return parse_palette(read_text_file(file, kMaxPaletteBytes, "palette"), file.string());
 }
 
 void save_palette(const Palette& palette, const std::filesystem::path& file) {

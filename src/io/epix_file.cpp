@@ -1,6 +1,6 @@
 #include "capriccio/io/epix_file.h"
 
-#include "capriccio/io/atomic_file.h"
+#include "capriccio/io/file_io.h"
 
 #include "capriccio/core/error.h"
 #include "io/exr_reader.h"

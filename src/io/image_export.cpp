@@ -1,6 +1,6 @@
 #include "capriccio/io/image_export.h"
 
-#include "capriccio/io/atomic_file.h"
+#include "capriccio/io/file_io.h"
 
 #include "capriccio/core/error.h"
 

@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 namespace capriccio::test {
@@ -14,9 +16,11 @@ inline std::filesystem::path shared_data() {
                                             : std::filesystem::path{};
 }
 
-/// A fresh scratch folder for one test, under the system temp folder.
+/// A fresh scratch folder for one test, under the system temp folder; per process, so that
+/// suites running at once (ctest -j, several checkouts) do not share it.
 inline std::filesystem::path scratch_dir(const std::string& name) {
-    auto p = std::filesystem::temp_directory_path() / ("capriccio-test-" + name);
+    auto p = std::filesystem::temp_directory_path() /
+             ("capriccio-test-" + std::to_string(::getpid()) + "-" + name);
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
     return p;

@@ -1,11 +1,13 @@
-#include "capriccio/io/atomic_file.h"
+#include "capriccio/io/file_io.h"
 
 #include "capriccio/core/error.h"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <random>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -34,6 +36,22 @@ void write_text_file_atomically(const std::filesystem::path& path, std::string_v
         throw FileError(path.string(),
                         std::string("cannot write: ") + (ok ? ec.message() : std::strerror(error)));
     }
+}
+
+std::string read_text_file(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                           const std::string& what) {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec)
+        throw FileError(path.string(), "cannot read the " + what + ": " + ec.message());
+    if (size > max_bytes)
+        throw FormatError(path.string(), "too large for a " + what);
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in)
+        throw FileError(path.string(), "cannot read the " + what);
+    return text.str();
 }
 
 } // namespace capriccio

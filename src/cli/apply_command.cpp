@@ -1,0 +1,112 @@
+// `capriccio apply INPUT RECIPE -o OUTPUT`: replays a recipe headless on one image or on a
+// sequence of frames (`frame.%04d.epix.exr` → `out.%04d.png`).
+#include "capriccio/core/error.h"
+#include "capriccio/document/document.h"
+#include "capriccio/document/document_geometry.h"
+#include "capriccio/document/recipe.h"
+#include "capriccio/io/epix_file.h"
+#include "capriccio/io/image_export.h"
+#include "commands.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <memory>
+#include <unistd.h>
+
+namespace capriccio::cli {
+namespace {
+
+bool is_sequence(const std::string& pattern) {
+    return pattern.find("%0") != std::string::npos;
+}
+
+/// `pattern` with its %0Nd replaced by `frame`.
+std::string frame_path(const std::string& pattern, int frame) {
+    const std::size_t at = pattern.find("%0");
+    const std::size_t end = pattern.find('d', at);
+    if (end == std::string::npos || end - at > 3)
+        throw ParameterError("a sequence pattern needs %0Nd (e.g. frame.%04d.epix.exr)");
+    const int digits = std::stoi(pattern.substr(at + 2, end - at - 2));
+    return pattern.substr(0, at) + fmt::format("{:0{}d}", frame, digits) + pattern.substr(end + 1);
+}
+
+/// A progress bar on a terminal, nothing when the output is a file or a pipe.
+void show_progress(const std::string& label, std::size_t done, std::size_t total) {
+    if (!::isatty(::fileno(stderr)) || total == 0)
+        return;
+    const int width = 30, filled = int(width * done / total);
+    fmt::print(stderr, "\r{} [{}{}] {}/{}", label, std::string(std::size_t(filled), '#'),
+               std::string(std::size_t(width - filled), '.'), done, total);
+    if (done == total)
+        fmt::print(stderr, "\n");
+}
+
+void save_result(const Document& doc, const std::string& output) {
+    if (output.ends_with(".epix.exr")) {
+        EPix out = doc.input();
+        out.colour = doc.canvas();
+        out.depth = doc.depth();
+        out.material = doc.material();
+        save_epix(out, output);
+    } else {
+        save_display_image(doc.canvas(), output);
+    }
+}
+
+} // namespace
+
+void add_apply_command(CLI::App& app) {
+    struct Args {
+        std::string input, recipe, output, anchor = "image";
+        int first = 1;
+        LoadFlags load;
+    };
+    auto args = std::make_shared<Args>();
+    CLI::App* c = app.add_subcommand("apply", "Replay a recipe on an image or a sequence");
+    c->add_option("input", args->input, "An image with depth, or a pattern frame.%04d.epix.exr")
+        ->required();
+    c->add_option("recipe", args->recipe, "The recipe (.json)")->required();
+    c->add_option("-o,--output", args->output,
+                  "PNG/JPEG/TIFF or .epix.exr (a pattern for sequences)")
+        ->required();
+    c->add_option("--anchor", args->anchor,
+                  "image: strokes by position, fills by material name (the same view); world: "
+                  "by their 3D points (another camera)");
+    c->add_option("--first", args->first, "The first frame number of a sequence");
+    args->load.add_to(*c);
+    c->callback([args] {
+        if (args->anchor != "image" && args->anchor != "world")
+            throw ParameterError("--anchor must be image or world");
+        const RecipeAnchor anchor =
+            args->anchor == "world" ? RecipeAnchor::World : RecipeAnchor::Image;
+        std::vector<std::string> warnings;
+        const Recipe recipe = read_recipe(args->recipe, &warnings);
+        for (const std::string& w : warnings)
+            fmt::print(stderr, "warning: {}\n", w);
+        const LoadOptions options = args->load.finish();
+        auto run = [&](const std::string& in, const std::string& out) {
+            Document doc(load_epix(in, options));
+            attach_geometry(doc);
+            apply_recipe(recipe, doc, anchor, [&](std::size_t done, std::size_t total) {
+                show_progress(std::filesystem::path(in).filename().string(), done, total);
+            });
+            save_result(doc, out);
+            fmt::print("wrote {} ({} steps)\n", out, recipe.steps.size());
+        };
+        if (!is_sequence(args->input)) {
+            run(args->input, args->output);
+            return;
+        }
+        if (!is_sequence(args->output))
+            throw ParameterError("a sequence needs an output pattern too (out.%04d.png)");
+        int frames = 0;
+        for (int f = args->first; std::filesystem::exists(frame_path(args->input, f));
+             ++f, ++frames)
+            run(frame_path(args->input, f), frame_path(args->output, f));
+        if (frames == 0)
+            throw FileError(frame_path(args->input, args->first), "no such frame");
+    });
+}
+
+} // namespace capriccio::cli
