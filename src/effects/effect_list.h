@@ -12,3 +12,5 @@ CAPRICCIO_EFFECT(colour)
 // Light, glow, blur, edges
 
 // Hatching and marks
+CAPRICCIO_EFFECT(hatching)
+CAPRICCIO_EFFECT(marks)
