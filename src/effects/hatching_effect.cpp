@@ -1,7 +1,9 @@
 // Image-space hatching (1995 paper, Fig 9): parallel anti-aliased lines of the current colour
 // that respond to the picture's tone by their weight, their spacing, or their direction.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <optional>
 #include <vector>
@@ -233,7 +235,15 @@ public:
                    float spacing, float thickness, float strength)
         : m_response(response), m_darkness(std::move(darkness)), m_coverage(std::move(coverage)),
           m_colour(colour), m_normal(normal), m_spacing(spacing), m_thickness(thickness),
-          m_strength(strength) {}
+          m_strength(strength) {
+        // The spacing response reads its level per pixel rather than taking logarithms there.
+        if (m_response == Response::Spacing) {
+            m_white = Plane<float>(m_darkness->width(), m_darkness->height());
+            float* white = m_white->data();
+            for (float& d : m_darkness->pixels())
+                spacing_level(d, d, *white++);
+        }
+    }
 
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
         const int n = x1 - x0;
@@ -269,38 +279,45 @@ public:
         case Response::Direction: // drawn from m_coverage above
             break;
         case Response::Spacing: {
-            const float* dark = m_darkness->row(y).data() + x0;
+            const float* level = m_darkness->row(y).data() + x0;
+            const float* white = m_white->row(y).data() + x0;
             for (int i = 0; i < n; ++i) {
                 const float u = float(x0 + i) * nx + row_phase;
                 out[i] = {m_colour.r, m_colour.g, m_colour.b,
-                          strength * spacing_coverage(u, dark[i], spacing, thickness)};
+                          strength * spacing_coverage(u, level[i], white[i], spacing, thickness)};
             }
             break;
         }
         }
     }
 
+    /// The spacing response's level for a darkness: log2 of the lines per `spacing` (0 at
+    /// mid-grey, 1 at black), and how much of the coarsest lines shows below its range.
+    static void spacing_level(float dark, float& level, float& white) noexcept {
+        level = std::clamp(std::log2(std::max(2.0f * dark, 1e-6f)), kCoarsest, kFinest - 1e-4f);
+        white = std::clamp(2.0f * dark / std::exp2(kCoarsest), 0.0f, 1.0f);
+    }
+
     /// Lines at `spacing` for mid-grey, twice as close per doubling of the darkness: the finer
     /// set's lines (between the coarser set's) fade in, so lines never move as the tone changes.
-    static float spacing_coverage(float u, float dark, float spacing, float w) noexcept {
-        const float level =
-            std::clamp(std::log2(std::max(2.0f * dark, 1e-6f)), kCoarsest, kFinest - 1e-4f);
+    static float spacing_coverage(float u, float level, float white, float spacing,
+                                  float w) noexcept {
         const float k = std::floor(level), fade = level - k;
-        const float scale = std::exp2(k); // lines per `spacing`
+        // 2^k from the exponent bits: k is a small integer, and this keeps the loop vectorised.
+        const float scale = std::bit_cast<float>((std::int32_t(k) + 127) << 23);
         const float uc = u * scale, sc = spacing / scale;
         const float coarse = lines_coverage(uc, sc, std::min(w, sc));
         const float fine = lines_coverage(uc + 0.5f, sc, std::min(w, 0.5f * sc));
-        // Below the coarsest level the last lines fade out towards white.
-        const float white = std::clamp(2.0f * dark / std::exp2(kCoarsest), 0.0f, 1.0f);
         return white * std::max(coarse, fade * fine);
     }
 
 private:
-    static constexpr float kCoarsest = -3.0f; ///< at most 8 × `spacing` apart
-    static constexpr float kFinest = 2.0f;    ///< at least `spacing` / 4 apart
+    static constexpr float kCoarsest = -3.0f; ///< in light tones, 8 × `spacing` apart
+    static constexpr float kFinest = 1.0f;    ///< at black, `spacing` / 2 apart
 
     Response m_response;
-    std::optional<Plane<float>> m_darkness;
+    std::optional<Plane<float>> m_darkness; ///< the spacing response: its level instead
+    std::optional<Plane<float>> m_white;    ///< the spacing response's fade towards white
     std::optional<Plane<float>> m_coverage; ///< the direction response's streamlines
     Rgb m_colour;
     glm::vec2 m_normal;
@@ -428,7 +445,7 @@ const EffectInfo& hatching_effect() {
                     .help = "ink coverage of a solid line"}},
         .create = make,
         .example = {"--set", "response=direction", "--set", "spacing=5", "--set", "thickness=1.1",
-                    "--colour", "0.02,0.02,0.03"},
+                    "--set", "smoothing=12", "--colour", "0.02,0.02,0.03"},
     };
     return info;
 }

@@ -191,7 +191,8 @@ const EffectInfo& marks_effect() {
                     .help = "how much a solid mark covers"}},
         .create = make,
         .needs_geometry = true,
-        .example = {"--set", "density=30", "--set", "length=16", "--set", "grain=0.4"},
+        .example = {"--set", "density=30", "--set", "length=18", "--set", "width=2.2", "--set",
+                    "grain=0.4", "--set", "variation=0.25"},
     };
     return info;
 }
