@@ -44,12 +44,78 @@ std::vector<float> gaussian_kernel(float sigma) {
     return k;
 }
 
+/// One box blur of radius r along rows (edges clamped): a running sum, O(1) per pixel.
+void box_rows(const Plane<float>& in, Plane<float>& out, int r, int threads) {
+    const int w = in.width();
+    parallel_for(
+        0, in.height(),
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const float* src = in.row(y).data();
+                float* dst = out.row(y).data();
+                double sum = 0;
+                for (int i = -r - 1; i < r; ++i)
+                    sum += src[std::clamp(i, 0, w - 1)];
+                for (int x = 0; x < w; ++x) {
+                    sum +=
+                        double(src[std::min(x + r, w - 1)]) - double(src[std::max(x - r - 1, 0)]);
+                    dst[x] = float(sum / double(2 * r + 1));
+                }
+            }
+        },
+        threads);
+}
+
+/// One box blur of radius r along columns: a running sum of whole rows.
+void box_columns(const Plane<float>& in, Plane<float>& out, int r, int threads) {
+    const int w = in.width(), h = in.height();
+    const float scale = 1.0f / float(2 * r + 1);
+    // Bands of columns, each with its own running sum.
+    parallel_for(
+        0, w,
+        [&](int x0, int x1) {
+            const int n = x1 - x0;
+            std::vector<double> sum(std::size_t(n), 0.0);
+            for (int i = -r - 1; i < r; ++i) {
+                const float* src = in.row(std::clamp(i, 0, h - 1)).data() + x0;
+                for (int x = 0; x < n; ++x)
+                    sum[std::size_t(x)] += src[x];
+            }
+            for (int y = 0; y < h; ++y) {
+                const float* add = in.row(std::min(y + r, h - 1)).data() + x0;
+                const float* drop = in.row(std::max(y - r - 1, 0)).data() + x0;
+                float* dst = out.row(y).data() + x0;
+                for (int x = 0; x < n; ++x) {
+                    sum[std::size_t(x)] += double(add[x]) - double(drop[x]);
+                    dst[x] = float(sum[std::size_t(x)]) * scale;
+                }
+            }
+        },
+        threads, 64);
+}
+
 } // namespace
 
 Plane<float> gaussian_blur(const Plane<float>& plane, float sigma, int threads) {
     if (!(sigma > 0.0f))
         return plane;
     const int w = plane.width(), h = plane.height();
+    if (sigma > 2.0f) {
+        // Three box blurs of equal width have the Gaussian's variance (within a rounding of
+        // the width) at a cost that does not grow with sigma.
+        const int r =
+            std::max(1, int(std::lround((std::sqrt(4.0f * sigma * sigma + 1.0f) - 1.0f) * 0.5f)));
+        Plane<float> a = plane, b(w, h);
+        for (int pass = 0; pass < 3; ++pass) {
+            box_rows(a, b, r, threads);
+            std::swap(a, b);
+        }
+        for (int pass = 0; pass < 3; ++pass) {
+            box_columns(a, b, r, threads);
+            std::swap(a, b);
+        }
+        return a;
+    }
     const std::vector<float> k = gaussian_kernel(sigma);
     const int radius = int(k.size() / 2);
     // Horizontal pass into `across`, vertical pass into `out`; rows are independent.
