@@ -8,6 +8,14 @@ CAPRICCIO_EFFECT(colour)
 // Textures in paper space and in perspective; thresholds
 
 // Solid textures; grading by depth and by height
+CAPRICCIO_EFFECT(stacked_planes)
+CAPRICCIO_EFFECT(noise)
+CAPRICCIO_EFFECT(wood)
+CAPRICCIO_EFFECT(marble)
+CAPRICCIO_EFFECT(fog)
+CAPRICCIO_EFFECT(mist)
+CAPRICCIO_EFFECT(halo)
+CAPRICCIO_EFFECT(height_grade)
 
 // Light, glow, blur, edges
 
