@@ -40,14 +40,10 @@ private:
     // background's +inf distance gives the far value, 1, unless the sky is to stay clear.
     void linear_row(const float* depth, const float* distance, int n, Rgba* out) const noexcept {
         const float strength = m_s.strength, sky = m_s.clear_sky ? 0.0f : strength;
-        const float near = m_s.near, scale = m_inv_span * strength;
+        const float near = m_s.near, inv_span = m_inv_span;
         const Rgb c = m_colour;
         for (int i = 0; i < n; ++i) {
-            // strength × clamp((d − near) / span), clamped after the product: GCC keeps a
-            // product of a clamp as a branch.
-            float a = (distance[i] - near) * scale;
-            a = std::max(a, 0.0f);
-            a = std::min(a, strength);
+            const float a = strength * clamp01((distance[i] - near) * inv_span);
             out[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
         }
     }
@@ -57,8 +53,8 @@ private:
         const float near = m_s.near, density = m_s.density;
         const Rgb c = m_colour;
         for (int i = 0; i < n; ++i) {
-            const float d = std::max(distance[i] - near, 0.0f);
-            const float a = strength - strength * exp_negative(-density * d);
+            // exp_negative takes positive arguments as 0: no clamp of d − near needed.
+            const float a = strength - strength * exp_negative(density * (near - distance[i]));
             out[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
         }
     }

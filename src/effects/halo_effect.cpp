@@ -21,15 +21,17 @@ public:
             const int n = std::min(k_row_chunk, x1 - c0);
             const float* depth = depth_row + c0;
             world_points(m_rays, y, c0, n, depth, px, py, pz);
+            // The falloff as a weighted sum rather than a branch, so that the loop vectorises.
+            const glm::vec3 c = m_centre;
+            const float inv_radius = m_inv_radius;
+            const float linear = m_falloff == Falloff::Linear ? 1.0f : 0.0f;
+            const float smooth = m_falloff == Falloff::Smooth ? 1.0f : 0.0f;
+            const float quadratic = m_falloff == Falloff::Quadratic ? 1.0f : 0.0f;
             for (int i = 0; i < n; ++i) {
-                const float dx = px[i] - m_centre.x, dy = py[i] - m_centre.y,
-                            dz = pz[i] - m_centre.z;
+                const float dx = px[i] - c.x, dy = py[i] - c.y, dz = pz[i] - c.z;
                 // 1 at the centre, 0 at the radius and beyond.
-                const float t =
-                    std::max(1.0f - std::sqrt(dx * dx + dy * dy + dz * dz) * m_inv_radius, 0.0f);
-                px[i] = m_falloff == Falloff::Linear   ? t
-                        : m_falloff == Falloff::Smooth ? t * t * (3.0f - 2.0f * t)
-                                                       : t * t;
+                const float t = clamp01(1.0f - std::sqrt(dx * dx + dy * dy + dz * dz) * inv_radius);
+                px[i] = linear * t + smooth * (t * t * (3.0f - 2.0f * t)) + quadratic * (t * t);
             }
             write_amounts(m_colour, m_strength, px, depth, n, out + (c0 - x0));
         }

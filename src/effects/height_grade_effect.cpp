@@ -21,10 +21,13 @@ public:
             const int n = std::min(k_row_chunk, x1 - c0);
             const float* depth = depth_row + c0;
             world_heights(m_rays, m_up, y, c0, n, depth, value);
+            // Rising or fading, linear or smooth, as arithmetic so that the loop vectorises.
+            const float low = m_low, inv_span = m_inv_span;
+            const float flip = m_rising ? 0.0f : 1.0f, smooth = m_smooth ? 1.0f : 0.0f;
             for (int i = 0; i < n; ++i) {
-                float t = clamp01((value[i] - m_low) * m_inv_span);
-                t = m_rising ? t : 1.0f - t;
-                value[i] = m_smooth ? t * t * (3.0f - 2.0f * t) : t;
+                float t = clamp01((value[i] - low) * inv_span);
+                t = flip + t * (1.0f - 2.0f * flip);
+                value[i] = t + smooth * (t * t * (3.0f - 2.0f * t) - t);
             }
             write_amounts(m_colour, m_strength, value, depth, n, out + (c0 - x0));
         }

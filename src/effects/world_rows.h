@@ -59,12 +59,17 @@ inline float where_hit(float depth, float value, float otherwise) noexcept {
     return out;
 }
 
-/// v clamped to [0, 1], written so that GCC vectorises it (std::clamp or a nested std::min of
-/// std::max stays a branch).
+/// v clamped to [0, 1] by integer operations on its bits (NaN gives 1), which GCC vectorises in
+/// any loop: std::clamp, std::min and std::max of floats stay branches in most (they differ
+/// from a comparison on NaN, and GCC will not if-convert a float comparison that may trap).
 inline float clamp01(float v) noexcept {
-    v = std::max(v, 0.0f);
-    v = std::min(v, 1.0f);
-    return v;
+    std::int32_t bits = float_bits(v);
+    bits &= ~(bits >> 31);                                     // negative: +0
+    const std::int32_t over = (float_bits(1.0f) - bits) >> 31; // above 1
+    bits = (bits & ~over) | (float_bits(1.0f) & over);
+    float out;
+    std::memcpy(&out, &bits, sizeof(out));
+    return out;
 }
 
 /// The viewing rays of a camera, precomputed for row kernels. Immutable; thread-safe.

@@ -114,7 +114,7 @@ TEST(StackedPlanes, AreTheSame3DPatternOnBothFacesOfEveryCorner) {
             if (g.crease.at(x, y) > 0) {
                 ++at_corners;
                 // The pixels across the corner: a line here is a line there too.
-                for (const auto [x2, y2] : {std::pair{x + 1, y}, std::pair{x, y + 1}})
+                for (const auto& [x2, y2] : {std::pair{x + 1, y}, std::pair{x, y + 1}})
                     if (g.plane_id.at(x2, y2) != g.plane_id.at(x, y) && f < thickness &&
                         a.at(x2, y2) > 0.9f)
                         ++lines_across;
@@ -182,8 +182,10 @@ TEST(NoiseTexture, IsDeterministicInRangeCentredAndTheNoiseOfTheWorldPoint) {
         for (int x = 0; x < 160; ++x)
             fsum += std::isfinite(doc->depth().at(x, y)) ? f.at(x, y) : 0.0f;
     EXPECT_NEAR(fsum / double(surface), 0.5, 0.06);
-    for (float v :
-         amounts(*doc, "noise", {{"kind", std::string("turbulence")}, {"contrast", 4.0}}).pixels())
+    // (Kept in a variable: a range-for over a temporary's pixels() would read freed memory.)
+    const Plane<float> turbulence =
+        amounts(*doc, "noise", {{"kind", std::string("turbulence")}, {"contrast", 4.0}});
+    for (float v : turbulence.pixels())
         ASSERT_TRUE(v >= 0.0f && v <= 1.0f);
 }
 
