@@ -27,5 +27,6 @@ void add_inspect_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_effects_command(CLI::App& app);
 void add_fill_command(CLI::App& app);
+void add_textures_command(CLI::App& app);
 
 } // namespace capriccio::cli

@@ -1,0 +1,265 @@
+// Texture images: power-of-two resampling, the mip-map pyramid, trilinear sampling with
+// wrapping, and the cache that finds a texture by built-in name or file path.
+#include "capriccio/effects/texture.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include <fmt/format.h>
+
+#include "capriccio/core/error.h"
+#include "capriccio/io/load.h"
+#include "texture_builtins.h"
+
+namespace capriccio::effects {
+namespace {
+
+/// Textures wider than this are reduced: a texture repeats, so more detail is never seen.
+constexpr int kMaxTextureSize = 2048;
+
+int power_of_two_size(int n) {
+    return std::min(kMaxTextureSize, int(std::bit_ceil(unsigned(std::max(1, n)))));
+}
+
+Rgba operator*(const Rgba& p, float k) noexcept {
+    return {p.r * k, p.g * k, p.b * k, p.a * k};
+}
+Rgba operator+(const Rgba& p, const Rgba& q) noexcept {
+    return {p.r + q.r, p.g + q.g, p.b + q.b, p.a + q.a};
+}
+
+/// Bilinear resampling with wrapping to `w × h` (the identity when the size is unchanged).
+template <class T>
+Plane<T> resample(const Plane<T>& src, int w, int h) {
+    if (src.width() == w && src.height() == h)
+        return src;
+    Plane<T> out(w, h);
+    const double sx = double(src.width()) / w, sy = double(src.height()) / h;
+    for (int y = 0; y < h; ++y) {
+        const double fy = (y + 0.5) * sy - 0.5;
+        const int y0 = int(std::floor(fy));
+        const float ty = float(fy - y0);
+        const int ya = (y0 % src.height() + src.height()) % src.height();
+        const int yb = (ya + 1) % src.height();
+        for (int x = 0; x < w; ++x) {
+            const double fx = (x + 0.5) * sx - 0.5;
+            const int x0 = int(std::floor(fx));
+            const float tx = float(fx - x0);
+            const int xa = (x0 % src.width() + src.width()) % src.width();
+            const int xb = (xa + 1) % src.width();
+            out.at(x, y) = (src.at(xa, ya) * (1 - tx) + src.at(xb, ya) * tx) * (1 - ty) +
+                           (src.at(xa, yb) * (1 - tx) + src.at(xb, yb) * tx) * ty;
+        }
+    }
+    return out;
+}
+
+/// The next level: the mean of each 2 × 2 block (2 × 1 once one side is a single texel).
+template <class T>
+Plane<T> halve(const Plane<T>& src) {
+    const int w = std::max(1, src.width() / 2), h = std::max(1, src.height() / 2);
+    const int dx = src.width() > 1 ? 1 : 0, dy = src.height() > 1 ? 1 : 0;
+    Plane<T> out(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int sx = x << dx, sy = y << dy;
+            out.at(x, y) = (src.at(sx, sy) + src.at(sx + dx, sy) + src.at(sx, sy + dy) +
+                            src.at(sx + dx, sy + dy)) *
+                           0.25f;
+        }
+    return out;
+}
+
+float luminance_of(const Rgba& p) noexcept {
+    return 0.2126f * p.r + 0.7152f * p.g + 0.0722f * p.b;
+}
+
+/// Bilinear weights and wrapped texel indices of (u, v) on a level of `w × h`.
+struct Bilinear {
+    int xa, xb, ya, yb;
+    float tx, ty;
+};
+inline Bilinear bilinear(float u, float v, int w, int h) noexcept {
+    const float fu = u - 0.5f, fv = v - 0.5f;
+    const float x0 = std::floor(fu), y0 = std::floor(fv);
+    const int mx = w - 1, my = h - 1;
+    const int xi = int(x0), yi = int(y0);
+    return {xi & mx, (xi + 1) & mx, yi & my, (yi + 1) & my, fu - x0, fv - y0};
+}
+
+/// The level of detail of a footprint, clamped to the pyramid.
+inline float level_of_detail(float footprint, int levels) noexcept {
+    const float lod = footprint > 1.0f ? std::log2(footprint) : 0.0f;
+    return std::min(lod, float(levels - 1));
+}
+
+/// Texel coordinates stay small: a wrapping texture does not care which repeat they are in,
+/// and floor() of a huge float has no fraction left.
+inline float reduce(float u, int size) noexcept {
+    if (std::fabs(u) < 1.0e6f)
+        return u;
+    return std::isfinite(u) ? std::fmod(u, float(size)) : 0.0f;
+}
+
+} // namespace
+
+std::shared_ptr<const Texture> Texture::grey(std::string name, const Plane<float>& values) {
+    auto t = std::shared_ptr<Texture>(new Texture());
+    t->m_name = std::move(name);
+    t->m_grey = true;
+    t->m_width = power_of_two_size(values.width());
+    t->m_height = power_of_two_size(values.height());
+    t->m_grey_levels.push_back(resample(values, t->m_width, t->m_height));
+    t->build_levels();
+    return t;
+}
+
+std::shared_ptr<const Texture> Texture::colour(std::string name, const Plane<Rgba>& pixels) {
+    auto t = std::shared_ptr<Texture>(new Texture());
+    t->m_name = std::move(name);
+    t->m_grey = false;
+    t->m_width = power_of_two_size(pixels.width());
+    t->m_height = power_of_two_size(pixels.height());
+    t->m_colour_levels.push_back(resample(pixels, t->m_width, t->m_height));
+    Plane<float> lum(t->m_width, t->m_height);
+    const auto src = t->m_colour_levels[0].pixels();
+    for (std::size_t i = 0; i < src.size(); ++i)
+        lum.pixels()[i] = luminance_of(src[i]);
+    t->m_grey_levels.push_back(std::move(lum));
+    t->build_levels();
+    return t;
+}
+
+void Texture::build_levels() {
+    while (m_grey_levels.back().width() > 1 || m_grey_levels.back().height() > 1) {
+        m_grey_levels.push_back(halve(m_grey_levels.back()));
+        if (!m_grey)
+            m_colour_levels.push_back(halve(m_colour_levels.back()));
+    }
+    m_mean = m_grey_levels.back().at(0, 0);
+}
+
+float Texture::sample_grey(float u, float v, float footprint) const noexcept {
+    const float lod = level_of_detail(footprint, levels());
+    const int l0 = int(lod);
+    const float tl = lod - float(l0);
+    u = reduce(u, m_width);
+    v = reduce(v, m_height);
+    auto at_level = [&](int l) {
+        const Plane<float>& p = m_grey_levels[std::size_t(l)];
+        const float k = std::ldexp(1.0f, -l);
+        const Bilinear b = bilinear(u * k, v * k, p.width(), p.height());
+        const float* ra = p.row(b.ya).data();
+        const float* rb = p.row(b.yb).data();
+        const float top = ra[b.xa] + (ra[b.xb] - ra[b.xa]) * b.tx;
+        const float bottom = rb[b.xa] + (rb[b.xb] - rb[b.xa]) * b.tx;
+        return top + (bottom - top) * b.ty;
+    };
+    const float a = at_level(l0);
+    return tl > 0.0f && l0 + 1 < levels() ? a + (at_level(l0 + 1) - a) * tl : a;
+}
+
+Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
+    if (m_grey) {
+        const float g = sample_grey(u, v, footprint);
+        return {g, g, g, 1.0f};
+    }
+    const float lod = level_of_detail(footprint, levels());
+    const int l0 = int(lod);
+    const float tl = lod - float(l0);
+    u = reduce(u, m_width);
+    v = reduce(v, m_height);
+    auto at_level = [&](int l) {
+        const Plane<Rgba>& p = m_colour_levels[std::size_t(l)];
+        const float k = std::ldexp(1.0f, -l);
+        const Bilinear b = bilinear(u * k, v * k, p.width(), p.height());
+        const Rgba top = p.at(b.xa, b.ya) * (1 - b.tx) + p.at(b.xb, b.ya) * b.tx;
+        const Rgba bottom = p.at(b.xa, b.yb) * (1 - b.tx) + p.at(b.xb, b.yb) * b.tx;
+        return top * (1 - b.ty) + bottom * b.ty;
+    };
+    const Rgba a = at_level(l0);
+    return tl > 0.0f && l0 + 1 < levels() ? a * (1 - tl) + at_level(l0 + 1) * tl : a;
+}
+
+const std::vector<std::string>& builtin_texture_names() {
+    static const std::vector<std::string> names = [] {
+        std::vector<std::string> n;
+        for (const BuiltinTexture& b : builtin_textures())
+            n.emplace_back(b.name);
+        return n;
+    }();
+    return names;
+}
+
+std::string_view builtin_texture_description(std::string_view name) noexcept {
+    for (const BuiltinTexture& b : builtin_textures())
+        if (b.name == name)
+            return b.description;
+    return {};
+}
+
+namespace {
+
+/// A user's image file: straight colour, grey when every pixel has R = G = B.
+std::shared_ptr<const Texture> load_texture_file(const std::string& path) {
+    EPix e;
+    try {
+        e = load_epix(path, {.strict = false});
+    } catch (const Error& error) {
+        throw ParameterError(fmt::format("texture '{}' cannot be read: {}", path, error.what()));
+    }
+    if (e.colour.empty())
+        throw ParameterError(fmt::format("texture '{}' has no pixels", path));
+    Plane<Rgba> straight(e.colour.width(), e.colour.height());
+    bool grey = true;
+    for (std::size_t i = 0; i < straight.size(); ++i) {
+        const Rgba p = e.colour.pixels()[i];
+        const float inv = p.a > 0.0f ? 1.0f / p.a : 0.0f;
+        const Rgba s{p.r * inv, p.g * inv, p.b * inv, p.a};
+        straight.pixels()[i] = s;
+        grey =
+            grey && std::fabs(s.r - s.g) <= 1e-6f && std::fabs(s.g - s.b) <= 1e-6f && p.a >= 1.0f;
+    }
+    if (!grey)
+        return Texture::colour(path, straight);
+    // A grey file's values are taken as they look (display levels), so a screen drawn in a
+    // paint program thresholds as drawn.
+    Plane<float> values(straight.width(), straight.height());
+    for (std::size_t i = 0; i < values.size(); ++i)
+        values.pixels()[i] = linear_to_srgb(std::clamp(straight.pixels()[i].g, 0.0f, 1.0f));
+    return Texture::grey(path, values);
+}
+
+} // namespace
+
+std::shared_ptr<const Texture> find_texture(std::string_view name) {
+    static std::mutex mutex;
+    static std::map<std::string, std::shared_ptr<const Texture>, std::less<>> cache;
+    const BuiltinTexture* builtin = nullptr;
+    for (const BuiltinTexture& b : builtin_textures())
+        if (b.name == name)
+            builtin = &b;
+    std::string key(name);
+    std::error_code ec;
+    if (!builtin) {
+        if (name.empty() || !std::filesystem::is_regular_file(key, ec))
+            throw ParameterError(fmt::format("no built-in texture named '{}' ({}) and no such "
+                                             "image file",
+                                             name, fmt::join(builtin_texture_names(), ", ")));
+        const auto stamp = std::filesystem::last_write_time(key, ec);
+        key += fmt::format("@{}", stamp.time_since_epoch().count());
+    }
+    // Generating or loading under the lock keeps one copy; it happens once per texture.
+    const std::lock_guard lock(mutex);
+    if (auto it = cache.find(key); it != cache.end())
+        return it->second;
+    auto texture = builtin ? builtin->make() : load_texture_file(std::string(name));
+    cache.emplace(key, texture);
+    return texture;
+}
+
+} // namespace capriccio::effects
