@@ -6,6 +6,8 @@
 CAPRICCIO_EFFECT(colour)
 
 // Textures in paper space and in perspective; thresholds
+CAPRICCIO_EFFECT(texture)
+CAPRICCIO_EFFECT(threshold)
 
 // Solid textures; grading by depth and by height
 

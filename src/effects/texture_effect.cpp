@@ -1,0 +1,158 @@
+// Texture: a texture image laid on the picture (paper space) or on the surfaces in perspective,
+// filtered by each pixel's footprint so that distant planes average instead of shimmering.
+#include "capriccio/core/error.h"
+#include "capriccio/effects/texture.h"
+#include "effect_support.h"
+#include "texture_mapping.h"
+
+#include <fmt/format.h>
+
+namespace capriccio::effects {
+namespace {
+
+/// How the texture's values become the paint.
+enum class Tint {
+    Multiply, ///< the current colour times the texture's colour (a grey texture shades it)
+    Own,      ///< the texture's own colours
+    Opacity,  ///< the current colour, where the texture is dark (`invert`: where light)
+};
+
+/// Pixels mapped at a time: the mapping's buffers live on the stack.
+constexpr int kChunk = 128;
+
+class TextureEffect final : public paint::ColourSource {
+public:
+    TextureEffect(const EffectContext& context, std::shared_ptr<const Texture> texture,
+                  const MappingSettings& mapping, Tint tint, bool invert, float strength)
+        : m_texture(std::move(texture)), m_mapper(context, mapping, m_texture->width()),
+          m_colour(context.colour), m_tint(tint), m_invert(invert), m_strength(strength) {}
+
+    void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
+        float u[kChunk], v[kChunk], fp[kChunk];
+        for (int c0 = x0; c0 < x1; c0 += kChunk) {
+            const int c1 = std::min(x1, c0 + kChunk);
+            m_mapper.map_row(y, c0, c1, u, v, fp);
+            Rgba* o = out + (c0 - x0);
+            if (m_texture->is_grey() || m_tint == Tint::Opacity)
+                grey_span(c1 - c0, u, v, fp, o);
+            else
+                colour_span(c1 - c0, u, v, fp, o);
+        }
+    }
+
+private:
+    void grey_span(int n, const float* u, const float* v, const float* fp, Rgba* o) const noexcept {
+        const Texture& t = *m_texture;
+        for (int i = 0; i < n; ++i) {
+            if (fp[i] < 0.0f) {
+                o[i] = {m_colour.r, m_colour.g, m_colour.b, 0.0f};
+                continue;
+            }
+            float g = t.sample_grey(u[i], v[i], fp[i]);
+            g = m_invert ? 1.0f - g : g;
+            switch (m_tint) {
+            case Tint::Multiply:
+                o[i] = {m_colour.r * g, m_colour.g * g, m_colour.b * g, m_strength};
+                break;
+            case Tint::Own:
+                o[i] = {g, g, g, m_strength};
+                break;
+            case Tint::Opacity:
+                o[i] = {m_colour.r, m_colour.g, m_colour.b, m_strength * (1.0f - g)};
+                break;
+            }
+        }
+    }
+
+    void colour_span(int n, const float* u, const float* v, const float* fp,
+                     Rgba* o) const noexcept {
+        const Texture& t = *m_texture;
+        for (int i = 0; i < n; ++i) {
+            if (fp[i] < 0.0f) {
+                o[i] = {m_colour.r, m_colour.g, m_colour.b, 0.0f};
+                continue;
+            }
+            Rgba c = t.sample_colour(u[i], v[i], fp[i]);
+            if (m_invert)
+                c = {1.0f - c.r, 1.0f - c.g, 1.0f - c.b, c.a};
+            if (m_tint == Tint::Multiply)
+                c = {m_colour.r * c.r, m_colour.g * c.g, m_colour.b * c.b, c.a};
+            o[i] = {c.r, c.g, c.b, m_strength * std::clamp(c.a, 0.0f, 1.0f)};
+        }
+    }
+
+    std::shared_ptr<const Texture> m_texture;
+    TextureMapper m_mapper;
+    Rgb m_colour;
+    Tint m_tint;
+    bool m_invert;
+    float m_strength;
+};
+
+std::unique_ptr<paint::ColourSource> make(const EffectContext& context,
+                                          const EffectParams& params) {
+    auto texture = find_texture(params.text("texture"));
+    const std::string& tint = params.text("tint");
+    const Tint t = tint == "multiply"  ? Tint::Multiply
+                   : tint == "own"     ? Tint::Own
+                   : tint == "opacity" ? Tint::Opacity
+                                       : (texture->is_grey() ? Tint::Multiply : Tint::Own);
+    return std::make_unique<TextureEffect>(context, std::move(texture), mapping_settings(params), t,
+                                           params.toggle("invert"),
+                                           float(params.number("strength")));
+}
+
+std::vector<ParamSpec> texture_params() {
+    std::vector<ParamSpec> p{
+        {.key = "texture",
+         .label = "Texture",
+         .type = ParamType::Texture,
+         .default_value = std::string("bricks"),
+         .help = "a built-in texture (bricks, stones, windows, hatch, cross-hatch, hatching, "
+                 "engraving, paper, noise) or the path of an image file"}};
+    for (ParamSpec& m : mapping_params("perspective", 1.0, 128.0))
+        p.push_back(std::move(m));
+    p.push_back({.key = "tint",
+                 .label = "Tint",
+                 .type = ParamType::Choice,
+                 .default_value = std::string("auto"),
+                 .help = "auto: a grey texture shades the current colour, a colour texture "
+                         "gives its own colours; multiply; own; opacity: the current colour "
+                         "where the texture is dark (windows painted light or dark)",
+                 .choices = {"auto", "multiply", "own", "opacity"}});
+    p.push_back({.key = "invert",
+                 .label = "Invert",
+                 .type = ParamType::Toggle,
+                 .default_value = false,
+                 .help = "uses the texture's negative: light and dark swap"});
+    p.push_back({.key = "strength",
+                 .label = "Strength",
+                 .min = 0,
+                 .max = 1,
+                 .ui_min = 0,
+                 .ui_max = 1,
+                 .default_value = 1.0,
+                 .help = "how much of the texture is painted; 0 paints nothing"});
+    return p;
+}
+
+} // namespace
+
+const EffectInfo& texture_effect() {
+    static const EffectInfo info{
+        .name = "texture",
+        .label = "Texture",
+        .category = "Texture",
+        .help = "A texture laid on the picture or, in perspective, on each surface at its world "
+                "size: bricks stay brick-sized at any distance, filtered so far planes do not "
+                "shimmer.",
+        .params = texture_params(),
+        .create = make,
+        .needs_geometry = true,
+        .example = {"--set", "texture=bricks", "--set", "size=2.5", "--colour", "0.75,0.36,0.24",
+                    "--lock", "material", "--at", "420,250"},
+    };
+    return info;
+}
+
+} // namespace capriccio::effects
