@@ -83,6 +83,8 @@ void add_fill_command(CLI::App& app) {
         std::vector<std::string> settings, locks;
         std::vector<double> colour{1, 1, 1}, at;
         double opacity = 1;
+        std::string grain;
+        double grain_strength = 0.5, grain_scale = 1, grain_contrast = 4;
         LoadFlags load;
     };
     auto args = std::make_shared<Args>();
@@ -104,6 +106,10 @@ void add_fill_command(CLI::App& app) {
         ->delimiter(',')
         ->expected(2);
     c->add_option("--opacity", args->opacity, "0 to 1");
+    c->add_option("--grain", args->grain, "A texture (paper, noise, or a file) the paint catches");
+    c->add_option("--grain-strength", args->grain_strength, "0 to 1 (with --grain; 0.5)");
+    c->add_option("--grain-scale", args->grain_scale, "Pixels per texel of the grain (1)");
+    c->add_option("--grain-contrast", args->grain_contrast, "Peaks against valleys (4)");
     args->load.add_to(*c);
     c->callback([args] {
         const effects::EffectInfo* effect = effects::find_effect(args->effect);
@@ -134,6 +140,10 @@ void add_fill_command(CLI::App& app) {
         op.colour.effect = effect->name;
         op.colour.flat = {float(args->colour[0]), float(args->colour[1]), float(args->colour[2]),
                           1.0f};
+        op.colour.grain = args->grain;
+        op.colour.grain_strength = args->grain.empty() ? 0.0f : float(args->grain_strength);
+        op.colour.grain_scale = float(args->grain_scale);
+        op.colour.grain_contrast = float(args->grain_contrast);
         for (const std::string& s : args->settings)
             parse_setting(*effect, s, e, op.colour.params);
         if (effect->needs_geometry || op.paint.locks.plane || op.paint.locks.orientation ||

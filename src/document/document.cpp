@@ -2,6 +2,7 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/effects/effect.h"
+#include "capriccio/effects/grain.h"
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/paint/colour_source.h"
@@ -139,6 +140,11 @@ void Document::run(const Operation& op, Entry& entry) {
         break;
     }
     }
+    if (!op.colour.grain.empty() && op.colour.grain_strength != 0.0f)
+        colour = effects::with_grain(std::move(colour), effects::find_texture(op.colour.grain),
+                                     {.strength = op.colour.grain_strength,
+                                      .scale = op.colour.grain_scale,
+                                      .contrast = op.colour.grain_contrast});
     const bool accumulate = op.paint.locks.accumulation;
     std::vector<int> ids{int(DocumentPlane::Canvas)};
     if (accumulate)

@@ -34,6 +34,12 @@ struct ColourSpec {
     std::string checkpoint;
     std::string effect;           ///< Effect: its registry name
     effects::EffectParams params; ///< Effect: its parameters (defaults fill the rest)
+    /// Grain (any kind): a texture whose height changes how readily the paint takes; none when
+    /// empty or when the strength is 0 (effects/grain.h).
+    std::string grain;
+    float grain_strength = 0; ///< [0, 1]
+    float grain_scale = 1;    ///< pixels per texel of the grain
+    float grain_contrast = 4; ///< how sharply peaks and valleys separate
     bool operator==(const ColourSpec&) const = default;
 };
 
