@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -78,6 +79,12 @@ float luminance_of(const Rgba& p) noexcept {
     return 0.2126f * p.r + 0.7152f * p.g + 0.0722f * p.b;
 }
 
+/// floor() as an integer without a libm call (baseline x86-64 has no rounding instruction).
+inline int floor_int(float x) noexcept {
+    const int i = int(x);
+    return i - (float(i) > x ? 1 : 0);
+}
+
 /// Bilinear weights and wrapped texel indices of (u, v) on a level of `w × h`.
 struct Bilinear {
     int xa, xb, ya, yb;
@@ -85,15 +92,28 @@ struct Bilinear {
 };
 inline Bilinear bilinear(float u, float v, int w, int h) noexcept {
     const float fu = u - 0.5f, fv = v - 0.5f;
-    const float x0 = std::floor(fu), y0 = std::floor(fv);
+    const int xi = floor_int(fu), yi = floor_int(fv);
     const int mx = w - 1, my = h - 1;
-    const int xi = int(x0), yi = int(y0);
-    return {xi & mx, (xi + 1) & mx, yi & my, (yi + 1) & my, fu - x0, fv - y0};
+    return {xi & mx, (xi + 1) & mx, yi & my, (yi + 1) & my, fu - float(xi), fv - float(yi)};
+}
+
+/// log2 to about 0.01 from the float's exponent and a quadratic in its mantissa: plenty for
+/// choosing mip levels, and continuous, so the blend between levels has no steps.
+inline float fast_log2(float x) noexcept {
+    const auto bits = std::bit_cast<std::uint32_t>(x);
+    const float e = float(int(bits >> 23) - 127);
+    const float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u) - 1.0f;
+    return e + m * (1.34655f - 0.34655f * m);
+}
+
+/// 2^-level, exactly.
+inline float level_scale(int level) noexcept {
+    return std::bit_cast<float>(std::uint32_t(127 - level) << 23);
 }
 
 /// The level of detail of a footprint, clamped to the pyramid.
 inline float level_of_detail(float footprint, int levels) noexcept {
-    const float lod = footprint > 1.0f ? std::log2(footprint) : 0.0f;
+    const float lod = footprint > 1.0f ? fast_log2(footprint) : 0.0f;
     return std::min(lod, float(levels - 1));
 }
 
@@ -151,7 +171,7 @@ float Texture::sample_grey(float u, float v, float footprint) const noexcept {
     v = reduce(v, m_height);
     auto at_level = [&](int l) {
         const Plane<float>& p = m_grey_levels[std::size_t(l)];
-        const float k = std::ldexp(1.0f, -l);
+        const float k = level_scale(l);
         const Bilinear b = bilinear(u * k, v * k, p.width(), p.height());
         const float* ra = p.row(b.ya).data();
         const float* rb = p.row(b.yb).data();
@@ -175,7 +195,7 @@ Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
     v = reduce(v, m_height);
     auto at_level = [&](int l) {
         const Plane<Rgba>& p = m_colour_levels[std::size_t(l)];
-        const float k = std::ldexp(1.0f, -l);
+        const float k = level_scale(l);
         const Bilinear b = bilinear(u * k, v * k, p.width(), p.height());
         const Rgba top = p.at(b.xa, b.ya) * (1 - b.tx) + p.at(b.xb, b.ya) * b.tx;
         const Rgba bottom = p.at(b.xa, b.yb) * (1 - b.tx) + p.at(b.xb, b.yb) * b.tx;
@@ -183,6 +203,51 @@ Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
     };
     const Rgba a = at_level(l0);
     return tl > 0.0f && l0 + 1 < levels() ? a * (1 - tl) + at_level(l0 + 1) * tl : a;
+}
+
+namespace {
+
+/// The samples along the major axis of a footprint, and the footprint each one filters.
+struct Anisotropy {
+    int samples;
+    float footprint;
+};
+inline Anisotropy anisotropy(float minor, float au, float av) noexcept {
+    const float major = std::sqrt(au * au + av * av);
+    if (!(major > minor) || major <= 1.0f)
+        return {1, std::max(minor, major)};
+    const float ratio = major / std::max(minor, 1e-6f);
+    const int n =
+        ratio >= float(Texture::kMaxAnisotropy) ? Texture::kMaxAnisotropy : int(ratio + 0.999f);
+    return {n, std::max(minor, major / float(n))};
+}
+
+} // namespace
+
+float Texture::sample_grey(float u, float v, float minor, float au, float av) const noexcept {
+    const Anisotropy a = anisotropy(minor, au, av);
+    if (a.samples == 1)
+        return sample_grey(u, v, a.footprint);
+    const float step = 1.0f / float(a.samples);
+    float sum = 0.0f;
+    for (int i = 0; i < a.samples; ++i) {
+        const float t = (float(i) + 0.5f) * step - 0.5f;
+        sum += sample_grey(u + au * t, v + av * t, a.footprint);
+    }
+    return sum * step;
+}
+
+Rgba Texture::sample_colour(float u, float v, float minor, float au, float av) const noexcept {
+    const Anisotropy a = anisotropy(minor, au, av);
+    if (a.samples == 1)
+        return sample_colour(u, v, a.footprint);
+    const float step = 1.0f / float(a.samples);
+    Rgba sum{0, 0, 0, 0};
+    for (int i = 0; i < a.samples; ++i) {
+        const float t = (float(i) + 0.5f) * step - 0.5f;
+        sum = sum + sample_colour(u + au * t, v + av * t, a.footprint);
+    }
+    return sum * step;
 }
 
 const std::vector<std::string>& builtin_texture_names() {

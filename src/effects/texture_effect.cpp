@@ -18,7 +18,7 @@ enum class Tint {
 };
 
 /// Pixels mapped at a time: the mapping's buffers live on the stack.
-constexpr int kChunk = 128;
+constexpr int kChunk = TextureMapper::kMaxRow;
 
 class TextureEffect final : public paint::ColourSource {
 public:
@@ -28,27 +28,27 @@ public:
           m_colour(context.colour), m_tint(tint), m_invert(invert), m_strength(strength) {}
 
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
-        float u[kChunk], v[kChunk], fp[kChunk];
+        TextureMapper::Footprints f;
         for (int c0 = x0; c0 < x1; c0 += kChunk) {
             const int c1 = std::min(x1, c0 + kChunk);
-            m_mapper.map_row(y, c0, c1, u, v, fp);
+            m_mapper.map_row(y, c0, c1, f);
             Rgba* o = out + (c0 - x0);
             if (m_texture->is_grey() || m_tint == Tint::Opacity)
-                grey_span(c1 - c0, u, v, fp, o);
+                grey_span(c1 - c0, f, o);
             else
-                colour_span(c1 - c0, u, v, fp, o);
+                colour_span(c1 - c0, f, o);
         }
     }
 
 private:
-    void grey_span(int n, const float* u, const float* v, const float* fp, Rgba* o) const noexcept {
+    void grey_span(int n, const TextureMapper::Footprints& f, Rgba* o) const noexcept {
         const Texture& t = *m_texture;
         for (int i = 0; i < n; ++i) {
-            if (fp[i] < 0.0f) {
+            if (f.minor[i] < 0.0f) {
                 o[i] = {m_colour.r, m_colour.g, m_colour.b, 0.0f};
                 continue;
             }
-            float g = t.sample_grey(u[i], v[i], fp[i]);
+            float g = t.sample_grey(f.u[i], f.v[i], f.minor[i], f.au[i], f.av[i]);
             g = m_invert ? 1.0f - g : g;
             switch (m_tint) {
             case Tint::Multiply:
@@ -64,15 +64,14 @@ private:
         }
     }
 
-    void colour_span(int n, const float* u, const float* v, const float* fp,
-                     Rgba* o) const noexcept {
+    void colour_span(int n, const TextureMapper::Footprints& f, Rgba* o) const noexcept {
         const Texture& t = *m_texture;
         for (int i = 0; i < n; ++i) {
-            if (fp[i] < 0.0f) {
+            if (f.minor[i] < 0.0f) {
                 o[i] = {m_colour.r, m_colour.g, m_colour.b, 0.0f};
                 continue;
             }
-            Rgba c = t.sample_colour(u[i], v[i], fp[i]);
+            Rgba c = t.sample_colour(f.u[i], f.v[i], f.minor[i], f.au[i], f.av[i]);
             if (m_invert)
                 c = {1.0f - c.r, 1.0f - c.g, 1.0f - c.b, c.a};
             if (m_tint == Tint::Multiply)
@@ -149,8 +148,8 @@ const EffectInfo& texture_effect() {
         .params = texture_params(),
         .create = make,
         .needs_geometry = true,
-        .example = {"--set", "texture=bricks", "--set", "size=2.5", "--colour", "0.75,0.36,0.24",
-                    "--lock", "material", "--at", "420,250"},
+        .example = {"--set", "texture=bricks", "--set", "size=2.5", "--colour", "1,0.62,0.5",
+                    "--mode", "multiply", "--lock", "material", "--at", "420,250"},
     };
     return info;
 }

@@ -202,26 +202,36 @@ TextureMapper::Projective TextureMapper::plane_map(const glm::dvec3& normal, dou
 
 namespace {
 
-/// Evaluates a projective map at pixel centre (px, py): texels and footprint.
-inline void evaluate(const TextureMapper::Projective& h, float px, float py, float& u, float& v,
-                     float& footprint) noexcept {
+/// Evaluates a projective map at pixel centre (px, py) into footprint i.
+inline void evaluate(const TextureMapper::Projective& h, float px, float py,
+                     TextureMapper::Footprints& f, int i) noexcept {
     const float w = h.hw[0] * px + h.hw[1] * py + h.hw[2];
     const float inv = 1.0f / w;
-    u = (h.hu[0] * px + h.hu[1] * py + h.hu[2]) * inv;
-    v = (h.hv[0] * px + h.hv[1] * py + h.hv[2]) * inv;
+    const float u = (h.hu[0] * px + h.hu[1] * py + h.hu[2]) * inv;
+    const float v = (h.hv[0] * px + h.hv[1] * py + h.hv[2]) * inv;
+    // The derivatives of (u, v) along x and y: the pixel's footprint is the parallelogram they
+    // span; its major axis is the longer, its minor width the area over that length.
     const float ux = (h.hu[0] - u * h.hw[0]) * inv, uy = (h.hu[1] - u * h.hw[1]) * inv;
     const float vx = (h.hv[0] - v * h.hw[0]) * inv, vy = (h.hv[1] - v * h.hw[1]) * inv;
-    footprint = std::sqrt(std::max(ux * ux + vx * vx, uy * uy + vy * vy));
+    const float lx = ux * ux + vx * vx, ly = uy * uy + vy * vy;
+    const bool along_x = lx >= ly;
+    const float major = std::sqrt(along_x ? lx : ly);
+    f.u[i] = u, f.v[i] = v;
+    f.au[i] = along_x ? ux : uy, f.av[i] = along_x ? vx : vy;
+    f.minor[i] = major > 0.0f ? std::fabs(ux * vy - uy * vx) / major : 0.0f;
+}
+
+inline void no_surface(TextureMapper::Footprints& f, int i) noexcept {
+    f.u[i] = f.v[i] = f.au[i] = f.av[i] = 0.0f, f.minor[i] = -1.0f;
 }
 
 } // namespace
 
-void TextureMapper::map_row(int y, int x0, int x1, float* u, float* v,
-                            float* footprint) const noexcept {
+void TextureMapper::map_row(int y, int x0, int x1, Footprints& f) const noexcept {
     const float py = float(y) + 0.5f;
     if (m_settings.mapping == TextureMapping::Paper) {
         for (int x = x0; x < x1; ++x)
-            evaluate(m_planes[0], float(x) + 0.5f, py, u[x - x0], v[x - x0], footprint[x - x0]);
+            evaluate(m_planes[0], float(x) + 0.5f, py, f, x - x0);
         return;
     }
     const float* depth = m_depth->row(y).data();
@@ -231,19 +241,19 @@ void TextureMapper::map_row(int y, int x0, int x1, float* u, float* v,
         const float d = depth[x];
         const std::uint32_t id = ids[x];
         if (!(d > 0.0f && d < INFINITY)) {
-            u[i] = v[i] = 0.0f, footprint[i] = -1.0f;
+            no_surface(f, i);
         } else if (id != 0 && id < m_planes.size()) {
-            evaluate(m_planes[id], float(x) + 0.5f, py, u[i], v[i], footprint[i]);
+            evaluate(m_planes[id], float(x) + 0.5f, py, f, i);
         } else {
             // A curved surface: the plane tangent at this pixel.
             const glm::dvec3 n = m_geometry->normal.at(x, y);
             if (glm::dot(n, n) < 0.5) {
-                u[i] = v[i] = 0.0f, footprint[i] = -1.0f;
+                no_surface(f, i);
                 continue;
             }
             const glm::dvec3 p = world_position(m_geometry->camera, x, y, d);
             const Projective h = plane_map(n, glm::dot(n, p), x + 0.5, y + 0.5);
-            evaluate(h, float(x) + 0.5f, py, u[i], v[i], footprint[i]);
+            evaluate(h, float(x) + 0.5f, py, f, i);
         }
     }
 }

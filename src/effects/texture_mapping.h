@@ -40,9 +40,16 @@ public:
     /// `texture_width`: texels across one tile. Keeps references into `context`'s planes.
     TextureMapper(const EffectContext& context, const MappingSettings& settings, int texture_width);
 
-    /// Texel coordinates (u, v) and footprint of pixels [x0, x1) of row y; the footprint is
-    /// negative where there is no surface to map onto (background, in perspective).
-    void map_row(int y, int x0, int x1, float* u, float* v, float* footprint) const noexcept;
+    /// What a row of pixels covers of the texture.
+    struct Footprints {
+        float u[128], v[128];   ///< texel coordinates of the pixel centres
+        float minor[128];       ///< the footprint's width across; negative: no surface here
+        float au[128], av[128]; ///< its major axis, in texels
+    };
+    static constexpr int kMaxRow = 128;
+    /// The footprints of pixels [x0, x1) of row y, x1 − x0 ≤ kMaxRow; negative `minor` where
+    /// there is no surface to map onto (background, in perspective).
+    void map_row(int y, int x0, int x1, Footprints& out) const noexcept;
 
     /// Projective map: u = (hu · P) / (hw · P), v likewise, with P = (px, py, 1) pixel coordinates.
     struct Projective {

@@ -6,12 +6,41 @@
 #include "effect_support.h"
 #include "texture_mapping.h"
 
+#include <array>
 #include <cmath>
 
 namespace capriccio::effects {
 namespace {
 
-constexpr int kChunk = 128;
+constexpr int kChunk = TextureMapper::kMaxRow;
+
+/// The logistic function 1 / (1 + e^-x), tabulated on [-kSigmoidRange, kSigmoidRange] and
+/// interpolated (an exp per pixel costs more than the rest of the effect), 0 or 1 beyond.
+class Sigmoid {
+public:
+    Sigmoid() {
+        for (int i = 0; i <= kSteps; ++i) {
+            const double x = (double(i) / kSteps * 2.0 - 1.0) * kSigmoidRange;
+            m_table[std::size_t(i)] = float(1.0 / (1.0 + std::exp(-x)));
+        }
+    }
+    float operator()(float x) const noexcept {
+        const float f = (x + kSigmoidRange) * (float(kSteps) / (2.0f * kSigmoidRange));
+        if (!(f > 0.0f))
+            return 0.0f;
+        if (f >= float(kSteps))
+            return 1.0f;
+        const int i = int(f);
+        const float t = f - float(i);
+        return m_table[std::size_t(i)] +
+               (m_table[std::size_t(i) + 1] - m_table[std::size_t(i)]) * t;
+    }
+
+private:
+    static constexpr float kSigmoidRange = 12.0f;
+    static constexpr int kSteps = 2048;
+    std::array<float, kSteps + 1> m_table{};
+};
 
 /// The tone of each pixel as seen over white paper, in display terms (sRGB-encoded luminance,
 /// so a middle grey is half dark).
@@ -42,23 +71,28 @@ public:
                     bool paint_paper, Rgb paper)
         : m_screen(std::move(screen)), m_mapper(context, mapping, m_screen->width()),
           m_tone(tone_of(from_canvas ? context.canvas : context.input.colour, context.threads)),
-          m_ink(context.colour), m_paper(paper), m_softness(softness), m_bias(bias),
+          m_ink(context.colour), m_paper(paper), m_softness(softness),
+          m_inverse_softness(softness > 0.0f ? 1.0f / softness : 0.0f), m_bias(bias),
           m_paint_paper(paint_paper) {}
 
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
-        float u[kChunk], v[kChunk], fp[kChunk], ink[kChunk];
+        TextureMapper::Footprints f;
+        float ink[kChunk];
         const float* tone = m_tone.row(y).data();
         for (int c0 = x0; c0 < x1; c0 += kChunk) {
             const int c1 = std::min(x1, c0 + kChunk), n = c1 - c0;
-            m_mapper.map_row(y, c0, c1, u, v, fp);
+            m_mapper.map_row(y, c0, c1, f);
             for (int i = 0; i < n; ++i) {
                 // Ink where the darkness exceeds the screen (0 is the core of a line).
                 const float darkness = 1.0f - tone[c0 + i] + m_bias;
-                const float screen = fp[i] < 0.0f ? 2.0f : m_screen->sample_grey(u[i], v[i], fp[i]);
+                const float screen =
+                    f.minor[i] < 0.0f
+                        ? 2.0f
+                        : m_screen->sample_grey(f.u[i], f.v[i], f.minor[i], f.au[i], f.av[i]);
                 const float d = darkness - screen;
-                ink[i] = m_softness > 0.0f ? 1.0f / (1.0f + std::exp(-d / m_softness))
+                ink[i] = m_softness > 0.0f ? m_sigmoid(d * m_inverse_softness)
                                            : (d > 0.0f ? 1.0f : 0.0f);
-                if (fp[i] < 0.0f)
+                if (f.minor[i] < 0.0f)
                     ink[i] = 0.0f;
             }
             Rgba* o = out + (c0 - x0);
@@ -79,7 +113,8 @@ private:
     TextureMapper m_mapper;
     Plane<float> m_tone;
     Rgb m_ink, m_paper;
-    float m_softness, m_bias;
+    Sigmoid m_sigmoid;
+    float m_softness, m_inverse_softness, m_bias;
     bool m_paint_paper;
 };
 

@@ -39,6 +39,14 @@ public:
     /// The straight colour at (u, v); a grey texture gives (g, g, g, 1).
     Rgba sample_colour(float u, float v, float footprint) const noexcept;
 
+    /// Anisotropic versions for an elliptical footprint: `minor` texels across, and the major
+    /// axis (au, av) in texels (a plane seen at a grazing angle). Up to kMaxAnisotropy samples
+    /// along the major axis, each filtered over the larger of `minor` and its share of it, so
+    /// detail across the major axis is kept instead of blurred away.
+    float sample_grey(float u, float v, float minor, float au, float av) const noexcept;
+    Rgba sample_colour(float u, float v, float minor, float au, float av) const noexcept;
+    static constexpr int kMaxAnisotropy = 8;
+
     /// The grey values of one level, row-major (for tests and for writing the texture).
     const Plane<float>& grey_level(int level) const noexcept {
         return m_grey_levels[std::size_t(level)];
