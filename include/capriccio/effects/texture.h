@@ -45,7 +45,7 @@ public:
     /// detail across the major axis is kept instead of blurred away.
     float sample_grey(float u, float v, float minor, float au, float av) const noexcept;
     Rgba sample_colour(float u, float v, float minor, float au, float av) const noexcept;
-    static constexpr int kMaxAnisotropy = 8;
+    static constexpr int kMaxAnisotropy = 4;
 
     /// The grey values of one level, row-major (for tests and for writing the texture).
     const Plane<float>& grey_level(int level) const noexcept {
