@@ -2,6 +2,7 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/effects/effect.h"
+#include "capriccio/effects/grain.h"
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/paint/colour_source.h"
@@ -17,6 +18,20 @@ void check_ids(const std::optional<Plane<std::uint32_t>>& ids, const EPix& input
     if (ids && (ids->width() != input.width() || ids->height() != input.height()))
         throw ParameterError(std::string(what) + " ids do not have the image's size");
 }
+
+/// Forwards to a shared colour source (the document's cached effect), so that it can be wrapped
+/// (grain) like any other.
+class SharedColour final : public paint::ColourSource {
+public:
+    explicit SharedColour(std::shared_ptr<const paint::ColourSource> source)
+        : m_source(std::move(source)) {}
+    void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
+        m_source->colour_row(y, x0, x1, out);
+    }
+
+private:
+    std::shared_ptr<const paint::ColourSource> m_source;
+};
 
 } // namespace
 
@@ -129,9 +144,14 @@ void Document::run(const Operation& op, Entry& entry) {
     case ColourKind::Effect: // made below, or taken from the cache
         break;
     }
-    const std::shared_ptr<const paint::ColourSource> effect =
-        op.colour.kind == ColourKind::Effect ? effect_source(op) : nullptr;
-    const paint::ColourSource& source = effect ? *effect : *colour;
+    if (op.colour.kind == ColourKind::Effect)
+        colour = std::make_unique<SharedColour>(effect_source(op));
+    if (!op.colour.grain.empty() && op.colour.grain_strength != 0.0f)
+        colour = effects::with_grain(std::move(colour), effects::find_texture(op.colour.grain),
+                                     {.strength = op.colour.grain_strength,
+                                      .scale = op.colour.grain_scale,
+                                      .contrast = op.colour.grain_contrast});
+    const paint::ColourSource& source = *colour;
     const bool accumulate = op.paint.locks.accumulation;
     std::vector<int> ids{int(DocumentPlane::Canvas)};
     if (accumulate)
