@@ -41,7 +41,7 @@ find_package(Threads REQUIRED)
 # libcapriccio: the core, io, sample, geometry, paint, effect and document modules. Never includes OpenGL, GLFW or ImGui.
 file(GLOB CAPRICCIO_CORE_SOURCES CONFIGURE_DEPENDS
     src/core/*.cpp src/geometry/*.cpp src/io/*.cpp src/samples/*.cpp src/paint/*.cpp src/effects/*.cpp
-    src/document/*.cpp)
+    src/document/*.cpp src/model/*.cpp)
 add_library(capriccio_core STATIC ${CAPRICCIO_CORE_SOURCES})
 target_include_directories(capriccio_core PUBLIC include PRIVATE src)
 target_link_libraries(capriccio_core

@@ -27,5 +27,8 @@ void add_inspect_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_effects_command(CLI::App& app);
 void add_fill_command(CLI::App& app);
+void add_cutouts_command(CLI::App& app);
+void add_paste_command(CLI::App& app);
+void add_zbrush_command(CLI::App& app);
 
 } // namespace capriccio::cli

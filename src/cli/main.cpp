@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
     capriccio::cli::add_export_command(app);
     capriccio::cli::add_effects_command(app);
     capriccio::cli::add_fill_command(app);
+    capriccio::cli::add_cutouts_command(app);
+    capriccio::cli::add_paste_command(app);
+    capriccio::cli::add_zbrush_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -24,7 +24,8 @@ Document::Document(EPix input, DocumentSettings settings)
     : m_input(std::move(input)), m_settings(settings), m_canvas(m_input.colour),
       m_depth(m_input.depth), m_material(m_input.material),
       m_accumulation(m_input.width(), m_input.height(), 0.0f),
-      m_scratch(m_input.width(), m_input.height(), 0.0f) {}
+      m_scratch(m_input.width(), m_input.height(), 0.0f), m_materials(m_input.materials),
+      m_normal(m_input.normal) {}
 
 void Document::set_plane_ids(std::optional<Plane<std::uint32_t>> ids) {
     check_ids(ids, m_input, "plane");
@@ -40,17 +41,25 @@ void Document::set_geometry(std::shared_ptr<const Geometry> geometry) {
     if (geometry &&
         (geometry->width() != m_input.width() || geometry->height() != m_input.height()))
         throw ParameterError("the geometry does not have the image's size");
+    m_input_geometry = geometry;
     m_geometry = std::move(geometry);
 }
 
 paint::LockSources Document::lock_sources() const noexcept {
+    // Cryptomatte coverage describes the input's materials: once modelling has changed them,
+    // locks compare the ids themselves.
+    bool modelled = false;
+    for (std::size_t i = 0; i < m_cursor; ++i)
+        modelled = modelled || m_entries[i].model_other.has_value();
     return {.material = &m_material,
             .plane = m_plane_ids ? &*m_plane_ids : nullptr,
             .orientation = m_orientation_ids ? &*m_orientation_ids : nullptr,
             .depth = &m_depth,
             .input_colour = &m_input.colour,
-            .material_coverage = m_input.material_coverage ? &*m_input.material_coverage : nullptr,
-            .normal = m_input.normal ? &*m_input.normal : nullptr};
+            .material_coverage = m_input.material_coverage && !modelled
+                                     ? &*m_input.material_coverage
+                                     : nullptr,
+            .normal = m_normal ? &*m_normal : nullptr};
 }
 
 std::vector<PlaneBytes> Document::planes_of(const std::vector<int>& ids) {
@@ -69,11 +78,18 @@ std::vector<PlaneBytes> Document::planes_of(const std::vector<int>& ids) {
         case DocumentPlane::Accumulation:
             planes.push_back(plane_bytes(m_accumulation));
             break;
+        case DocumentPlane::Normal:
+            planes.push_back(plane_bytes(*m_normal));
+            break;
         }
     return planes;
 }
 
 void Document::run(const Operation& op, Entry& entry) {
+    if (op.kind == OperationKind::PlaceCutout || op.kind == OperationKind::DepthStroke) {
+        run_model(op, entry);
+        return;
+    }
     if (op.kind == OperationKind::Checkpoint) {
         auto it = m_checkpoints.find(op.name);
         entry.checkpoint_existed = it != m_checkpoints.end();
@@ -201,6 +217,8 @@ void Document::drop_to_budget() {
         m_history_bytes -= e.bytes;
         e.tiles = {};
         e.checkpoint_other = {};
+        if (e.model_other)
+            e.model_other->second = nullptr;
         e.bytes = 0;
         ++m_floor;
     }
@@ -219,6 +237,12 @@ void Document::swap_entry(Entry& entry) {
             entry.checkpoint_other = {};
         }
         return;
+    }
+    if (entry.model_other) {
+        std::swap(m_materials, entry.model_other->first);
+        std::shared_ptr<const Geometry> geometry = m_geometry;
+        adopt_geometry(std::move(entry.model_other->second));
+        entry.model_other->second = std::move(geometry);
     }
     const std::vector<PlaneBytes> planes = planes_of(entry.tiles.plane_ids);
     entry.tiles.swap_with(planes);
@@ -252,7 +276,8 @@ Document Document::replayed() const {
     Document doc(m_input, m_settings);
     doc.m_plane_ids = m_plane_ids;
     doc.m_orientation_ids = m_orientation_ids;
-    doc.m_geometry = m_geometry;
+    doc.m_input_geometry = m_input_geometry;
+    doc.adopt_geometry(m_input_geometry);
     for (const Operation& op : operations())
         doc.apply(op);
     return doc;

@@ -7,7 +7,10 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include "capriccio/core/epix.h"
 #include "capriccio/document/operation.h"
@@ -26,7 +29,13 @@ struct DocumentSettings {
 };
 
 /// The planes a TileSnapshot may hold, by id.
-enum class DocumentPlane : int { Canvas = 0, Depth = 1, Material = 2, Accumulation = 3 };
+enum class DocumentPlane : int {
+    Canvas = 0,
+    Depth = 1,
+    Material = 2,
+    Accumulation = 3,
+    Normal = 4
+};
 
 /// Holds the input EPix and the scene-linear premultiplied RGBA canvas (initially the input
 /// colour), the current depth and material (initially the input's), the accumulation buffer and
@@ -40,6 +49,13 @@ public:
     const Plane<Rgba>& canvas() const noexcept { return m_canvas; }
     const Plane<float>& depth() const noexcept { return m_depth; }
     const Plane<std::uint32_t>& material() const noexcept { return m_material; }
+    /// The material names: the input's, then those cut-outs and the z-buffer brush added.
+    const IdTable& materials() const noexcept { return m_materials; }
+    /// The current normals, when the input has a normal pass (modelling changes them).
+    const std::optional<Plane<glm::vec3>>& normal() const noexcept { return m_normal; }
+    /// The model as it now is: the input with the current depth, material (and table) and
+    /// normals; `with_canvas` puts the canvas in as its colour.
+    EPix model_epix(bool with_canvas = false) const;
     /// What each pixel has received under the accumulation lock, [0, 1].
     const Plane<float>& accumulation() const noexcept { return m_accumulation; }
     const DocumentSettings& settings() const noexcept { return m_settings; }
@@ -49,7 +65,9 @@ public:
     void set_plane_ids(std::optional<Plane<std::uint32_t>> ids);
     void set_orientation_ids(std::optional<Plane<std::uint32_t>> ids);
     /// The derived geometry the effects read (normals, planes, edges); null removes it. Its size
-    /// must be the image's. See attach_geometry, which sets the ids with it.
+    /// must be the image's. See attach_geometry, which sets the ids with it. Modelling operations
+    /// (PlaceCutout, DepthStroke) derive it again where they changed the depth, and set the ids
+    /// from it; undo restores the one before.
     void set_geometry(std::shared_ptr<const Geometry> geometry);
     const Geometry* geometry() const noexcept { return m_geometry.get(); }
     /// The lock sources over the document's current planes.
@@ -81,9 +99,13 @@ private:
         TileSnapshot tiles;
         bool checkpoint_existed = false;
         Plane<Rgba> checkpoint_other; ///< the checkpoint's other version, for undo and redo
+        /// Modelling operations: the material table and geometry of the other side of the step.
+        std::optional<std::pair<IdTable, std::shared_ptr<const Geometry>>> model_other;
         std::size_t bytes = 0;
     };
     void run(const Operation& op, Entry& entry);
+    void run_model(const Operation& op, Entry& entry); ///< document_model.cpp
+    void adopt_geometry(std::shared_ptr<const Geometry> geometry);
     void swap_entry(Entry& entry);
     std::vector<PlaneBytes> planes_of(const std::vector<int>& ids);
     void drop_to_budget();
@@ -95,8 +117,11 @@ private:
     Plane<std::uint32_t> m_material;
     Plane<float> m_accumulation;
     Plane<float> m_scratch; ///< stroke alpha of strokes without the accumulation lock; zero
+    IdTable m_materials;
+    std::optional<Plane<glm::vec3>> m_normal;
     std::optional<Plane<std::uint32_t>> m_plane_ids, m_orientation_ids;
     std::shared_ptr<const Geometry> m_geometry;
+    std::shared_ptr<const Geometry> m_input_geometry; ///< as set_geometry gave it, for replay
     std::map<std::string, Plane<Rgba>> m_checkpoints;
     std::deque<Entry> m_entries;
     std::size_t m_cursor = 0; ///< entries [0, m_cursor) are applied

@@ -7,6 +7,8 @@
 
 #include "capriccio/core/colour.h"
 #include "capriccio/effects/parameter.h"
+#include "capriccio/model/cutout.h"
+#include "capriccio/model/depth_brush.h"
 #include "capriccio/paint/brush.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/paint/stroke.h"
@@ -18,6 +20,8 @@ enum class OperationKind {
     Fill,                ///< the pipeline at once over the region the locks select
     Checkpoint,          ///< saves the canvas as checkpoint `name`
     ReleaseAccumulation, ///< ends the accumulation lock: later strokes build up afresh
+    PlaceCutout,         ///< places `cutout` as `placement`; `colour.flat` is the tint
+    DepthStroke,         ///< the z-buffer brush `depth_stroke` along `samples`
 };
 
 /// Where the paint's colour comes from.
@@ -48,6 +52,9 @@ struct Operation {
     float fill_opacity = 1;                   ///< Fill, [0, 1]
     std::string name;                         ///< Checkpoint
     std::uint64_t seed = 0;                   ///< random numbers (jitter) of the operation
+    model::Cutout cutout;                     ///< PlaceCutout: the picture, kept for replay
+    model::CutoutPlacement placement;         ///< PlaceCutout
+    model::DepthStrokeSpec depth_stroke;      ///< DepthStroke
     bool operator==(const Operation&) const = default;
 };
 
