@@ -37,7 +37,8 @@ model::Cutout cutout_from(const std::string& spec, double height, const std::vec
             std::ifstream in(index);
             const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
             if (j.is_discarded() || !j.is_object() || !j.contains("cutouts"))
-                throw FormatError(index.string(), "not a cut-out index (expected {\"cutouts\": [...]})");
+                throw FormatError(index.string(),
+                                  "not a cut-out index (expected {\"cutouts\": [...]})");
             for (const auto& e : j["cutouts"])
                 if (e.value("file", "") == path.filename().string()) {
                     known_height = e.value("height_m", -1.0);
@@ -134,7 +135,8 @@ void add_paste_command(CLI::App& app) {
     auto* flat = c->add_flag("--flat", args->flat, "Lie on the surface under the click");
     c->add_flag("--wall", args->wall, "Stand parallel to the wall under the click")->excludes(flat);
     c->add_option("--scale", args->scale, "Multiplies the height");
-    c->add_option("--rotate", args->rotate, "Degrees: about the vertical, or in the surface (--flat)");
+    c->add_option("--rotate", args->rotate,
+                  "Degrees: about the vertical, or in the surface (--flat)");
     c->add_option("--slide", args->slide, "Metres along the wall (--wall)");
     c->add_option("--lift", args->lift, "Metres off the surface (--flat, --wall)");
     c->add_option("--tint", args->tint, "R,G,B: paint its luminance in this colour")
@@ -161,7 +163,7 @@ void add_paste_command(CLI::App& app) {
                         .stance = args->flat   ? model::CutoutStance::Flat
                                   : args->wall ? model::CutoutStance::Wall
                                                : model::CutoutStance::Upright,
-                        .colour = args->transparent       ? model::CutoutColour::Transparent
+                        .colour = args->transparent     ? model::CutoutColour::Transparent
                                   : !args->tint.empty() ? model::CutoutColour::Tinted
                                                         : model::CutoutColour::Own,
                         .scale = args->scale,
@@ -170,7 +172,8 @@ void add_paste_command(CLI::App& app) {
                         .lift_m = args->lift,
                         .shadow_strength = float(args->shadow_strength)};
         if (!args->shadow.empty())
-            op.placement.shadow_light = glm::dvec3{args->shadow[0], args->shadow[1], args->shadow[2]};
+            op.placement.shadow_light =
+                glm::dvec3{args->shadow[0], args->shadow[1], args->shadow[2]};
         if (!args->tint.empty())
             op.colour.flat = {float(args->tint[0]), float(args->tint[1]), float(args->tint[2]), 1};
         doc.apply(op);

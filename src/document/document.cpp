@@ -56,9 +56,8 @@ paint::LockSources Document::lock_sources() const noexcept {
             .orientation = m_orientation_ids ? &*m_orientation_ids : nullptr,
             .depth = &m_depth,
             .input_colour = &m_input.colour,
-            .material_coverage = m_input.material_coverage && !modelled
-                                     ? &*m_input.material_coverage
-                                     : nullptr,
+            .material_coverage =
+                m_input.material_coverage && !modelled ? &*m_input.material_coverage : nullptr,
             .normal = m_normal ? &*m_normal : nullptr};
 }
 

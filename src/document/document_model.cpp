@@ -99,6 +99,9 @@ void Document::run_model(const Operation& op, Entry& entry) {
         entry.bytes += geometry_bytes(*m_geometry);
     }
     entry.model_other.emplace(std::move(materials_before), std::move(geometry_before));
+    m_tile_pool_bytes = 0;
+    for (const std::vector<std::byte>& d : m_tile_pool)
+        m_tile_pool_bytes += d.capacity();
 }
 
 } // namespace capriccio

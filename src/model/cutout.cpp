@@ -106,11 +106,9 @@ void sample_row(const Camera& camera, const CutoutFrame& f, const std::vector<Pl
         // Picture pixels per image pixel: the footprint of one image pixel on the plane.
         const double world_pixel =
             camera.kind() == ProjectionKind::Perspective ? z / focal : 1.0 / focal;
-        const double footprint =
-            world_pixel / std::max(0.25, std::abs(along)) / f.units_per_pixel;
-        const int level =
-            std::clamp(int(std::floor(std::log2(std::max(1.0, footprint)))), 0,
-                       int(mips.size()) - 1);
+        const double footprint = world_pixel / std::max(0.25, std::abs(along)) / f.units_per_pixel;
+        const int level = std::clamp(int(std::floor(std::log2(std::max(1.0, footprint)))), 0,
+                                     int(mips.size()) - 1);
         row.colour[i] = sample(mips[std::size_t(level)], double(1 << level), u, v);
         row.depth[i] = float(z);
     }
@@ -250,9 +248,8 @@ void check_cutout(const Cutout& cutout, const CutoutPlacement& placement) {
     if (cutout.image.empty())
         throw ParameterError(what + ": the picture is empty");
     if (!(cutout.height_m > 0 && std::isfinite(cutout.height_m)))
-        throw ParameterError(
-            fmt::format("{}: height must be a positive number of metres, not {}", what,
-                        cutout.height_m));
+        throw ParameterError(fmt::format("{}: height must be a positive number of metres, not {}",
+                                         what, cutout.height_m));
     if (!(cutout.origin.x >= 0 && cutout.origin.x <= 1 && cutout.origin.y >= 0 &&
           cutout.origin.y <= 1))
         throw ParameterError(what + ": origin must be fractions of the picture in [0, 1]");
@@ -285,8 +282,8 @@ CutoutFrame cutout_frame(const ModelView& target, const Cutout& cutout,
         throw ParameterError(fmt::format("{}: pixel {},{} is outside the picture", what, x, y));
     const float d = target.depth.at(x, y);
     if (!(std::isfinite(d) && d > 0))
-        throw ParameterError(fmt::format(
-            "{}: nothing to stand on at pixel {},{} (it is background)", what, x, y));
+        throw ParameterError(
+            fmt::format("{}: nothing to stand on at pixel {},{} (it is background)", what, x, y));
     const double mpu = target.units.metres_per_unit > 0 ? target.units.metres_per_unit : 1.0;
     const glm::dvec3 up = up_vector(target.units);
     const glm::dvec3 p = camera.pixel_centre_world(x, y, d);
@@ -387,7 +384,8 @@ Rect place_cutout(ModelTarget& target, const Cutout& cutout, const CutoutPlaceme
     if (placement.shadow_light && !transparent)
         changed = changed.united(cast_shadow(target, frame, cutout, placement));
     for_each_row(target.view(), frame, cutout,
-                 Rect::of_size(target.depth.width(), target.depth.height()), true, [&](int y, int x0, int x1, const RowSamples& row) {
+                 Rect::of_size(target.depth.width(), target.depth.height()), true,
+                 [&](int y, int x0, int x1, const RowSamples& row) {
                      int first = x1, last = x0 - 1;
                      for (int x = x0; x < x1; ++x)
                          if (row.colour[std::size_t(x - x0)].a > kVisibleAlpha) {

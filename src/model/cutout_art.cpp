@@ -54,7 +54,9 @@ private:
     Plane<Rgba> m_image;
 };
 
-double circle(dvec2 p, dvec2 c, double r) { return glm::length(p - c) - r; }
+double circle(dvec2 p, dvec2 c, double r) {
+    return glm::length(p - c) - r;
+}
 
 /// A capsule from a to b of radius r.
 double capsule(dvec2 p, dvec2 a, dvec2 b, double r) {
@@ -113,8 +115,11 @@ Cutout tree(int h) {
                    lit_from(centre, radius, 0.45));
         }
     }
-    return {.name = "Tree", .source = "capriccio cutouts: tree", .image = c.take(),
-            .origin = {0.5, 1.0}, .height_m = height};
+    return {.name = "Tree",
+            .source = "capriccio cutouts: tree",
+            .image = c.take(),
+            .origin = {0.5, 1.0},
+            .height_m = height};
 }
 
 Cutout person(int h) {
@@ -133,11 +138,17 @@ Cutout person(int h) {
     c.fill([](dvec2 p) { return circle(p, {-0.26, 0.84}, 0.045); }, skin);
     c.fill([](dvec2 p) { return circle(p, {0.26, 0.84}, 0.045); }, skin);
     c.fill([](dvec2 p) { return capsule(p, {0, 1.47}, {0, 1.53}, 0.045); }, skin);
-    c.fill([](dvec2 p) { return circle(p, {0, 1.64}, 0.105); }, skin,
-           lit_from({0, 1.64}, 0.1, 0.3));
+    c.fill(
+        [](dvec2 p) {
+            return circle(p, {0, 1.64}, 0.105);
+        },
+        skin, lit_from({0, 1.64}, 0.1, 0.3));
     c.fill([](dvec2 p) { return std::max(circle(p, {0, 1.655}, 0.112), 1.66 - p.y); }, hair);
-    return {.name = "Person", .source = "capriccio cutouts: person", .image = c.take(),
-            .origin = {0.5, 1.0}, .height_m = height};
+    return {.name = "Person",
+            .source = "capriccio cutouts: person",
+            .image = c.take(),
+            .origin = {0.5, 1.0},
+            .height_m = height};
 }
 
 Cutout lamp(int h) {
@@ -149,19 +160,25 @@ Cutout lamp(int h) {
     c.fill([](dvec2 p) { return trapezoid(p, 0, 0.5, 0.055, 4.1, 0.04); }, iron, round_lit);
     c.fill([](dvec2 p) { return box(p, {0, 0.55}, {0.11, 0.04}, 0.01); }, iron);
     c.fill([](dvec2 p) { return box(p, {0, 4.1}, {0.09, 0.03}, 0.01); }, iron);
-    c.fill([](dvec2 p) { return trapezoid(p, 0, 4.13, 0.1, 4.5, 0.17) ; }, glass,
+    c.fill([](dvec2 p) { return trapezoid(p, 0, 4.13, 0.1, 4.5, 0.17); }, glass,
            [](dvec2 p) { return 1.4 - 0.3 * (p.y - 4.13); });
-    c.fill([](dvec2 p) { return std::abs(p.x) - 0.012 + std::max(0.0, std::abs(p.y - 4.31) - 0.19);
-           }, iron);
+    c.fill(
+        [](dvec2 p) { return std::abs(p.x) - 0.012 + std::max(0.0, std::abs(p.y - 4.31) - 0.19); },
+        iron);
     c.fill([](dvec2 p) { return trapezoid(p, 0, 4.5, 0.23, 4.62, 0.06) - 0.01; }, iron, round_lit);
     c.fill([](dvec2 p) { return circle(p, {0, 4.68}, 0.04); }, iron);
-    return {.name = "Street lamp", .source = "capriccio cutouts: lamp", .image = c.take(),
-            .origin = {0.5, 1.0}, .height_m = height};
+    return {.name = "Street lamp",
+            .source = "capriccio cutouts: lamp",
+            .image = c.take(),
+            .origin = {0.5, 1.0},
+            .height_m = height};
 }
 
 } // namespace
 
-std::vector<std::string> cutout_art_names() { return {"tree", "person", "lamp"}; }
+std::vector<std::string> cutout_art_names() {
+    return {"tree", "person", "lamp"};
+}
 
 Cutout make_cutout_art(const std::string& name, int height_px) {
     if (height_px < 16 || height_px > 4096)
@@ -173,8 +190,7 @@ Cutout make_cutout_art(const std::string& name, int height_px) {
         return person(height_px);
     if (name == "lamp")
         return lamp(height_px);
-    throw ParameterError(
-        fmt::format("no cut-out art named '{}' (tree, person, lamp)", name));
+    throw ParameterError(fmt::format("no cut-out art named '{}' (tree, person, lamp)", name));
 }
 
 } // namespace capriccio::model

@@ -3,12 +3,9 @@
 namespace capriccio::model {
 
 ModelView model_view(const Document& document) noexcept {
-    return {document.input().camera,
-            document.input().units,
-            document.canvas(),
-            document.depth(),
-            document.material(),
-            document.normal() ? &*document.normal() : nullptr,
+    return {document.input().camera, document.input().units,
+            document.canvas(),       document.depth(),
+            document.material(),     document.normal() ? &*document.normal() : nullptr,
             document.geometry()};
 }
 

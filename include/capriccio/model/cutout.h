@@ -97,7 +97,6 @@ Rect place_cutout(ModelTarget& target, const Cutout& cutout, const CutoutPlaceme
 /// composited as `place_cutout` would paint it; nothing of `target` changes. For a transparent
 /// paste the covered pixels are outlined by a half-tone of `tint`.
 void render_cutout_preview(const ModelView& target, const Cutout& cutout,
-                           const CutoutPlacement& placement, Rgb tint, Plane<Rgba>& out,
-                           Rect rect);
+                           const CutoutPlacement& placement, Rgb tint, Plane<Rgba>& out, Rect rect);
 
 } // namespace capriccio::model
