@@ -36,6 +36,8 @@ Rect operation_bounds(const Operation& op, int width, int height) {
     case OperationKind::ReleaseAccumulation:
         return {};
     case OperationKind::Fill:
+    case OperationKind::PlaceCutout: // a cut-out or a depth change may reach anywhere
+    case OperationKind::DepthStroke:
         return image;
     case OperationKind::Stroke:
         break;
