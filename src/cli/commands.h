@@ -31,5 +31,8 @@ void add_fill_command(CLI::App& app);
 void add_palette_command(CLI::App& app);
 void add_apply_command(CLI::App& app);
 void add_textures_command(CLI::App& app);
+void add_cutouts_command(CLI::App& app);
+void add_paste_command(CLI::App& app);
+void add_zbrush_command(CLI::App& app);
 
 } // namespace capriccio::cli

@@ -20,6 +20,9 @@ int main(int argc, char** argv) {
     capriccio::cli::add_palette_command(app);
     capriccio::cli::add_apply_command(app);
     capriccio::cli::add_textures_command(app);
+    capriccio::cli::add_cutouts_command(app);
+    capriccio::cli::add_paste_command(app);
+    capriccio::cli::add_zbrush_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
