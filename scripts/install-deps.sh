@@ -6,7 +6,7 @@ packages=(
     build-essential cmake ninja-build pkg-config git clang-format
     libopenimageio-dev openimageio-tools libopenexr-dev libimath-dev
     libglm-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-    libgtest-dev libgmock-dev libbenchmark-dev
+    libgtest-dev libgmock-dev libbenchmark-dev libopencv-imgproc-dev
     libglfw3-dev libimgui-dev libstb-dev libgl-dev
     xvfb xauth libgl1-mesa-dri xdotool
 )

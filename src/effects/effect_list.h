@@ -10,5 +10,10 @@ CAPRICCIO_EFFECT(colour)
 // Solid textures; grading by depth and by height
 
 // Light, glow, blur, edges
+CAPRICCIO_EFFECT(light)
+CAPRICCIO_EFFECT(glow)
+CAPRICCIO_EFFECT(blur)
+CAPRICCIO_EFFECT(sharpen)
+CAPRICCIO_EFFECT(edges)
 
 // Hatching and marks

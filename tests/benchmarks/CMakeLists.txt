@@ -1,4 +1,7 @@
 find_package(benchmark CONFIG REQUIRED)
+# OpenCV is optional: with it, the effect filters are timed against OpenCV's in the same run;
+# without it those peers are left out.
+find_package(OpenCV QUIET COMPONENTS core imgproc)
 
 # One benchmark binary; each file one area (geometry, paint, io...). Built by default so that
 # it keeps compiling, run by `make bench`.
@@ -8,4 +11,12 @@ if(CAPRICCIO_BENCHMARKS_SOURCES)
     target_include_directories(capriccio_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(capriccio_bench PRIVATE capriccio_core capriccio_options
                                                   benchmark::benchmark_main)
+    if(OpenCV_FOUND)
+        target_include_directories(capriccio_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+        target_link_libraries(capriccio_bench PRIVATE opencv_core opencv_imgproc)
+        target_compile_definitions(capriccio_bench PRIVATE CAPRICCIO_HAVE_OPENCV=1)
+    else()
+        message(STATUS "OpenCV not found: the benchmarks against OpenCV are skipped")
+        target_compile_definitions(capriccio_bench PRIVATE CAPRICCIO_HAVE_OPENCV=0)
+    endif()
 endif()

@@ -1,0 +1,261 @@
+// Edges: lines drawn from the z-buffer. Silhouettes (depth discontinuities) heavy, creases
+// (normal discontinuities) lighter, material boundaries optional; shadow edges never, for they
+// are not in the depth. Lines thin and fade with distance and may wobble as if drawn by hand.
+#include "effect_support.h"
+
+#include <cmath>
+#include <vector>
+
+#include "capriccio/core/error.h"
+#include "capriccio/core/parallel_for.h"
+#include "capriccio/core/random.h"
+#include "capriccio/geometry/geometry.h"
+
+namespace capriccio::effects {
+namespace {
+
+class EdgesEffect final : public paint::ColourSource {
+public:
+    EdgesEffect(Plane<float> ink, Rgb colour) : m_ink(std::move(ink)), m_colour(colour) {}
+    void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
+        const float* a = m_ink.row(y).data();
+        for (int x = x0; x < x1; ++x)
+            out[x - x0] = {m_colour.r, m_colour.g, m_colour.b, a[x]};
+    }
+
+private:
+    Plane<float> m_ink;
+    Rgb m_colour;
+};
+
+inline float smoothstep(float lo, float hi, float v) noexcept {
+    const float t = std::clamp((v - lo) / (hi - lo), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
+/// Smooth value noise in [−1, 1] on a hashed integer lattice, for the hand-drawn wobble.
+class ValueNoise {
+public:
+    explicit ValueNoise(std::uint64_t seed) : m_seed(seed) {}
+    float operator()(float x, float y) const noexcept {
+        const float fx = std::floor(x), fy = std::floor(y);
+        const int ix = int(fx), iy = int(fy);
+        const float tx = smoothstep(0, 1, x - fx), ty = smoothstep(0, 1, y - fy);
+        const float a = lattice(ix, iy), b = lattice(ix + 1, iy);
+        const float c = lattice(ix, iy + 1), d = lattice(ix + 1, iy + 1);
+        return lerp(lerp(a, b, tx), lerp(c, d, tx), ty);
+    }
+
+private:
+    float lattice(int x, int y) const noexcept {
+        SplitMix64 r(m_seed ^ (std::uint64_t(std::uint32_t(x)) * 0x9e3779b97f4a7c15ull) ^
+                     (std::uint64_t(std::uint32_t(y)) * 0xc2b2ae3d27d4eb4full));
+        return float(r.uniform(-1.0, 1.0));
+    }
+    std::uint64_t m_seed;
+};
+
+struct EdgeSettings {
+    float width, crease, materials, depth_fade, darkness, wobble, wobble_scale;
+};
+
+/// How strongly each pixel is on an edge (0..1), and the scale of its line with distance.
+void edge_strength(const Geometry& g, const Plane<float>& depth, const EdgeSettings& s,
+                   Plane<float>& strength, Plane<float>& scale, int threads) {
+    const double ref = g.options.reference_depth > 0 ? g.options.reference_depth : 1.0;
+    const int w = g.width(), h = g.height();
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const std::uint8_t* sil = g.silhouette.row(y).data();
+                const std::uint8_t* cr = g.crease.row(y).data();
+                const std::uint8_t* mat = g.material_edge.row(y).data();
+                const float* d = depth.row(y).data();
+                float* e = strength.row(y).data();
+                float* k = scale.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    e[x] = std::max({smoothstep(64.0f, 160.0f, float(sil[x])),
+                                     s.crease * smoothstep(40.0f, 120.0f, float(cr[x])),
+                                     s.materials * (mat[x] >= kEdgeThreshold ? 1.0f : 0.0f)});
+                    // A silhouette pixel on the background takes the depth of its neighbours.
+                    float z = d[x];
+                    if (!std::isfinite(z) && e[x] > 0.0f)
+                        for (int j = std::max(0, y - 1); j <= std::min(h - 1, y + 1); ++j)
+                            for (int i = std::max(0, x - 1); i <= std::min(w - 1, x + 1); ++i)
+                                if (std::isfinite(depth.at(i, j)))
+                                    z = std::isfinite(z) ? std::min(z, depth.at(i, j))
+                                                         : depth.at(i, j);
+                    const float ratio = std::isfinite(z) && z > 0 ? float(ref) / z : 1.0f;
+                    k[x] = std::clamp(std::pow(std::min(ratio, 1.0f), s.depth_fade), 0.15f, 1.0f);
+                }
+            }
+        },
+        threads, 8);
+}
+
+/// Each edge pixel stamps an antialiased disc of its line's radius; the ink is the maximum of
+/// the stamps. Bands of destination rows read their sources a radius beyond, so threads never
+/// write the same pixel and the result does not depend on them.
+Plane<float> stamp_lines(const Plane<float>& strength, const Plane<float>& scale,
+                         const EdgeSettings& s, int threads) {
+    const int w = strength.width(), h = strength.height();
+    const float r_max = 0.5f * s.width;
+    const int reach = int(std::ceil(r_max + 0.5f));
+    Plane<float> ink(w, h, 0.0f);
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            for (int sy = std::max(0, y0 - reach); sy < std::min(h, y1 + reach); ++sy) {
+                const float* e = strength.row(sy).data();
+                const float* k = scale.row(sy).data();
+                for (int sx = 0; sx < w; ++sx) {
+                    if (e[sx] <= 0.0f)
+                        continue;
+                    const float r = r_max * k[sx], v = s.darkness * e[sx] * k[sx];
+                    const int n = int(std::ceil(r + 0.5f));
+                    for (int y = std::max(y0, sy - n); y < std::min(y1, sy + n + 1); ++y) {
+                        float* out = ink.row(y).data();
+                        const float dy = float(y - sy);
+                        for (int x = std::max(0, sx - n); x < std::min(w, sx + n + 1); ++x) {
+                            const float dx = float(x - sx);
+                            const float cover =
+                                std::clamp(r + 0.5f - std::sqrt(dx * dx + dy * dy), 0.0f, 1.0f);
+                            out[x] = std::max(out[x], v * cover);
+                        }
+                    }
+                }
+            }
+        },
+        threads, 16);
+    return ink;
+}
+
+/// The ink read through a smooth random displacement: lines that waver like a pen's.
+Plane<float> wobbled(const Plane<float>& ink, const EdgeSettings& s, std::uint64_t seed,
+                     int threads) {
+    const int w = ink.width(), h = ink.height();
+    const ValueNoise nx(seed), ny(seed ^ 0x5bd1e995ull);
+    const float f = 1.0f / s.wobble_scale;
+    Plane<float> out(w, h, 0.0f);
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const float u = std::clamp(float(x) + s.wobble * nx(float(x) * f, float(y) * f),
+                                               0.0f, float(w - 1));
+                    const float v = std::clamp(float(y) + s.wobble * ny(float(x) * f, float(y) * f),
+                                               0.0f, float(h - 1));
+                    const int i = std::min(int(u), w - 2 < 0 ? 0 : w - 2);
+                    const int j = std::min(int(v), h - 2 < 0 ? 0 : h - 2);
+                    const int i1 = std::min(i + 1, w - 1), j1 = std::min(j + 1, h - 1);
+                    const float tx = u - float(i), ty = v - float(j);
+                    out.at(x, y) = lerp(lerp(ink.at(i, j), ink.at(i1, j), tx),
+                                        lerp(ink.at(i, j1), ink.at(i1, j1), tx), ty);
+                }
+        },
+        threads, 8);
+    return out;
+}
+
+std::unique_ptr<paint::ColourSource> make(const EffectContext& context,
+                                          const EffectParams& params) {
+    if (!context.geometry)
+        throw ParameterError("edges: needs the geometry's silhouettes and creases");
+    const Geometry& g = *context.geometry;
+    const EdgeSettings s{.width = float(params.number("width")),
+                         .crease = float(params.number("crease")),
+                         .materials = float(params.number("materials")),
+                         .depth_fade = float(params.number("depth_fade")),
+                         .darkness = float(params.number("darkness")),
+                         .wobble = float(params.number("wobble")),
+                         .wobble_scale = float(params.number("wobble_scale"))};
+    Plane<float> strength(g.width(), g.height()), scale(g.width(), g.height());
+    edge_strength(g, context.depth, s, strength, scale, context.threads);
+    Plane<float> ink = stamp_lines(strength, scale, s, context.threads);
+    if (s.wobble > 0.0f)
+        ink = wobbled(ink, s, context.seed, context.threads);
+    return std::make_unique<EdgesEffect>(std::move(ink), context.colour);
+}
+
+} // namespace
+
+const EffectInfo& edges_effect() {
+    static const EffectInfo info{
+        .name = "edges",
+        .label = "Edges",
+        .category = "Lines",
+        .help = "Lines from the z-buffer: silhouettes heavy, creases lighter, material "
+                "boundaries if asked; thinner and lighter with distance, and optionally wobbling "
+                "like a hand-drawn line. Shadow edges are never drawn.",
+        .params = {{.key = "width",
+                    .label = "Width",
+                    .min = 0.25,
+                    .max = 32,
+                    .ui_min = 0.5,
+                    .ui_max = 8,
+                    .unit = "px",
+                    .default_value = 2.0,
+                    .help = "line width of a near silhouette",
+                    .logarithmic = true},
+                   {.key = "crease",
+                    .label = "Creases",
+                    .min = 0,
+                    .max = 1,
+                    .ui_min = 0,
+                    .ui_max = 1,
+                    .default_value = 0.5,
+                    .help = "darkness of creases (folds between faces) against silhouettes"},
+                   {.key = "materials",
+                    .label = "Material edges",
+                    .min = 0,
+                    .max = 1,
+                    .ui_min = 0,
+                    .ui_max = 1,
+                    .default_value = 0.0,
+                    .help = "darkness of the boundaries between materials; 0 draws none"},
+                   {.key = "depth_fade",
+                    .label = "Depth fade",
+                    .min = 0,
+                    .max = 4,
+                    .ui_min = 0,
+                    .ui_max = 2,
+                    .default_value = 0.7,
+                    .help = "how fast lines thin and lighten beyond the near distance: they "
+                            "scale by (near / depth) to this power"},
+                   {.key = "darkness",
+                    .label = "Darkness",
+                    .min = 0,
+                    .max = 1,
+                    .ui_min = 0,
+                    .ui_max = 1,
+                    .default_value = 1.0,
+                    .help = "the effect on a near silhouette"},
+                   {.key = "wobble",
+                    .label = "Wobble",
+                    .min = 0,
+                    .max = 32,
+                    .ui_min = 0,
+                    .ui_max = 6,
+                    .unit = "px",
+                    .default_value = 0.0,
+                    .help = "how far the hand-drawn line wanders from the edge; 0 is exact"},
+                   {.key = "wobble_scale",
+                    .label = "Wobble length",
+                    .min = 1,
+                    .max = 4096,
+                    .ui_min = 4,
+                    .ui_max = 400,
+                    .unit = "px",
+                    .default_value = 60.0,
+                    .help = "the length of the wobble's waves",
+                    .logarithmic = true}},
+        .create = make,
+        .needs_geometry = true,
+        .example = {"--colour", "0.05,0.04,0.03", "--set", "wobble=1.5"},
+    };
+    return info;
+}
+
+} // namespace capriccio::effects

@@ -1,0 +1,264 @@
+#include "gaussian_blur.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+#include "capriccio/core/parallel_for.h"
+
+namespace capriccio::effects {
+namespace {
+
+/// One extended box: 2r+1 taps of weight 1 and one tap of weight `alpha` at each end, scaled
+/// by `norm`. Three of them give a Gaussian of the requested variance exactly.
+struct ExtendedBox {
+    int r = 0;
+    float alpha = 0;
+    float norm = 1;
+    int pad() const noexcept { return r + 1; }
+};
+
+ExtendedBox extended_box(double sigma) {
+    const double v = sigma * sigma / 3.0; // variance of each of the three passes
+    const int r = int(std::floor((std::sqrt(12.0 * v + 1.0) - 1.0) / 2.0));
+    const double box_v = r * (r + 1.0) / 3.0;
+    const double alpha = (2.0 * r + 1.0) * (v - box_v) / (2.0 * ((r + 1.0) * (r + 1.0) - v));
+    return {r, float(alpha), float(1.0 / (2.0 * r + 1.0 + 2.0 * alpha))};
+}
+
+/// Half-sample symmetric mirror of index i into [0, n).
+inline int mirror(int i, int n) noexcept {
+    const int period = 2 * n;
+    int m = i % period;
+    if (m < 0)
+        m += period;
+    return m < n ? m : period - 1 - m;
+}
+
+/// Fills the `pad` entries of `stride` floats before and after the n interior entries of `buf`
+/// (which points at the first padding entry) with their mirror images.
+void fill_padding(float* buf, int n, int pad, int stride) {
+    float* interior = buf + std::ptrdiff_t(pad) * stride;
+    for (int i = -pad; i < 0; ++i)
+        std::copy_n(interior + std::ptrdiff_t(mirror(i, n)) * stride, stride,
+                    interior + std::ptrdiff_t(i) * stride);
+    for (int i = n; i < n + pad; ++i)
+        std::copy_n(interior + std::ptrdiff_t(mirror(i, n)) * stride, stride,
+                    interior + std::ptrdiff_t(i) * stride);
+}
+
+/// One extended box along a padded sequence of n entries of W floats each (a row's pixels:
+/// W = 4, or a strip of rows: W = strip width). `in` and `out` point at entry 0 and have
+/// k.pad() entries of padding on each side. W is a constant so the inner loops vectorise.
+template <int W>
+void box_pass(const float* __restrict in, float* __restrict out, int n, const ExtendedBox& k) {
+    float s[W] = {};
+    for (int j = -k.r; j <= k.r; ++j)
+        for (int c = 0; c < W; ++c)
+            s[c] += in[std::ptrdiff_t(j) * W + c];
+    const float alpha = k.alpha, norm = k.norm;
+    for (int x = 0; x < n; ++x) {
+        const float* lo = in + std::ptrdiff_t(x - k.r - 1) * W; // the end taps
+        const float* hi = in + std::ptrdiff_t(x + k.r + 1) * W;
+        const float* leave = lo + W; // entry x − r leaves the running sum
+        float* o = out + std::ptrdiff_t(x) * W;
+        for (int c = 0; c < W; ++c) {
+            o[c] = norm * (s[c] + alpha * (lo[c] + hi[c]));
+            s[c] += hi[c] - leave[c];
+        }
+    }
+}
+
+/// Three passes ping-ponging between two padded buffers; the result ends in `a`.
+template <int W>
+void three_passes(std::vector<float>& a, std::vector<float>& b, int n, const ExtendedBox& k) {
+    const int pad = k.pad();
+    const std::ptrdiff_t origin = std::ptrdiff_t(pad) * W;
+    for (int pass = 0; pass < 3; ++pass) {
+        fill_padding(a.data(), n, pad, W);
+        box_pass<W>(a.data() + origin, b.data() + origin, n, k);
+        std::swap(a, b);
+    }
+}
+
+constexpr int kStrip = 64; // floats (16 pixels) per column strip: a strip fits in L2
+
+void blur_rows(Plane<Rgba>& image, const ExtendedBox& k, int threads) {
+    const int w = image.width(), h = image.height();
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            const std::size_t len = std::size_t(w + 2 * k.pad()) * 4;
+            std::vector<float> a(len), b(len);
+            for (int y = y0; y < y1; ++y) {
+                float* row = reinterpret_cast<float*>(image.row(y).data());
+                std::copy_n(row, std::size_t(w) * 4, a.data() + k.pad() * 4);
+                three_passes<4>(a, b, w, k);
+                std::copy_n(a.data() + k.pad() * 4, std::size_t(w) * 4, row);
+            }
+        },
+        threads, 8);
+}
+
+void blur_columns(Plane<Rgba>& image, const ExtendedBox& k, int threads) {
+    const int w = image.width(), h = image.height();
+    const int floats = 4 * w;
+    const int strips = (floats + kStrip - 1) / kStrip;
+    float* data = reinterpret_cast<float*>(image.data());
+    parallel_for(
+        0, strips,
+        [&](int s0, int s1) {
+            const std::size_t len = std::size_t(h + 2 * k.pad()) * kStrip;
+            std::vector<float> a(len, 0.0f), b(len, 0.0f);
+            for (int s = s0; s < s1; ++s) {
+                const int c0 = s * kStrip, width = std::min(kStrip, floats - c0);
+                float* interior = a.data() + std::ptrdiff_t(k.pad()) * kStrip;
+                for (int y = 0; y < h; ++y)
+                    std::copy_n(data + std::ptrdiff_t(y) * floats + c0, width,
+                                interior + std::ptrdiff_t(y) * kStrip);
+                three_passes<kStrip>(a, b, h, k);
+                interior = a.data() + std::ptrdiff_t(k.pad()) * kStrip;
+                for (int y = 0; y < h; ++y)
+                    std::copy_n(interior + std::ptrdiff_t(y) * kStrip, width,
+                                data + std::ptrdiff_t(y) * floats + c0);
+            }
+        },
+        threads, 1);
+}
+
+/// Half the size: the mean of each 2 × 2 block (the last row or column repeated when odd).
+Plane<Rgba> half_size(const Plane<Rgba>& src, int threads) {
+    const int w = (src.width() + 1) / 2, h = (src.height() + 1) / 2;
+    Plane<Rgba> dst(w, h);
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const Rgba* r0 = src.row(2 * y).data();
+                const Rgba* r1 = src.row(std::min(2 * y + 1, src.height() - 1)).data();
+                Rgba* out = dst.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    const int a = 2 * x, b = std::min(2 * x + 1, src.width() - 1);
+                    out[x] = {0.25f * (r0[a].r + r0[b].r + r1[a].r + r1[b].r),
+                              0.25f * (r0[a].g + r0[b].g + r1[a].g + r1[b].g),
+                              0.25f * (r0[a].b + r0[b].b + r1[a].b + r1[b].b),
+                              0.25f * (r0[a].a + r0[b].a + r1[a].a + r1[b].a)};
+                }
+            }
+        },
+        threads, 8);
+    return dst;
+}
+
+/// Where full-resolution pixel i samples a level `scale` times smaller of n pixels.
+struct Tap {
+    int i0 = 0, i1 = 0;
+    float f = 0;
+};
+Tap tap(int i, int scale, int n) {
+    const double u = std::clamp((i + 0.5) / scale - 0.5, 0.0, double(n - 1));
+    const int i0 = int(u);
+    return {i0, std::min(i0 + 1, n - 1), float(u - i0)};
+}
+
+inline Rgba mix(const Rgba& a, const Rgba& b, float t) noexcept {
+    return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t,
+            a.a + (b.a - a.a) * t};
+}
+
+} // namespace
+
+void gaussian_blur(Plane<Rgba>& image, double sigma, int threads) {
+    if (!(sigma > 0.0) || image.empty())
+        return;
+    const ExtendedBox k = extended_box(sigma);
+    blur_rows(image, k, threads);
+    blur_columns(image, k, threads);
+}
+
+Plane<Rgba> variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, int threads) {
+    const int w = image.width(), h = image.height();
+    float largest = 0;
+    for (float s : sigma.pixels())
+        largest = std::max(largest, s);
+    if (!(largest > 0.0f))
+        return image;
+    // Level 0 is the image; level k ≥ 1 has sigma 2^(k−1) and is stored 2^(k−1) times smaller.
+    // Variances (in full-size pixels²) are tracked so each level gets exactly the blur that
+    // brings it to its sigma, counting the 2 × 2 means and the bilinear reading back.
+    std::vector<Plane<Rgba>> levels{image};
+    std::vector<double> level_sigma{0.0};
+    std::vector<int> level_scale{1};
+    double stored_variance = 0;
+    for (int k = 1; level_sigma.back() < largest; ++k) {
+        const int scale = 1 << (k - 1);
+        const double target_sigma = std::ldexp(1.0, k - 1);
+        Plane<Rgba> level;
+        if (k == 1) {
+            level = image;
+            stored_variance = 1.0;
+            gaussian_blur(level, 1.0, threads);
+        } else {
+            level = half_size(levels.back(), threads);
+            stored_variance += double(scale) * scale / 16.0; // the 2 × 2 mean
+            const double wanted = target_sigma * target_sigma - double(scale) * scale / 6.0;
+            const double extra = std::max(0.0, wanted - stored_variance);
+            gaussian_blur(level, std::sqrt(extra) / scale, threads);
+            stored_variance = std::max(wanted, stored_variance);
+        }
+        levels.push_back(std::move(level));
+        level_sigma.push_back(target_sigma);
+        level_scale.push_back(scale);
+        if (levels.back().width() == 1 && levels.back().height() == 1)
+            break;
+    }
+    const int top = int(levels.size()) - 1;
+    std::vector<std::vector<Tap>> columns(levels.size());
+    for (std::size_t l = 0; l < levels.size(); ++l)
+        for (int x = 0; x < w; ++x)
+            columns[l].push_back(tap(x, level_scale[l], levels[l].width()));
+
+    Plane<Rgba> out(w, h);
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            std::vector<Tap> rows(levels.size());
+            auto sample = [&](int l, int x) {
+                const Plane<Rgba>& p = levels[std::size_t(l)];
+                if (level_scale[std::size_t(l)] == 1)
+                    return p.at(x, rows[0].i0);
+                const Tap& tx = columns[std::size_t(l)][std::size_t(x)];
+                const Tap& ty = rows[std::size_t(l)];
+                return mix(mix(p.at(tx.i0, ty.i0), p.at(tx.i1, ty.i0), tx.f),
+                           mix(p.at(tx.i0, ty.i1), p.at(tx.i1, ty.i1), tx.f), ty.f);
+            };
+            for (int y = y0; y < y1; ++y) {
+                for (std::size_t l = 0; l < levels.size(); ++l)
+                    rows[l] = tap(y, level_scale[l], levels[l].height());
+                const float* s = sigma.row(y).data();
+                const Rgba* in = image.row(y).data();
+                Rgba* o = out.row(y).data();
+                for (int x = 0; x < w; ++x) {
+                    if (!(s[x] > 0.0f)) {
+                        o[x] = in[x];
+                        continue;
+                    }
+                    if (s[x] >= float(level_sigma.back())) {
+                        o[x] = sample(top, x);
+                        continue;
+                    }
+                    // Level lo has sigma ≤ s < the sigma of lo + 1.
+                    const int lo = s[x] < 1.0f ? 0 : std::min(top - 1, 1 + std::ilogb(s[x]));
+                    const float s0 = float(level_sigma[std::size_t(lo)]);
+                    const float s1 = float(level_sigma[std::size_t(lo + 1)]);
+                    const float t = std::clamp((s[x] - s0) / (s1 - s0), 0.0f, 1.0f);
+                    o[x] = mix(lo == 0 ? in[x] : sample(lo, x), sample(lo + 1, x), t);
+                }
+            }
+        },
+        threads, 8);
+    return out;
+}
+
+} // namespace capriccio::effects

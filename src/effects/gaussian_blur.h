@@ -1,0 +1,20 @@
+#pragma once
+// Gaussian blurs of RGBA float images whose cost does not grow with the radius: three extended
+// box filters (Gwosdek et al. 2011) of running sums on rows and columns. Their variances add up
+// to exactly the requested sigma², for fractional sigmas too. Borders are mirrored
+// (half-sample symmetric), which keeps each pass doubly stochastic and so the mean exact.
+#include "capriccio/core/colour.h"
+#include "capriccio/core/plane.h"
+
+namespace capriccio::effects {
+
+/// Blurs `image` in place by a Gaussian of standard deviation `sigma` pixels (≤ 0: unchanged),
+/// on up to `threads` threads (≤ 0: every core). The result does not depend on the threads.
+void gaussian_blur(Plane<Rgba>& image, double sigma, int threads = 1);
+
+/// Blurs each pixel of `image` by its own `sigma` (pixels, same size; ≤ 0 keeps the pixel):
+/// a pyramid of uniform blurs at sigma 1, 2, 4, ... (the coarse ones computed at reduced
+/// resolution, so the whole pyramid costs about 1.4 uniform blurs), blended per pixel.
+Plane<Rgba> variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, int threads = 1);
+
+} // namespace capriccio::effects
