@@ -221,7 +221,7 @@ const EffectInfo& edges_effect() {
                     .max = 4,
                     .ui_min = 0,
                     .ui_max = 2,
-                    .default_value = 0.7,
+                    .default_value = 0.4,
                     .help = "how fast lines thin and lighten beyond the near distance: they "
                             "scale by (near / depth) to this power"},
                    {.key = "darkness",
@@ -253,7 +253,8 @@ const EffectInfo& edges_effect() {
                     .logarithmic = true}},
         .create = make,
         .needs_geometry = true,
-        .example = {"--colour", "0.05,0.04,0.03", "--set", "wobble=1.5"},
+        .example = {"--colour", "0.03,0.025,0.02", "--set", "width=3", "--set", "depth_fade=0.3",
+                    "--set", "wobble=1"},
     };
     return info;
 }

@@ -177,87 +177,96 @@ void gaussian_blur(Plane<Rgba>& image, double sigma, int threads) {
     blur_columns(image, k, threads);
 }
 
-Plane<Rgba> variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, int threads) {
+void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
+                   int threads) {
     const int w = image.width(), h = image.height();
     float largest = 0;
     for (float s : sigma.pixels())
         largest = std::max(largest, s);
+    if (out.width() != w || out.height() != h)
+        out = Plane<Rgba>(w, h);
+    std::copy(image.pixels().begin(), image.pixels().end(), out.pixels().begin());
     if (!(largest > 0.0f))
-        return image;
+        return;
     // Level 0 is the image; level k ≥ 1 has sigma 2^(k−1) and is stored 2^(k−1) times smaller.
+    // Level 1 is blurred in `out` itself, which each pixel then reads only at its own place.
     // Variances (in full-size pixels²) are tracked so each level gets exactly the blur that
     // brings it to its sigma, counting the 2 × 2 means and the bilinear reading back.
-    std::vector<Plane<Rgba>> levels{image};
-    std::vector<double> level_sigma{0.0};
-    std::vector<int> level_scale{1};
-    double stored_variance = 0;
-    for (int k = 1; level_sigma.back() < largest; ++k) {
+    gaussian_blur(out, 1.0, threads);
+    std::vector<Plane<Rgba>> coarse; // levels 2, 3, ...
+    std::vector<float> level_sigma{0.0f, 1.0f};
+    double stored_variance = 1.0;
+    for (int k = 2; level_sigma.back() < largest; ++k) {
         const int scale = 1 << (k - 1);
         const double target_sigma = std::ldexp(1.0, k - 1);
-        Plane<Rgba> level;
-        if (k == 1) {
-            level = image;
-            stored_variance = 1.0;
-            gaussian_blur(level, 1.0, threads);
-        } else {
-            level = half_size(levels.back(), threads);
-            stored_variance += double(scale) * scale / 16.0; // the 2 × 2 mean
-            const double wanted = target_sigma * target_sigma - double(scale) * scale / 6.0;
-            const double extra = std::max(0.0, wanted - stored_variance);
-            gaussian_blur(level, std::sqrt(extra) / scale, threads);
-            stored_variance = std::max(wanted, stored_variance);
-        }
-        levels.push_back(std::move(level));
-        level_sigma.push_back(target_sigma);
-        level_scale.push_back(scale);
-        if (levels.back().width() == 1 && levels.back().height() == 1)
+        Plane<Rgba> level = half_size(coarse.empty() ? out : coarse.back(), threads);
+        stored_variance += double(scale) * scale / 16.0; // the 2 × 2 mean
+        const double wanted = target_sigma * target_sigma - double(scale) * scale / 6.0;
+        const double extra = std::max(0.0, wanted - stored_variance);
+        gaussian_blur(level, std::sqrt(extra) / scale, threads);
+        stored_variance = std::max(wanted, stored_variance);
+        const bool last = level.width() == 1 && level.height() == 1;
+        coarse.push_back(std::move(level));
+        level_sigma.push_back(float(target_sigma));
+        if (last)
             break;
     }
-    const int top = int(levels.size()) - 1;
-    std::vector<std::vector<Tap>> columns(levels.size());
-    for (std::size_t l = 0; l < levels.size(); ++l)
+    const int top = int(level_sigma.size()) - 1;
+    std::vector<std::vector<Tap>> columns(coarse.size());
+    for (std::size_t c = 0; c < coarse.size(); ++c)
         for (int x = 0; x < w; ++x)
-            columns[l].push_back(tap(x, level_scale[l], levels[l].width()));
+            columns[c].push_back(tap(x, 2 << c, coarse[c].width()));
 
-    Plane<Rgba> out(w, h);
     parallel_for(
         0, h,
         [&](int y0, int y1) {
-            std::vector<Tap> rows(levels.size());
-            auto sample = [&](int l, int x) {
-                const Plane<Rgba>& p = levels[std::size_t(l)];
-                if (level_scale[std::size_t(l)] == 1)
-                    return p.at(x, rows[0].i0);
-                const Tap& tx = columns[std::size_t(l)][std::size_t(x)];
-                const Tap& ty = rows[std::size_t(l)];
-                return mix(mix(p.at(tx.i0, ty.i0), p.at(tx.i1, ty.i0), tx.f),
-                           mix(p.at(tx.i0, ty.i1), p.at(tx.i1, ty.i1), tx.f), ty.f);
-            };
+            // Each coarse level's row at this y, interpolated vertically once per row.
+            std::vector<std::vector<Rgba>> rows(coarse.size());
+            for (std::size_t c = 0; c < coarse.size(); ++c)
+                rows[c].resize(std::size_t(coarse[c].width()));
             for (int y = y0; y < y1; ++y) {
-                for (std::size_t l = 0; l < levels.size(); ++l)
-                    rows[l] = tap(y, level_scale[l], levels[l].height());
+                for (std::size_t c = 0; c < coarse.size(); ++c) {
+                    const Tap ty = tap(y, 2 << c, coarse[c].height());
+                    const Rgba* a = coarse[c].row(ty.i0).data();
+                    const Rgba* b = coarse[c].row(ty.i1).data();
+                    for (std::size_t i = 0; i < rows[c].size(); ++i)
+                        rows[c][i] = mix(a[i], b[i], ty.f);
+                }
                 const float* s = sigma.row(y).data();
                 const Rgba* in = image.row(y).data();
-                Rgba* o = out.row(y).data();
+                Rgba* o = out.row(y).data(); // level 1 until written
+                auto at_level = [&](int l, int x) {
+                    if (l == 0)
+                        return in[x];
+                    if (l == 1)
+                        return o[x];
+                    const std::size_t c = std::size_t(l - 2);
+                    const Tap& tx = columns[c][std::size_t(x)];
+                    return mix(rows[c][std::size_t(tx.i0)], rows[c][std::size_t(tx.i1)], tx.f);
+                };
                 for (int x = 0; x < w; ++x) {
-                    if (!(s[x] > 0.0f)) {
+                    const float sx = s[x];
+                    if (!(sx > 0.0f)) {
                         o[x] = in[x];
-                        continue;
+                    } else if (sx >= level_sigma[std::size_t(top)]) {
+                        o[x] = at_level(top, x);
+                    } else {
+                        // Level lo has sigma ≤ s < the sigma of lo + 1.
+                        const int lo = sx < 1.0f ? 0 : std::min(top - 1, 1 + std::ilogb(sx));
+                        const float s0 = level_sigma[std::size_t(lo)];
+                        const float s1 = level_sigma[std::size_t(lo + 1)];
+                        const float t = std::clamp((sx - s0) / (s1 - s0), 0.0f, 1.0f);
+                        o[x] = mix(at_level(lo, x), at_level(lo + 1, x), t);
                     }
-                    if (s[x] >= float(level_sigma.back())) {
-                        o[x] = sample(top, x);
-                        continue;
-                    }
-                    // Level lo has sigma ≤ s < the sigma of lo + 1.
-                    const int lo = s[x] < 1.0f ? 0 : std::min(top - 1, 1 + std::ilogb(s[x]));
-                    const float s0 = float(level_sigma[std::size_t(lo)]);
-                    const float s1 = float(level_sigma[std::size_t(lo + 1)]);
-                    const float t = std::clamp((s[x] - s0) / (s1 - s0), 0.0f, 1.0f);
-                    o[x] = mix(lo == 0 ? in[x] : sample(lo, x), sample(lo + 1, x), t);
                 }
             }
         },
         threads, 8);
+}
+
+Plane<Rgba> variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, int threads) {
+    Plane<Rgba> out;
+    variable_blur(image, sigma, out, threads);
     return out;
 }
 

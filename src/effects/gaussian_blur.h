@@ -16,5 +16,8 @@ void gaussian_blur(Plane<Rgba>& image, double sigma, int threads = 1);
 /// a pyramid of uniform blurs at sigma 1, 2, 4, ... (the coarse ones computed at reduced
 /// resolution, so the whole pyramid costs about 1.4 uniform blurs), blended per pixel.
 Plane<Rgba> variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, int threads = 1);
+/// The same into `out`, whose memory is reused when it has the image's size.
+void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
+                   int threads = 1);
 
 } // namespace capriccio::effects

@@ -9,6 +9,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
 
 #include "capriccio/core/error.h"
 #include "capriccio/core/parallel_for.h"
@@ -49,14 +50,14 @@ class ShadowTracer {
 public:
     ShadowTracer(const Camera& camera, const Plane<float>& depth, double bias, double thickness)
         : m_camera(camera), m_depth(depth), m_bias(bias), m_thickness(thickness),
-          m_w2c(camera.world_to_camera()) {}
+          m_w2c(camera.world_to_camera()), m_rotation(m_w2c) {}
 
     /// `p` world point, `n` its unit normal, `l` unit direction to the light, `reach` how far
     /// the light is (scene units).
     bool shadowed(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& l,
                   double reach) const noexcept {
         const glm::dvec3 pc(m_w2c * glm::dvec4(p, 1.0));
-        const glm::dvec3 nc = m_w2c * n, lc = m_w2c * l;
+        const glm::dvec3 nc = m_rotation * n, lc = m_rotation * l;
         const double bias = m_bias * pc.z;
         const glm::dvec3 q = pc + nc * bias;
         // The ray stays in front of the camera: at least 2% of the start's depth.
@@ -72,8 +73,9 @@ public:
             return false;
         const bool persp = m_camera.kind() == ProjectionKind::Perspective;
         const int w = m_depth.width(), h = m_depth.height();
-        // Pixel steps near the start, then growing by 10% a step (far occluders are large).
-        for (double dist = 1.5; dist < length; dist += std::max(1.0, 0.1 * dist)) {
+        // Pixel steps near the start, then growing by 5% a step up to 3 pixels: far occluders
+        // are large, but longer steps would notch the shadows' outlines.
+        for (double dist = 1.5; dist < length; dist += std::clamp(0.05 * dist, 1.0, 3.0)) {
             const double s = dist / length;
             const glm::dvec2 uv = a + (b - a) * s;
             const int x = int(std::floor(uv.x)), y = int(std::floor(uv.y));
@@ -100,7 +102,8 @@ private:
     const Camera& m_camera;
     const Plane<float>& m_depth;
     double m_bias, m_thickness;
-    glm::dmat3 m_w2c;
+    glm::dmat4 m_w2c;
+    glm::dmat3 m_rotation; ///< of directions
 };
 
 std::unique_ptr<paint::ColourSource> make(const EffectContext& context,
@@ -243,7 +246,7 @@ const EffectInfo& light_effect() {
                     .logarithmic = true}},
         .create = make,
         .needs_geometry = true,
-        .example = {"--colour", "0.05,0.07,0.15", "--mode", "multiply"},
+        .example = {"--colour", "1,0.8,0.5", "--mode", "screen"},
     };
     return info;
 }

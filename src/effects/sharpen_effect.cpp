@@ -64,7 +64,7 @@ const EffectInfo& sharpen_effect() {
                     .help = "the size of the detail: the unsharp mask's Gaussian sigma",
                     .logarithmic = true}},
         .create = make,
-        .example = {"--set", "amount=3", "--set", "sigma=2"},
+        .example = {"--set", "amount=1.5", "--set", "sigma=2"},
     };
     return info;
 }

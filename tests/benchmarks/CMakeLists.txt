@@ -1,7 +1,20 @@
 find_package(benchmark CONFIG REQUIRED)
 # OpenCV is optional: with it, the effect filters are timed against OpenCV's in the same run;
-# without it those peers are left out.
+# without it those peers are left out. Debian's -dev packages of core and imgproc ship no
+# OpenCVConfig.cmake (libopencv-dev does), so the headers and libraries are also looked up.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
+if(NOT OpenCV_FOUND)
+    find_path(CAPRICCIO_OPENCV_INCLUDE opencv2/imgproc.hpp PATH_SUFFIXES opencv4)
+    find_library(CAPRICCIO_OPENCV_CORE opencv_core)
+    find_library(CAPRICCIO_OPENCV_IMGPROC opencv_imgproc)
+    if(CAPRICCIO_OPENCV_INCLUDE AND CAPRICCIO_OPENCV_CORE AND CAPRICCIO_OPENCV_IMGPROC)
+        set(OpenCV_FOUND TRUE)
+        set(OpenCV_INCLUDE_DIRS ${CAPRICCIO_OPENCV_INCLUDE})
+        set(CAPRICCIO_OPENCV_LIBS ${CAPRICCIO_OPENCV_CORE} ${CAPRICCIO_OPENCV_IMGPROC})
+    endif()
+else()
+    set(CAPRICCIO_OPENCV_LIBS opencv_core opencv_imgproc)
+endif()
 
 # One benchmark binary; each file one area (geometry, paint, io...). Built by default so that
 # it keeps compiling, run by `make bench`.
@@ -13,7 +26,7 @@ if(CAPRICCIO_BENCHMARKS_SOURCES)
                                                   benchmark::benchmark_main)
     if(OpenCV_FOUND)
         target_include_directories(capriccio_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-        target_link_libraries(capriccio_bench PRIVATE opencv_core opencv_imgproc)
+        target_link_libraries(capriccio_bench PRIVATE ${CAPRICCIO_OPENCV_LIBS})
         target_compile_definitions(capriccio_bench PRIVATE CAPRICCIO_HAVE_OPENCV=1)
     else()
         message(STATUS "OpenCV not found: the benchmarks against OpenCV are skipped")

@@ -67,8 +67,11 @@ void BM_OursDepthBlur(benchmark::State& state) {
             std::isfinite(z) ? 8.0f * std::clamp((z - 20.0f) / 100.0f, 0.0f, 1.0f) : 8.0f;
     }
     const int threads = int(state.range(0));
-    for (auto _ : state)
-        benchmark::DoNotOptimize(effects::variable_blur(image, sigma, threads));
+    Plane<Rgba> out(image.width(), image.height()); // reused, as the uniform blur works in place
+    for (auto _ : state) {
+        effects::variable_blur(image, sigma, out, threads);
+        benchmark::DoNotOptimize(out.data());
+    }
     state.SetLabel(threads == 1 ? "1 thread" : "every core");
 }
 BENCHMARK(BM_OursDepthBlur)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();

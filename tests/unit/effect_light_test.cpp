@@ -73,61 +73,104 @@ TEST(LightEffect, FollowsLambertOnTheBoxesPlanes) {
 TEST(LightEffect, AFaceTurnedTowardsTheSunIsLitMore) {
     auto doc = test::sample_document("boxes", 240, 160);
     const Geometry& g = *doc->geometry();
-    // Sun low in the west: faces looking −X are lit more than the roofs, +X faces not at all.
+    // Sun low in the south: faces looking −Y are lit more than the roofs, +X faces barely.
     const Plane<float> a =
-        light_of(*doc, {{"azimuth", 180.0}, {"elevation", 20.0}, {"shadows", false}});
-    double west = 0, up = 0, east = 0;
-    std::size_t nw = 0, nu = 0, ne = 0;
+        light_of(*doc, {{"azimuth", 270.0}, {"elevation", 20.0}, {"shadows", false}});
+    double south = 0, up = 0, east = 0;
+    std::size_t ns = 0, nu = 0, ne = 0;
     for (int y = 0; y < 160; ++y)
         for (int x = 0; x < 240; ++x) {
             const glm::vec3 n = g.normal.at(x, y);
-            if (n.x < -0.95f)
-                west += a.at(x, y), ++nw;
-            else if (n.z > 0.95f)
+            if (n.y < -0.95f) {
+                south += a.at(x, y), ++ns;
+            } else if (n.z > 0.95f) {
                 up += a.at(x, y), ++nu;
-            else if (n.x > 0.95f)
+            } else if (n.x > 0.95f) {
                 east += a.at(x, y), ++ne;
+            }
         }
-    ASSERT_GT(nw, 100u);
+    ASSERT_GT(ns, 100u);
     ASSERT_GT(nu, 100u);
-    EXPECT_GT(west / double(nw), up / double(nu) + 0.3);
-    if (ne > 0) {
-        EXPECT_LT(east / double(ne), 0.01);
-    }
+    ASSERT_GT(ne, 100u);
+    EXPECT_GT(south / double(ns), up / double(nu) + 0.4);
+    EXPECT_LT(east / double(ne), 0.05);
 }
 
+namespace {
+
+struct Box {
+    glm::dvec3 min, max;
+    /// Whether the ray from `p` along `d` meets the box (slab test).
+    bool hit(const glm::dvec3& p, const glm::dvec3& d) const {
+        double t0 = 0, t1 = INFINITY;
+        for (int k = 0; k < 3; ++k) {
+            const double a = (min[k] - p[k]) / d[k], b = (max[k] - p[k]) / d[k];
+            t0 = std::max(t0, std::min(a, b));
+            t1 = std::min(t1, std::max(a, b));
+        }
+        return t0 <= t1;
+    }
+    /// The box grown by `m` on every side (shrunk when negative).
+    Box grown(double m) const { return {min - glm::dvec3(m), max + glm::dvec3(m)}; }
+    double gap(const glm::dvec3& p) const { // ground distance from the footprint
+        const double dx = std::max({min.x - p.x, 0.0, p.x - max.x});
+        const double dy = std::max({min.y - p.y, 0.0, p.y - max.y});
+        return std::hypot(dx, dy);
+    }
+};
+
+} // namespace
+
 TEST(LightEffect, ABoxCastsItsShadowAwayFromTheSun) {
-    auto doc = test::sample_document("boxes", 320, 200);
+    auto doc = test::sample_document("boxes", 640, 400);
     const Camera& camera = doc->input().camera;
-    // Sun in the west at 45°: the block (x −4.5..−1, y −1.5..2, 3.2 high) shades the ground
-    // east of it, up to 3.2 beyond its face; the ground west of it is lit.
-    const Plane<float> a = light_of(*doc, {{"azimuth", 180.0}, {"elevation", 45.0}});
-    std::size_t away = 0, away_dark = 0, towards = 0, towards_lit = 0;
-    for (int y = 0; y < 200; ++y)
-        for (int x = 0; x < 320; ++x) {
+    // The block of the boxes sample, and boxes around the scene's other solids.
+    const Box block{{-4.5, -1.5, 0}, {-1, 2, 3.2}};
+    const Box others[] = {{{0.5, -2.5, 0}, {4.5, 1.5, 1.2}},   // plinth
+                          {{1.4, -1.6, 1.2}, {3.6, 0.6, 3.4}}, // sphere
+                          {{-2, 3.5, 0}, {0.5, 6, 6.2}},       // tall box
+                          {{2.3, 3.6, 0}, {4.1, 5.4, 4}}};     // cylinder
+    // Sun in the south-west: the ground south of the block faces it, the ground east of it
+    // is on the side away from it.
+    const glm::dvec3 l = sun(225.0, 25.0);
+    const Plane<float> a = light_of(*doc, {{"azimuth", 225.0}, {"elevation", 25.0}});
+    std::size_t shade = 0, shade_dark = 0, open = 0, open_lit = 0, towards = 0, towards_lit = 0;
+    for (int y = 0; y < 400; ++y)
+        for (int x = 0; x < 640; ++x) {
             const double d = doc->depth().at(x, y);
             if (!std::isfinite(d))
                 continue;
             const glm::dvec3 p = camera.pixel_centre_world(x, y, d);
-            if (std::abs(p.z) > 0.02 || p.y < -1.2 || p.y > 1.7)
-                continue; // only the ground beside the block
-            if (p.x > -0.8 && p.x < 0.3)
-                ++away, away_dark += a.at(x, y) < 0.05f;
-            else if (p.x > -6.5 && p.x < -4.8)
-                ++towards, towards_lit += a.at(x, y) > 0.65f;
+            if (std::abs(p.z) > 0.01 || block.gap(p) > 3.0 || block.gap(p) < 0.15)
+                continue; // only the ground around the block, off its foot
+            // Rays that graze a box (within 0.2) are left out: the shadow's edge is as sharp
+            // as the z-buffer's pixels, no sharper.
+            const bool by_block = block.grown(-0.2).hit(p, l);
+            bool by_other = block.grown(0.2).hit(p, l) && !by_block;
+            for (const Box& b : others)
+                by_other |= b.grown(0.2).hit(p, l);
+            const float v = a.at(x, y);
+            if (by_block) {
+                ++shade, shade_dark += v < 0.05f;
+            } else if (!by_other) {
+                ++open, open_lit += v > 0.3f;
+                if (p.y < block.min.y) // the side towards the sun
+                    ++towards, towards_lit += v > 0.3f;
+            }
         }
-    ASSERT_GT(away, 50u);
+    ASSERT_GT(shade, 50u);
     ASSERT_GT(towards, 50u);
-    EXPECT_GT(double(away_dark), 0.95 * double(away));
-    EXPECT_GT(double(towards_lit), 0.95 * double(towards));
-    // Without shadows the same ground is lit.
+    EXPECT_GT(double(shade_dark), 0.9 * double(shade));
+    EXPECT_GT(double(open_lit), 0.97 * double(open));
+    EXPECT_GT(double(towards_lit), 0.98 * double(towards));
+    // Without shadows the whole ground is lit.
     const Plane<float> bare =
-        light_of(*doc, {{"azimuth", 180.0}, {"elevation", 45.0}, {"shadows", false}});
+        light_of(*doc, {{"azimuth", 225.0}, {"elevation", 25.0}, {"shadows", false}});
     std::size_t lit = 0, ground = 0;
-    for (int y = 0; y < 200; ++y)
-        for (int x = 0; x < 320; ++x)
+    for (int y = 0; y < 400; ++y)
+        for (int x = 0; x < 640; ++x)
             if (doc->geometry()->normal.at(x, y).z > 0.99f)
-                ++ground, lit += bare.at(x, y) > 0.65f;
+                ++ground, lit += bare.at(x, y) > 0.3f;
     EXPECT_EQ(lit, ground);
 }
 
