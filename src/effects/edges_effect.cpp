@@ -59,11 +59,10 @@ struct EdgeSettings {
     float width, crease, materials, depth_fade, darkness, wobble, wobble_scale;
 };
 
-/// How strongly each pixel is on an edge (0..1), and the scale of its line with distance.
-void edge_strength(const Geometry& g, const Plane<float>& depth, const EdgeSettings& s,
-                   Plane<float>& strength, Plane<float>& scale, int threads) {
-    const double ref = g.options.reference_depth > 0 ? g.options.reference_depth : 1.0;
+/// How strongly each pixel is on an edge, 0..1.
+Plane<float> edge_strength(const Geometry& g, const EdgeSettings& s, int threads) {
     const int w = g.width(), h = g.height();
+    Plane<float> strength(w, h);
     parallel_for(
         0, h,
         [&](int y0, int y1) {
@@ -71,33 +70,34 @@ void edge_strength(const Geometry& g, const Plane<float>& depth, const EdgeSetti
                 const std::uint8_t* sil = g.silhouette.row(y).data();
                 const std::uint8_t* cr = g.crease.row(y).data();
                 const std::uint8_t* mat = g.material_edge.row(y).data();
-                const float* d = depth.row(y).data();
                 float* e = strength.row(y).data();
-                float* k = scale.row(y).data();
-                for (int x = 0; x < w; ++x) {
+                for (int x = 0; x < w; ++x)
                     e[x] = std::max({smoothstep(64.0f, 160.0f, float(sil[x])),
                                      s.crease * smoothstep(40.0f, 120.0f, float(cr[x])),
                                      s.materials * (mat[x] >= kEdgeThreshold ? 1.0f : 0.0f)});
-                    // A silhouette pixel on the background takes the depth of its neighbours.
-                    float z = d[x];
-                    if (!std::isfinite(z) && e[x] > 0.0f)
-                        for (int j = std::max(0, y - 1); j <= std::min(h - 1, y + 1); ++j)
-                            for (int i = std::max(0, x - 1); i <= std::min(w - 1, x + 1); ++i)
-                                if (std::isfinite(depth.at(i, j)))
-                                    z = std::isfinite(z) ? std::min(z, depth.at(i, j))
-                                                         : depth.at(i, j);
-                    const float ratio = std::isfinite(z) && z > 0 ? float(ref) / z : 1.0f;
-                    k[x] = std::clamp(std::pow(std::min(ratio, 1.0f), s.depth_fade), 0.15f, 1.0f);
-                }
             }
         },
         threads, 8);
+    return strength;
+}
+
+/// The scale of an edge pixel's line with distance: (near / depth)^fade in [0.15, 1]. A
+/// silhouette pixel on the background takes the nearest depth of its neighbours.
+float line_scale(const Plane<float>& depth, int x, int y, float near, float fade) noexcept {
+    float z = depth.at(x, y);
+    if (!std::isfinite(z))
+        for (int j = std::max(0, y - 1); j <= std::min(depth.height() - 1, y + 1); ++j)
+            for (int i = std::max(0, x - 1); i <= std::min(depth.width() - 1, x + 1); ++i)
+                if (const float d = depth.at(i, j); std::isfinite(d))
+                    z = std::isfinite(z) ? std::min(z, d) : d;
+    const float ratio = std::isfinite(z) && z > near ? near / z : 1.0f;
+    return std::clamp(std::pow(ratio, fade), 0.15f, 1.0f);
 }
 
 /// Each edge pixel stamps an antialiased disc of its line's radius; the ink is the maximum of
 /// the stamps. Bands of destination rows read their sources a radius beyond, so threads never
 /// write the same pixel and the result does not depend on them.
-Plane<float> stamp_lines(const Plane<float>& strength, const Plane<float>& scale,
+Plane<float> stamp_lines(const Plane<float>& strength, const Plane<float>& depth, float near,
                          const EdgeSettings& s, int threads) {
     const int w = strength.width(), h = strength.height();
     const float r_max = 0.5f * s.width;
@@ -108,11 +108,11 @@ Plane<float> stamp_lines(const Plane<float>& strength, const Plane<float>& scale
         [&](int y0, int y1) {
             for (int sy = std::max(0, y0 - reach); sy < std::min(h, y1 + reach); ++sy) {
                 const float* e = strength.row(sy).data();
-                const float* k = scale.row(sy).data();
                 for (int sx = 0; sx < w; ++sx) {
                     if (e[sx] <= 0.0f)
                         continue;
-                    const float r = r_max * k[sx], v = s.darkness * e[sx] * k[sx];
+                    const float k = line_scale(depth, sx, sy, near, s.depth_fade);
+                    const float r = r_max * k, v = s.darkness * e[sx] * k;
                     const int n = int(std::ceil(r + 0.5f));
                     for (int y = std::max(y0, sy - n); y < std::min(y1, sy + n + 1); ++y) {
                         float* out = ink.row(y).data();
@@ -171,9 +171,9 @@ std::unique_ptr<paint::ColourSource> make(const EffectContext& context,
                          .darkness = float(params.number("darkness")),
                          .wobble = float(params.number("wobble")),
                          .wobble_scale = float(params.number("wobble_scale"))};
-    Plane<float> strength(g.width(), g.height()), scale(g.width(), g.height());
-    edge_strength(g, context.depth, s, strength, scale, context.threads);
-    Plane<float> ink = stamp_lines(strength, scale, s, context.threads);
+    const float near = float(g.options.reference_depth > 0 ? g.options.reference_depth : 1.0);
+    Plane<float> ink =
+        stamp_lines(edge_strength(g, s, context.threads), context.depth, near, s, context.threads);
     if (s.wobble > 0.0f)
         ink = wobbled(ink, s, context.seed, context.threads);
     return std::make_unique<EdgesEffect>(std::move(ink), context.colour);

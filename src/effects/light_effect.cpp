@@ -246,7 +246,7 @@ const EffectInfo& light_effect() {
                     .logarithmic = true}},
         .create = make,
         .needs_geometry = true,
-        .example = {"--colour", "1,0.8,0.5", "--mode", "screen"},
+        .example = {"--colour", "0.8,0.62,0.38", "--mode", "screen"},
     };
     return info;
 }
