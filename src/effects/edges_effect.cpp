@@ -59,26 +59,15 @@ struct EdgeSettings {
     float width, crease, materials, depth_fade, darkness, wobble, wobble_scale;
 };
 
-/// How strongly each pixel is on an edge, 0..1.
-Plane<float> edge_strength(const Geometry& g, const EdgeSettings& s, int threads) {
-    const int w = g.width(), h = g.height();
-    Plane<float> strength(w, h);
-    parallel_for(
-        0, h,
-        [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y) {
-                const std::uint8_t* sil = g.silhouette.row(y).data();
-                const std::uint8_t* cr = g.crease.row(y).data();
-                const std::uint8_t* mat = g.material_edge.row(y).data();
-                float* e = strength.row(y).data();
-                for (int x = 0; x < w; ++x)
-                    e[x] = std::max({smoothstep(64.0f, 160.0f, float(sil[x])),
-                                     s.crease * smoothstep(40.0f, 120.0f, float(cr[x])),
-                                     s.materials * (mat[x] >= kEdgeThreshold ? 1.0f : 0.0f)});
-            }
-        },
-        threads, 8);
-    return strength;
+/// How strongly the pixels of row y are on an edge, 0..1, into e[0 .. width).
+void edge_strength_row(const Geometry& g, const EdgeSettings& s, int y, float* e) noexcept {
+    const std::uint8_t* sil = g.silhouette.row(y).data();
+    const std::uint8_t* cr = g.crease.row(y).data();
+    const std::uint8_t* mat = g.material_edge.row(y).data();
+    for (int x = 0; x < g.width(); ++x)
+        e[x] = std::max({smoothstep(64.0f, 160.0f, float(sil[x])),
+                         s.crease * smoothstep(40.0f, 120.0f, float(cr[x])),
+                         s.materials * (mat[x] >= kEdgeThreshold ? 1.0f : 0.0f)});
 }
 
 /// The scale of an edge pixel's line with distance: (near / depth)^fade in [0.15, 1]. A
@@ -95,19 +84,21 @@ float line_scale(const Plane<float>& depth, int x, int y, float near, float fade
 }
 
 /// Each edge pixel stamps an antialiased disc of its line's radius; the ink is the maximum of
-/// the stamps. Bands of destination rows read their sources a radius beyond, so threads never
-/// write the same pixel and the result does not depend on them.
-Plane<float> stamp_lines(const Plane<float>& strength, const Plane<float>& depth, float near,
+/// the stamps. Edge strengths are computed row by row as they are read, never stored. Bands of
+/// destination rows read their sources a radius beyond, so threads never write the same pixel and
+/// the result does not depend on them.
+Plane<float> stamp_lines(const Geometry& g, const Plane<float>& depth, float near,
                          const EdgeSettings& s, int threads) {
-    const int w = strength.width(), h = strength.height();
+    const int w = g.width(), h = g.height();
     const float r_max = 0.5f * s.width;
     const int reach = int(std::ceil(r_max + 0.5f));
     Plane<float> ink(w, h, 0.0f);
     parallel_for(
         0, h,
         [&](int y0, int y1) {
+            std::vector<float> e(static_cast<std::size_t>(w));
             for (int sy = std::max(0, y0 - reach); sy < std::min(h, y1 + reach); ++sy) {
-                const float* e = strength.row(sy).data();
+                edge_strength_row(g, s, sy, e.data());
                 for (int sx = 0; sx < w; ++sx) {
                     if (e[sx] <= 0.0f)
                         continue;
@@ -172,8 +163,7 @@ std::unique_ptr<paint::ColourSource> make(const EffectContext& context,
                          .wobble = float(params.number("wobble")),
                          .wobble_scale = float(params.number("wobble_scale"))};
     const float near = float(g.options.reference_depth > 0 ? g.options.reference_depth : 1.0);
-    Plane<float> ink =
-        stamp_lines(edge_strength(g, s, context.threads), context.depth, near, s, context.threads);
+    Plane<float> ink = stamp_lines(g, context.depth, near, s, context.threads);
     if (s.wobble > 0.0f)
         ink = wobbled(ink, s, context.seed, context.threads);
     return std::make_unique<EdgesEffect>(std::move(ink), context.colour);
