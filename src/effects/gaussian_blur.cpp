@@ -84,18 +84,20 @@ void three_passes(std::vector<float>& a, std::vector<float>& b, int n, const Ext
 
 constexpr int kStrip = 64; // floats (16 pixels) per column strip: a strip fits in L2
 
-void blur_rows(Plane<Rgba>& image, const ExtendedBox& k, int threads) {
-    const int w = image.width(), h = image.height();
+/// The row passes from `src` into `dst` (the same plane, or one of its size).
+void blur_rows(const Plane<Rgba>& src, Plane<Rgba>& dst, const ExtendedBox& k, int threads) {
+    const int w = src.width(), h = src.height();
     parallel_for(
         0, h,
         [&](int y0, int y1) {
             const std::size_t len = std::size_t(w + 2 * k.pad()) * 4;
             std::vector<float> a(len), b(len);
             for (int y = y0; y < y1; ++y) {
-                float* row = reinterpret_cast<float*>(image.row(y).data());
-                std::copy_n(row, std::size_t(w) * 4, a.data() + k.pad() * 4);
+                const float* in = reinterpret_cast<const float*>(src.row(y).data());
+                std::copy_n(in, std::size_t(w) * 4, a.data() + k.pad() * 4);
                 three_passes<4>(a, b, w, k);
-                std::copy_n(a.data() + k.pad() * 4, std::size_t(w) * 4, row);
+                std::copy_n(a.data() + k.pad() * 4, std::size_t(w) * 4,
+                            reinterpret_cast<float*>(dst.row(y).data()));
             }
         },
         threads, 8);
@@ -173,7 +175,7 @@ void gaussian_blur(Plane<Rgba>& image, double sigma, int threads) {
     if (!(sigma > 0.0) || image.empty())
         return;
     const ExtendedBox k = extended_box(sigma);
-    blur_rows(image, k, threads);
+    blur_rows(image, image, k, threads);
     blur_columns(image, k, threads);
 }
 
@@ -185,14 +187,17 @@ void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rg
         largest = std::max(largest, s);
     if (out.width() != w || out.height() != h)
         out = Plane<Rgba>(w, h);
-    std::copy(image.pixels().begin(), image.pixels().end(), out.pixels().begin());
-    if (!(largest > 0.0f))
+    if (!(largest > 0.0f)) {
+        std::copy(image.pixels().begin(), image.pixels().end(), out.pixels().begin());
         return;
+    }
     // Level 0 is the image; level k ≥ 1 has sigma 2^(k−1) and is stored 2^(k−1) times smaller.
     // Level 1 is blurred in `out` itself, which each pixel then reads only at its own place.
     // Variances (in full-size pixels²) are tracked so each level gets exactly the blur that
     // brings it to its sigma, counting the 2 × 2 means and the bilinear reading back.
-    gaussian_blur(out, 1.0, threads);
+    const ExtendedBox k1 = extended_box(1.0); // blurred from the image straight into `out`
+    blur_rows(image, out, k1, threads);
+    blur_columns(out, k1, threads);
     std::vector<Plane<Rgba>> coarse; // levels 2, 3, ...
     std::vector<float> level_sigma{0.0f, 1.0f};
     double stored_variance = 1.0;
