@@ -20,6 +20,11 @@ CAPRICCIO_EFFECT(halo)
 CAPRICCIO_EFFECT(height_grade)
 
 // Light, glow, blur, edges
+CAPRICCIO_EFFECT(light)
+CAPRICCIO_EFFECT(glow)
+CAPRICCIO_EFFECT(blur)
+CAPRICCIO_EFFECT(sharpen)
+CAPRICCIO_EFFECT(edges)
 
 // Hatching and marks
 CAPRICCIO_EFFECT(hatching)
