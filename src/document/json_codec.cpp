@@ -253,6 +253,22 @@ paint::PaintMode mode_from_json(const Reader& r, const nlohmann::json& j,
     return *mode;
 }
 
+nlohmann::json grain_to_json(const ColourSpec& c) {
+    return {{"texture", c.grain},
+            {"strength", c.grain_strength},
+            {"scale", c.grain_scale},
+            {"contrast", c.grain_contrast}};
+}
+
+void grain_from_json(const Reader& r, const nlohmann::json& j, const std::string& where,
+                     ColourSpec& out) {
+    r.warn_unknown(j, where, {"texture", "strength", "scale", "contrast"});
+    out.grain = r.text(j, "texture", where, "");
+    out.grain_strength = float(r.number(j, "strength", where, 0, 0, 1));
+    out.grain_scale = float(r.number(j, "scale", where, 1, 1e-3, 1e4));
+    out.grain_contrast = float(r.number(j, "contrast", where, 4, 1e-3, 1e3));
+}
+
 nlohmann::json params_to_json(const effects::EffectParams& params) {
     nlohmann::json j = nlohmann::json::object();
     struct Visitor {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "capriccio/core/colour.h"
+#include "capriccio/document/operation.h"
 #include "capriccio/effects/parameter.h"
 #include "capriccio/paint/brush.h"
 #include "capriccio/paint/lock.h"
@@ -57,6 +58,11 @@ paint::PaintMode mode_from_json(const Reader& r, const nlohmann::json& j, const 
 /// The parameters of effect `effect` (which must be in the registry): values by key, typed by
 /// the effect's declarations. Unknown keys are warned about and dropped; values are checked as
 /// the effect checks them.
+/// The grain of a colour (texture, strength, scale, contrast) as an object, and back into `out`.
+nlohmann::json grain_to_json(const ColourSpec& colour);
+void grain_from_json(const Reader& r, const nlohmann::json& j, const std::string& where,
+                     ColourSpec& out);
+
 nlohmann::json params_to_json(const effects::EffectParams& params);
 effects::EffectParams params_from_json(const Reader& r, const std::string& effect,
                                        const nlohmann::json& j, const std::string& where);

@@ -17,14 +17,17 @@ constexpr std::uintmax_t kMaxPaletteBytes = 16u << 20;
 constexpr std::size_t kMaxPresets = 10000;
 
 nlohmann::json preset_to_json(const ToolPreset& p) {
-    return {{"name", p.name},
-            {"help", p.help},
-            {"effect", p.effect},
-            {"params", json_codec::params_to_json(p.params)},
-            {"colour", json_codec::rgb_to_json(p.colour)},
-            {"mode", std::string(paint::paint_mode_name(p.paint.mode))},
-            {"brush", json_codec::brush_to_json(p.brush)},
-            {"locks", json_codec::locks_to_json(p.paint.locks)}};
+    nlohmann::json j{{"name", p.name},
+                     {"help", p.help},
+                     {"effect", p.effect},
+                     {"params", json_codec::params_to_json(p.params)},
+                     {"colour", json_codec::rgb_to_json(p.colour)},
+                     {"mode", std::string(paint::paint_mode_name(p.paint.mode))},
+                     {"brush", json_codec::brush_to_json(p.brush)},
+                     {"locks", json_codec::locks_to_json(p.paint.locks)}};
+    if (!p.grain.grain.empty())
+        j["grain"] = json_codec::grain_to_json(p.grain);
+    return j;
 }
 
 } // namespace
@@ -67,8 +70,9 @@ PaletteRead parse_palette(const std::string& text, const std::string& source) {
         const std::string where = path("presets", i);
         if (!pj.is_object())
             r.fail(where, "expected an object");
-        r.warn_unknown(pj, where,
-                       {"name", "help", "effect", "params", "colour", "mode", "brush", "locks"});
+        r.warn_unknown(
+            pj, where,
+            {"name", "help", "effect", "params", "colour", "mode", "brush", "locks", "grain"});
         ToolPreset p;
         p.name = r.text(pj, "name", where, "");
         if (p.name.empty())
@@ -92,6 +96,9 @@ PaletteRead parse_palette(const std::string& text, const std::string& source) {
             json_codec::brush_from_json(r, r.object(pj, "brush", where), path(where, "brush"));
         p.paint.locks =
             json_codec::locks_from_json(r, r.object(pj, "locks", where), path(where, "locks"));
+        if (pj.contains("grain"))
+            json_codec::grain_from_json(r, r.object(pj, "grain", where), path(where, "grain"),
+                                        p.grain);
         out.palette.presets.push_back(std::move(p));
     }
     return out;
@@ -132,6 +139,10 @@ Operation preset_fill(const ToolPreset& preset, float x, float y, std::uint64_t 
     op.colour.kind = ColourKind::Effect;
     op.colour.effect = preset.effect;
     op.colour.params = preset.params;
+    op.colour.grain = preset.grain.grain;
+    op.colour.grain_strength = preset.grain.grain_strength;
+    op.colour.grain_scale = preset.grain.grain_scale;
+    op.colour.grain_contrast = preset.grain.grain_contrast;
     op.colour.flat = {preset.colour.r, preset.colour.g, preset.colour.b, 1};
     op.fill_x = x;
     op.fill_y = y;

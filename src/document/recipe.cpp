@@ -88,6 +88,10 @@ const char* kind_name(OperationKind k) {
         return "checkpoint";
     case OperationKind::ReleaseAccumulation:
         return "release";
+    case OperationKind::PlaceCutout:
+        return "place_cutout";
+    case OperationKind::DepthStroke:
+        return "depth_stroke";
     }
     return "?";
 }
@@ -112,6 +116,10 @@ nlohmann::json optional_point(const std::optional<glm::dvec3>& p) {
 
 nlohmann::json step_to_json(const RecipeStep& s) {
     const Operation& op = s.op;
+    if (op.kind == OperationKind::PlaceCutout || op.kind == OperationKind::DepthStroke)
+        throw ParameterError(fmt::format("a recipe cannot hold a {} step yet (cut-outs and "
+                                         "z-buffer strokes are kept in documents only)",
+                                         kind_name(op.kind)));
     nlohmann::json j{{"op", kind_name(op.kind)}, {"seed", op.seed}};
     if (op.kind == OperationKind::Checkpoint) {
         j["name"] = op.name;
@@ -130,6 +138,8 @@ nlohmann::json step_to_json(const RecipeStep& s) {
         colour["effect"] = op.colour.effect;
         colour["params"] = json_codec::params_to_json(op.colour.params);
     }
+    if (!op.colour.grain.empty())
+        colour["grain"] = json_codec::grain_to_json(op.colour);
     j["colour"] = std::move(colour);
     if (op.kind == OperationKind::Fill) {
         j["at"] = {op.fill_x, op.fill_y};
@@ -202,7 +212,7 @@ RecipeStep step_from_json(const json_codec::Reader& r, const nlohmann::json& j,
         json_codec::locks_from_json(r, r.object(j, "locks", where), path(where, "locks"));
     const nlohmann::json& c = r.object(j, "colour", where);
     const std::string cw = path(where, "colour");
-    r.warn_unknown(c, cw, {"kind", "flat", "strength", "checkpoint", "effect", "params"});
+    r.warn_unknown(c, cw, {"kind", "flat", "strength", "checkpoint", "effect", "params", "grain"});
     const std::string ck = r.text(c, "kind", cw, "flat");
     if (ck == "flat")
         op.colour.kind = ColourKind::Flat;
@@ -225,6 +235,8 @@ RecipeStep step_from_json(const json_codec::Reader& r, const nlohmann::json& j,
         op.colour.params = json_codec::params_from_json(
             r, op.colour.effect, r.object(c, "params", cw), path(cw, "params"));
     }
+    if (c.contains("grain"))
+        json_codec::grain_from_json(r, r.object(c, "grain", cw), path(cw, "grain"), op.colour);
     if (op.kind == OperationKind::Fill) {
         const auto at = j.find("at");
         if (at == j.end() || !at->is_array() || at->size() != 2 || !(*at)[0].is_number() ||

@@ -21,6 +21,8 @@ struct ToolPreset {
     std::string effect = "colour";
     effects::EffectParams params; ///< only what differs from the effect's defaults
     Rgb colour{1, 1, 1};          ///< the current colour, scene-linear
+    /// The paper grain the paint catches (ColourSpec's grain fields; kind and colour unused).
+    ColourSpec grain;
     paint::Brush brush;
     paint::PaintSettings paint; ///< mode and locks
     bool operator==(const ToolPreset&) const = default;
