@@ -61,6 +61,8 @@ const EffectInfo& colour_effect() {
                     .help = "the input rendering, or the canvas as painted so far",
                     .choices = {"input", "canvas"}}},
         .create = make,
+        .example = {"--set", "pick_up=0.5", "--colour", "0.8,0.3,0.08", "--lock", "material",
+                    "--at", "320,390"},
     };
     return info;
 }
