@@ -43,7 +43,9 @@ file(GLOB CAPRICCIO_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/app/
 list(REMOVE_ITEM CAPRICCIO_APP_SOURCES ${PROJECT_SOURCE_DIR}/src/app/main.cpp)
 add_library(capriccio_app_lib STATIC ${CAPRICCIO_APP_SOURCES} ${CAPRICCIO_EMBEDDED_SHADERS})
 target_include_directories(capriccio_app_lib PUBLIC ${PROJECT_SOURCE_DIR}/src/app)
-target_compile_definitions(capriccio_app_lib PUBLIC GLFW_INCLUDE_NONE)
+# The app finds the project's brushes/ (the default palette) in the source tree it was built from.
+target_compile_definitions(capriccio_app_lib PUBLIC GLFW_INCLUDE_NONE
+    PRIVATE CAPRICCIO_DATA_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(capriccio_app_lib
     PUBLIC capriccio_core glfw OpenGL::GL PkgConfig::CAPRICCIO_IMGUI
     PRIVATE capriccio_options OpenImageIO::OpenImageIO fmt::fmt)

@@ -47,6 +47,9 @@ App::App(const AppOptions& options)
       m_imgui(m_window.handle()) {
     install_input_callbacks(m_window.handle(), m_input);
     m_last_frame_time = glfwGetTime();
+    load_palette(options.palette ? *options.palette
+                                 : std::filesystem::path(CAPRICCIO_DATA_DIR) / "brushes" /
+                                       "default.palette.json");
     if (options.file)
         start_open({.path = *options.file});
     else
@@ -236,6 +239,24 @@ void App::poll_jobs() {
         m_geometry_job.start([document = m_document] {
             return DerivedGeometry{document, derive_document_geometry(*document)};
         });
+    }
+}
+
+void App::load_palette(const std::filesystem::path& path) {
+    try {
+        PaletteRead read = read_palette(path);
+        m_ui.palette = std::move(read.palette);
+        m_ui.palette_label =
+            fmt::format("{} ({} presets)",
+                        m_ui.palette.name.empty() ? path.filename().string() : m_ui.palette.name,
+                        m_ui.palette.presets.size());
+        if (!read.warnings.empty())
+            set_status(read.warnings.front(), true);
+    } catch (const Error& e) {
+        // The app works without presets; the reason is shown where they would be.
+        m_ui.palette = {};
+        m_ui.palette_label = "No presets: " + std::string(e.what());
+        set_status(e.what(), true);
     }
 }
 

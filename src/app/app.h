@@ -28,6 +28,8 @@ struct AppOptions {
     std::string sample = "city";
     int width = 1280, height = 800; ///< window size, screen units
     bool vsync = true;              ///< off for scripts and tests: frames as fast as they go
+    /// The brush palette the toolbox lists; without one, the default palette the project ships.
+    std::optional<std::filesystem::path> palette{};
 };
 
 /// Owns the window, the document and everything shown. Each `frame()` polls the window's input,
@@ -70,6 +72,10 @@ public:
     const std::string& pixel_text() const noexcept { return m_pixel_text; }
     const std::string& status() const noexcept { return m_status; }
     bool status_is_error() const noexcept { return m_status_is_error; }
+
+    /// Reads the palette the toolbox lists; a missing or broken one leaves the toolbox without
+    /// presets and says why.
+    void load_palette(const std::filesystem::path& path);
 
 private:
     struct DerivedGeometry {

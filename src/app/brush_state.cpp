@@ -31,11 +31,28 @@ Operation painting_operation(const BrushState& state, OperationKind kind, std::u
     op.colour.effect = state.effect;
     op.colour.params = current_params(state);
     op.colour.flat = {state.colour.r, state.colour.g, state.colour.b, 1};
+    op.colour.grain = state.grain.grain;
+    op.colour.grain_strength = state.grain.grain_strength;
+    op.colour.grain_scale = state.grain.grain_scale;
+    op.colour.grain_contrast = state.grain.grain_contrast;
     op.seed = seed;
     return op;
 }
 
 } // namespace
+
+void apply_preset(BrushState& state, const ToolPreset& preset) {
+    if (state.tool == Tool::Eraser || state.tool == Tool::PickPoint)
+        state.tool = Tool::Brush;
+    state.effect = preset.effect;
+    state.effect_params[preset.effect] = preset.params;
+    state.colour = preset.colour;
+    state.brush = preset.brush;
+    state.mode = preset.paint.mode;
+    state.locks = preset.paint.locks;
+    state.fill_opacity = preset.brush.opacity;
+    state.grain = preset.grain;
+}
 
 Operation fill_operation(const BrushState& state, float x, float y, std::uint64_t seed) {
     Operation op = painting_operation(state, OperationKind::Fill, seed);

@@ -9,6 +9,7 @@
 #include "capriccio/core/rect.h"
 #include "capriccio/document/document.h"
 #include "capriccio/document/operation.h"
+#include "capriccio/document/palette.h"
 #include "capriccio/effects/parameter.h"
 #include "capriccio/paint/brush.h"
 #include "capriccio/paint/lock.h"
@@ -34,10 +35,17 @@ struct BrushState {
     /// What the user set for each effect (keys left out take their defaults).
     std::map<std::string, effects::EffectParams> effect_params{};
     float fill_opacity = 1;
+    /// The paper grain the paint catches (ColourSpec's grain fields; the rest unused).
+    ColourSpec grain{};
     std::string picking{}; ///< PickPoint: the parameter a click sets
     Tool tool_before_pick = Tool::Brush;
     bool operator==(const BrushState&) const = default;
 };
+
+/// Takes every tool setting of `preset`: effect, parameters, colour, brush, mode, locks, grain.
+/// The tool stays (a preset is a way of painting, not a tool), except that the eraser becomes
+/// the brush.
+void apply_preset(BrushState& state, const ToolPreset& preset);
 
 /// The parameters the user set for the current effect.
 const effects::EffectParams& current_params(const BrushState& state);

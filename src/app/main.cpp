@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     using namespace capriccio::app;
     CLI::App cli{"Capriccio: paint renderings that know their geometry"};
     cli.set_version_flag("--version", "capriccio-app " CAPRICCIO_VERSION);
-    std::string file, sample = "city", script, screenshot;
+    std::string file, sample = "city", script, screenshot, palette;
     int frames = 0;
     std::vector<int> size;
     cli.add_option("FILE", file, "An EPix or any file `capriccio info` reads");
@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
                    "Write the window as a PNG before exiting (after --script / --frames)");
     cli.add_option("--size", size, "Window size in screen units, e.g. --size 1280 800")
         ->expected(2);
+    cli.add_option("--palette", palette, "The brush palette to list (default: the project's)");
     bool interactive = false;
     cli.add_flag("--interactive", interactive,
                  "With --screenshot: take input until the window is closed, then write it");
@@ -40,6 +41,8 @@ int main(int argc, char** argv) {
         AppOptions options{.sample = sample};
         if (!file.empty())
             options.file = file;
+        if (!palette.empty())
+            options.palette = palette;
         if (size.size() == 2) {
             options.width = size[0];
             options.height = size[1];

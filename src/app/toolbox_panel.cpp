@@ -160,6 +160,22 @@ void locks_section(paint::LockSpec& locks, const PanelContext& context,
         commands.push_back({.kind = CommandKind::ReleaseAccumulation});
 }
 
+void presets_section(UiState& ui) {
+    ImGui::TextDisabled("%s", ui.palette_label.c_str());
+    if (ui.palette.presets.empty())
+        return;
+    if (ImGui::BeginListBox("##presets", ImVec2(-1, 6 * ImGui::GetTextLineHeightWithSpacing()))) {
+        for (const ToolPreset& p : ui.palette.presets) {
+            if (ImGui::Selectable(p.name.c_str(), false))
+                apply_preset(ui.brush, p);
+            note_widget(ui, "preset:" + p.name);
+            if (!p.help.empty() && ImGui::IsItemHovered())
+                ImGui::SetTooltip("%s", p.help.c_str());
+        }
+        ImGui::EndListBox();
+    }
+}
+
 void history_section(UiState& ui, const PanelContext& context, std::vector<Command>& commands) {
     const Document* d = context.document;
     ImGui::BeginDisabled(!d || !d->can_undo());
@@ -193,6 +209,8 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
             document_section(context);
         if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen))
             view_section(ui, context, commands);
+        if (ImGui::CollapsingHeader("Presets", ImGuiTreeNodeFlags_DefaultOpen))
+            presets_section(ui);
         if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen))
             brush_section(ui, commands);
         if (ImGui::CollapsingHeader("Effect", ImGuiTreeNodeFlags_DefaultOpen))

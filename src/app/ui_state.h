@@ -23,6 +23,8 @@ struct UiState {
     /// "Brush (B)", "Eraser (E)", "Fill (F)", "Undo", "Redo", "effect:NAME"): for tests that
     /// click them.
     std::map<std::string, ScreenRect> widgets{};
+    Palette palette{};           ///< the presets the toolbox lists
+    std::string palette_label{}; ///< where they came from, or why there are none
 };
 
 /// What the panels show about the application this frame.

@@ -145,6 +145,32 @@ TEST(BrushState, OperationsCarryTheEffectAndItsParameters) {
     EXPECT_EQ(fill.colour.params, stroke.colour.params);
 }
 
+TEST(BrushState, APresetSetsEveryToolSettingAndItsGrainReachesTheOperations) {
+    ToolPreset p;
+    p.name = "Charcoal";
+    p.effect = "colour";
+    p.params.set("pick_up", 1.0);
+    p.colour = {0.1f, 0.1f, 0.1f};
+    p.brush = {.space = paint::BrushSpace::Perspective, .radius = 0.3f, .opacity = 0.6f};
+    p.paint = {.mode = paint::PaintMode::Darken, .locks = {.plane = true}};
+    p.grain.grain = "paper";
+    p.grain.grain_strength = 0.7f;
+    BrushState b;
+    b.tool = Tool::Eraser;
+    apply_preset(b, p);
+    EXPECT_EQ(b.tool, Tool::Brush);
+    EXPECT_EQ(b.mode, paint::PaintMode::Darken);
+    EXPECT_TRUE(b.locks.plane);
+    EXPECT_EQ(b.brush, p.brush);
+    EXPECT_EQ(b.fill_opacity, 0.6f);
+    const Operation op = stroke_operation(b, {}, 1);
+    EXPECT_EQ(op.colour.effect, "colour");
+    EXPECT_EQ(op.colour.params.number("pick_up"), 1.0);
+    EXPECT_EQ(op.colour.grain, "paper");
+    EXPECT_EQ(op.colour.grain_strength, 0.7f);
+    EXPECT_EQ(op.colour.flat, (Rgba{0.1f, 0.1f, 0.1f, 1}));
+}
+
 TEST(DocumentPainter, AFillClickFillsWhatTheLocksSelectAsOneOperation) {
     BrushState brush;
     brush.tool = Tool::Fill;

@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 namespace capriccio::app {
@@ -522,6 +523,39 @@ TEST_F(AppTest, TheFillToolFillsTheLockedMaterialWithTheChosenEffect) {
     key(GLFW_KEY_Z, kModCtrl);
     EXPECT_EQ(d.canvas(), d.input().colour);
     key(GLFW_KEY_B, 0);
+}
+
+TEST_F(AppTest, AClickOnAPresetTakesItsWholeToolSetting) {
+    ToolPreset p;
+    p.name = "Blue multiply";
+    p.help = "a test preset";
+    p.colour = {0, 0, 1};
+    p.brush.radius = 33;
+    p.paint = {.mode = paint::PaintMode::Multiply, .locks = {.material = true}};
+    const auto file = scratch() / "presets.json";
+    save_palette({.name = "Test", .presets = {p}}, file);
+    app->load_palette(file);
+    app->frame();
+    ASSERT_TRUE(app->ui().widgets.count("preset:Blue multiply"));
+    const glm::dvec2 at = app->ui().widgets.at("preset:Blue multiply").centre();
+    move(at);
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    app->frame();
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    app->frame();
+    EXPECT_EQ(app->ui().brush.mode, paint::PaintMode::Multiply);
+    EXPECT_TRUE(app->ui().brush.locks.material);
+    EXPECT_EQ(app->ui().brush.brush.radius, 33);
+    EXPECT_EQ(app->ui().brush.colour, (Rgb{0, 0, 1}));
+    EXPECT_FALSE(app->document()->can_undo()) << "a click on a preset painted";
+    // A broken palette leaves the app working, without presets, saying why.
+    std::ofstream(scratch() / "broken.json") << "{\"capriccio_palette\": 1, \"presets\": 3}";
+    app->load_palette(scratch() / "broken.json");
+    app->frame();
+    EXPECT_TRUE(app->ui().palette.presets.empty());
+    EXPECT_EQ(app->ui().palette_label.rfind("No presets: ", 0), 0u) << app->ui().palette_label;
+    app->load_palette(std::filesystem::path(CAPRICCIO_SOURCE_DIR) / "brushes" /
+                      "default.palette.json");
 }
 
 TEST_F(AppTest, ScriptModeWritesTheScreenshot) {
