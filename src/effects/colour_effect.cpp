@@ -1,6 +1,7 @@
 // Colour and pick-up: the current colour, the picture's own colour under the brush, or a blend.
 #include "effect_support.h"
 
+#include <algorithm>
 #include <optional>
 
 namespace capriccio::effects {
@@ -16,6 +17,10 @@ public:
         m_image = copy ? &*m_copy : &image;
     }
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
+        if (m_pick_up == 0.0f) { // the plain current colour: the common case, at memset speed
+            std::fill(out, out + (x1 - x0), Rgba{m_colour.r, m_colour.g, m_colour.b, 1.0f});
+            return;
+        }
         const Rgba* row = m_image->row(y).data() + x0;
         for (int i = 0; i < x1 - x0; ++i) {
             const Rgb c = lerp(m_colour, straight(row[i]), m_pick_up);
