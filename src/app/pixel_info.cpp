@@ -25,7 +25,8 @@ std::optional<PixelInfo> pixel_info(const Document& document, const Geometry* ge
                    .y = y,
                    .colour = document.canvas().at(x, y),
                    .depth = document.depth().at(x, y),
-                   .material = document.materials().name_or_placeholder(document.material().at(x, y)),
+                   .material =
+                       document.materials().name_or_placeholder(document.material().at(x, y)),
                    .metres_per_unit = input.units.metres_per_unit};
     if (std::isfinite(info.depth) && info.depth > 0)
         info.world = input.camera.pixel_centre_world(x, y, info.depth);
