@@ -200,12 +200,7 @@ void save_epix(const EPix& epix, const std::filesystem::path& path) {
     if (!out->close())
         fail("cannot finish the file, is the disk full?");
     out.reset();
-    std::error_code ec;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw FileError(path.string(), "cannot replace the file: " + ec.message());
-    }
+    commit_temporary(tmp, path, true, "cannot replace the file", "");
 }
 
 bool is_epix_file(const std::filesystem::path& path) {

@@ -18,6 +18,18 @@ std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
     return path.string() + ".tmp-" + std::to_string(rd()) + path.extension().string();
 }
 
+void commit_temporary(const std::filesystem::path& temporary, const std::filesystem::path& path,
+                      bool written, const std::string& what, const std::string& error) {
+    std::error_code ec;
+    if (written)
+        std::filesystem::rename(temporary, path, ec);
+    if (!written || ec) {
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
+        throw FileError(path.string(), what + " (" + (written ? ec.message() : error) + ")");
+    }
+}
+
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text) {
     const std::filesystem::path tmp = temporary_sibling(path);
     std::FILE* f = std::fopen(tmp.c_str(), "wb");
@@ -28,14 +40,7 @@ void write_text_file_atomically(const std::filesystem::path& path, std::string_v
     ok = ::fsync(::fileno(f)) == 0 && ok; // on disk before it replaces the old file
     const int error = errno;
     ok = std::fclose(f) == 0 && ok;
-    std::error_code ec;
-    if (ok)
-        std::filesystem::rename(tmp, path, ec);
-    if (!ok || ec) {
-        std::filesystem::remove(tmp, ec);
-        throw FileError(path.string(),
-                        std::string("cannot write: ") + (ok ? ec.message() : std::strerror(error)));
-    }
+    commit_temporary(tmp, path, ok, "cannot write", std::strerror(error));
 }
 
 std::string read_text_file(const std::filesystem::path& path, std::uintmax_t max_bytes,

@@ -50,14 +50,7 @@ void save_display_image(const Plane<Rgba>& colour, const std::filesystem::path& 
     ok = out->close() && ok;
     const std::string error = out->geterror();
     out.reset();
-    std::error_code ec;
-    if (ok)
-        std::filesystem::rename(tmp, path, ec);
-    if (!ok || ec) {
-        std::filesystem::remove(tmp, ec);
-        throw FileError(path.string(),
-                        "cannot write the image (" + (ok ? ec.message() : error) + ")");
-    }
+    commit_temporary(tmp, path, ok, "cannot write the image", error);
 }
 
 } // namespace capriccio

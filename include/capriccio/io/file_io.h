@@ -13,6 +13,11 @@ namespace capriccio {
 /// it): "dir/name.ext.tmp-123456.ext".
 std::filesystem::path temporary_sibling(const std::filesystem::path& path);
 
+/// Finishes a save through `temporary`: renames it onto `path` when `written`, else (or when the
+/// rename fails) removes it and throws FileError "`what` (`error` or the rename's reason)".
+void commit_temporary(const std::filesystem::path& temporary, const std::filesystem::path& path,
+                      bool written, const std::string& what, const std::string& error);
+
 /// Writes `text` to `path` through a temporary sibling, flushed before the rename. Throws
 /// FileError (and leaves no temporary behind) when it cannot.
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text);
