@@ -2,6 +2,7 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/document/document_geometry.h"
+#include "capriccio/effects/effect.h"
 #include "capriccio/paint/dab_footprint.h"
 #include "gl.h"
 #include "glfw_callbacks.h"
@@ -168,6 +169,9 @@ void App::execute(const Command& command) {
     case CommandKind::SelectFill:
         m_ui.brush.tool = Tool::Fill;
         break;
+    case CommandKind::TrainDirection:
+        train_direction(std::stod(command.argument));
+        break;
     case CommandKind::PickPoint:
         if (m_ui.brush.tool != Tool::PickPoint)
             m_ui.brush.tool_before_pick = m_ui.brush.tool;
@@ -258,6 +262,21 @@ void App::load_palette(const std::filesystem::path& path) {
         m_ui.palette_label = "No presets: " + std::string(e.what());
         set_status(e.what(), true);
     }
+}
+
+void App::train_direction(double degrees) {
+    BrushState& b = m_ui.brush;
+    const effects::EffectInfo* effect = effects::find_effect(b.effect);
+    for (const char* key : {"angle", "direction"})
+        for (const effects::ParamSpec& spec :
+             effect ? effect->params : std::vector<effects::ParamSpec>{})
+            if (spec.key == key && spec.type == effects::ParamType::Number) {
+                b.effect_params[b.effect].set(spec.key, std::clamp(degrees, spec.min, spec.max));
+                set_status(fmt::format("Trained {} {}: {:.1f} deg", b.effect, spec.key, degrees),
+                           false);
+                return;
+            }
+    set_status("The " + b.effect + " effect has no direction to train", false);
 }
 
 void App::pick_point(const paint::StrokeSample& at) {

@@ -85,6 +85,8 @@ private:
     void start_open(DocumentSource source);
     void poll_jobs();
     void install(OpenedDocument opened);
+    /// Sets the current effect's angle (or direction) to `degrees`, from a right drag.
+    void train_direction(double degrees);
     /// Sets the Point parameter being picked to the surface under `at`, and restores the tool.
     void pick_point(const paint::StrokeSample& at);
     void set_status(std::string message, bool error);

@@ -16,6 +16,7 @@ enum class CommandKind {
     SelectEraser,   ///< E
     SelectFill,     ///< F (Shift+F in Krita; Photoshop's G): the fill tool
     PickPoint,      ///< the next click sets the current effect's Point parameter `argument`
+    TrainDirection, ///< a right drag: `argument` degrees become the current effect's angle
     BrushSmaller,   ///< [
     BrushLarger,    ///< ]
     Open,           ///< opens `argument` (a file path) in the background

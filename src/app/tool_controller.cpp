@@ -2,7 +2,10 @@
 
 #include <GLFW/glfw3.h>
 
+#include <cmath>
 #include <utility>
+
+#include <fmt/format.h>
 
 namespace capriccio::app {
 
@@ -57,13 +60,15 @@ void ToolController::on_button(const InputEvent& e, const UiCapture& capture) {
         if (m_drag != Drag::None && e.button == m_drag_button) {
             if (m_drag == Drag::Paint)
                 m_sink.end_stroke();
+            if (m_drag == Drag::Train)
+                train(e.cursor);
             m_drag = Drag::None;
         }
         return;
     }
     if (m_drag != Drag::None || capture.mouse || !m_view.viewport().contains(e.cursor))
         return;
-    m_last = e.cursor;
+    m_last = m_drag_start = e.cursor;
     m_drag_button = e.button;
     if (e.button == MouseButton::Middle || (e.button == MouseButton::Left && m_space)) {
         m_drag = Drag::Pan;
@@ -71,7 +76,24 @@ void ToolController::on_button(const InputEvent& e, const UiCapture& capture) {
         m_drag = Drag::Paint;
         m_stroke_start = e.time;
         m_sink.begin_stroke(sample_at(e));
+    } else if (e.button == MouseButton::Right) {
+        m_drag = Drag::Train;
     }
+}
+
+void ToolController::train(glm::dvec2 end) {
+    const glm::dvec2 d = end - m_drag_start;
+    if (d.x * d.x + d.y * d.y < 16) // a click, not a direction
+        return;
+    // Counter-clockwise from horizontal as the eye sees it (window y runs down); lines have no
+    // sense, so the angle is folded into (-90, 90].
+    double angle = std::atan2(-d.y, d.x) * 180.0 / 3.14159265358979323846;
+    if (angle > 90)
+        angle -= 180;
+    if (angle <= -90)
+        angle += 180;
+    m_commands.push_back(
+        {.kind = CommandKind::TrainDirection, .argument = fmt::format("{:.2f}", angle)});
 }
 
 void ToolController::on_move(const InputEvent& e) {

@@ -18,7 +18,8 @@ struct UiCapture {
 /// The canvas's input handling (one per window). Mouse presses inside the view's viewport start a
 /// drag that keeps every move and the release, wherever they go:
 /// - left: a stroke (to the StrokeSink); with space held, a pan;
-/// - middle: a pan; wheel: zoom about the cursor; right: reserved for training the tool.
+/// - middle: a pan; wheel: zoom about the cursor; right: "trains" the tool: the drag's direction
+///   becomes the current effect's angle (hatching lines, marks), as in Piranesi.
 /// Shortcuts (Photoshop / Krita): Ctrl+Z undo, Ctrl+Shift+Z and Ctrl+Y redo, Ctrl+0 fit, Ctrl+1
 /// 100 %, Ctrl+= / Ctrl+- zoom, Ctrl+O open, Ctrl+Q quit, B brush, E eraser, F fill, [ and ] brush
 /// size. A file dropped on the window is opened.
@@ -39,11 +40,13 @@ public:
     bool space_held() const noexcept { return m_space; }
 
 private:
-    enum class Drag { None, Pan, Paint };
+    enum class Drag { None, Pan, Paint, Train };
     void on_button(const InputEvent& e, const UiCapture& capture);
     void on_move(const InputEvent& e);
     void on_key(const InputEvent& e, const UiCapture& capture);
     paint::StrokeSample sample_at(const InputEvent& e) const noexcept;
+    /// A right drag ended at `end`: its direction trains the tool.
+    void train(glm::dvec2 end);
 
     ViewTransform& m_view;
     StrokeSink& m_sink;
@@ -51,6 +54,7 @@ private:
     Drag m_drag = Drag::None;
     MouseButton m_drag_button = MouseButton::Left;
     glm::dvec2 m_last{0.0};
+    glm::dvec2 m_drag_start{0.0};
     double m_stroke_start = 0;
     bool m_space = false;
 };

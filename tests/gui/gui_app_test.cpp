@@ -558,6 +558,13 @@ TEST_F(AppTest, AClickOnAPresetTakesItsWholeToolSetting) {
                       "default.palette.json");
 }
 
+TEST_F(AppTest, ARightDragTrainsTheHatchingAngle) {
+    app->ui().brush.effect = "hatching";
+    drag(GLFW_MOUSE_BUTTON_RIGHT, {700, 400}, {700, 300}); // straight up: 90 degrees
+    EXPECT_DOUBLE_EQ(app->ui().brush.effect_params["hatching"].number("angle"), 90.0);
+    EXPECT_FALSE(app->document()->can_undo()) << "training painted";
+}
+
 TEST_F(AppTest, ScriptModeWritesTheScreenshot) {
     const auto out = scratch() / "smoke.png";
     std::filesystem::remove(out);

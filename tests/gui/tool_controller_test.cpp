@@ -59,6 +59,22 @@ TEST_F(ToolControllerTest, LeftDragIsAStrokeInImagePixels) {
     EXPECT_FALSE(tools.painting());
 }
 
+TEST_F(ToolControllerTest, ARightDragTrainsTheDirectionAndAClickDoesNot) {
+    button(MouseButton::Right, KeyAction::Press, {600, 300});
+    move(650, 250);
+    button(MouseButton::Right, KeyAction::Release, {650, 250}); // up and to the right: 45 deg
+    button(MouseButton::Right, KeyAction::Press, {600, 300});
+    button(MouseButton::Right, KeyAction::Release, {580, 280}); // up-left: the line at -45
+    button(MouseButton::Right, KeyAction::Press, {600, 300});
+    button(MouseButton::Right, KeyAction::Release, {601, 301}); // a click
+    const std::vector<Command> c = tools.take_commands();
+    ASSERT_EQ(c.size(), 2u);
+    EXPECT_EQ(c[0].kind, CommandKind::TrainDirection);
+    EXPECT_DOUBLE_EQ(std::stod(c[0].argument), 45.0);
+    EXPECT_DOUBLE_EQ(std::stod(c[1].argument), -45.0);
+    EXPECT_EQ(sink.begun, 0) << "training paints nothing";
+}
+
 TEST_F(ToolControllerTest, PressesOutsideTheCanvasOrUnderAPopupAreLeftAlone) {
     button(MouseButton::Left, KeyAction::Press, {100, 100}); // over the toolbox
     button(MouseButton::Left, KeyAction::Release, {100, 100});
