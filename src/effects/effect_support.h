@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "capriccio/core/colour.h"
 #include "capriccio/core/plane.h"
@@ -26,6 +27,31 @@ inline float lerp(float a, float b, float t) noexcept {
 }
 inline Rgb lerp(const Rgb& a, const Rgb& b, float t) noexcept {
     return {lerp(a.r, b.r, t), lerp(a.g, b.g, t), lerp(a.b, b.b, t)};
+}
+
+/// "strength": the largest effect scale; 0 changes nothing.
+inline ParamSpec strength_param(
+    double default_value = 1.0,
+    std::string help = "how much of the effect applies where it is fullest; 0 changes nothing") {
+    return {.key = "strength",
+            .label = "Strength",
+            .min = 0,
+            .max = 1,
+            .ui_min = 0,
+            .ui_max = 1,
+            .default_value = default_value,
+            .help = std::move(help)};
+}
+
+/// A choice of the picture an effect reads: the input rendering, or the canvas as painted so far
+/// (which changes while the effect paints, so effects copy what they read from it).
+inline ParamSpec picture_choice_param(std::string key, std::string label, std::string help) {
+    return {.key = std::move(key),
+            .label = std::move(label),
+            .type = ParamType::Choice,
+            .default_value = std::string("input"),
+            .help = std::move(help),
+            .choices = {"input", "canvas"}};
 }
 
 /// A colour source that keeps its own copy of an image and returns it row by row.

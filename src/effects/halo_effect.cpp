@@ -15,26 +15,23 @@ public:
           m_centre(centre), m_inv_radius(1.0f / radius), m_falloff(falloff), m_strength(strength) {}
 
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
-        const float* depth_row = m_depth.row(y).data();
-        float px[k_row_chunk], py[k_row_chunk], pz[k_row_chunk];
-        for (int c0 = x0; c0 < x1; c0 += k_row_chunk) {
-            const int n = std::min(k_row_chunk, x1 - c0);
-            const float* depth = depth_row + c0;
-            world_points(m_rays, y, c0, n, depth, px, py, pz);
-            // The falloff as a weighted sum rather than a branch, so that the loop vectorises.
-            const glm::vec3 c = m_centre;
-            const float inv_radius = m_inv_radius;
-            const float linear = m_falloff == Falloff::Linear ? 1.0f : 0.0f;
-            const float smooth = m_falloff == Falloff::Smooth ? 1.0f : 0.0f;
-            const float quadratic = m_falloff == Falloff::Quadratic ? 1.0f : 0.0f;
-            for (int i = 0; i < n; ++i) {
-                const float dx = px[i] - c.x, dy = py[i] - c.y, dz = pz[i] - c.z;
-                // 1 at the centre, 0 at the radius and beyond.
-                const float t = clamp01(1.0f - std::sqrt(dx * dx + dy * dy + dz * dz) * inv_radius);
-                px[i] = linear * t + smooth * (t * t * (3.0f - 2.0f * t)) + quadratic * (t * t);
-            }
-            write_amounts(m_colour, m_strength, px, depth, n, out + (c0 - x0));
-        }
+        // The falloff as a weighted sum rather than a branch, so that the loop vectorises.
+        const glm::vec3 c = m_centre;
+        const float inv_radius = m_inv_radius;
+        const float linear = m_falloff == Falloff::Linear ? 1.0f : 0.0f;
+        const float smooth = m_falloff == Falloff::Smooth ? 1.0f : 0.0f;
+        const float quadratic = m_falloff == Falloff::Quadratic ? 1.0f : 0.0f;
+        world_chunks(
+            m_rays, m_depth, m_colour, m_strength, y, x0, x1, out,
+            [&](int, int n, const float*, float* px, const float* py, const float* pz) {
+                for (int i = 0; i < n; ++i) {
+                    const float dx = px[i] - c.x, dy = py[i] - c.y, dz = pz[i] - c.z;
+                    // 1 at the centre, 0 at the radius and beyond.
+                    const float t =
+                        clamp01(1.0f - std::sqrt(dx * dx + dy * dy + dz * dz) * inv_radius);
+                    px[i] = linear * t + smooth * (t * t * (3.0f - 2.0f * t)) + quadratic * (t * t);
+                }
+            });
     }
 
 private:
@@ -68,11 +65,7 @@ const EffectInfo& halo_effect() {
         .help = "The current colour round a picked point of the scene, fading with the true 3D "
                 "distance from it to nothing at the radius: light from a lamp, a glow on the "
                 "walls near it.",
-        .params = {{.key = "centre",
-                    .label = "Centre",
-                    .type = ParamType::Point,
-                    .default_value = glm::dvec3(0, 0, 0),
-                    .help = "the world point the halo surrounds (pick it in the picture)"},
+        .params = {centre_param("the world point the halo surrounds (pick it in the picture)"),
                    {.key = "radius",
                     .label = "Radius",
                     .min = 1e-4,

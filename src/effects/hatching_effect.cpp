@@ -408,13 +408,9 @@ const EffectInfo& hatching_effect() {
                     .help = "how the lines follow the tone: not at all, by their weight, by "
                             "their spacing, or by their direction (and weight)",
                     .choices = {"none", "weight", "spacing", "direction"}},
-                   {.key = "tone_from",
-                    .label = "Tone from",
-                    .type = ParamType::Choice,
-                    .default_value = std::string("input"),
-                    .help = "the tone the lines follow: the input rendering, or the canvas as "
-                            "painted so far",
-                    .choices = {"input", "canvas"}},
+                   picture_choice_param("tone_from", "Tone from",
+                                        "the tone the lines follow: the input rendering, or the "
+                                        "canvas as painted so far"),
                    {.key = "to_gradient",
                     .label = "Angle to gradient",
                     .min = 0,
@@ -435,14 +431,7 @@ const EffectInfo& hatching_effect() {
                     .default_value = 6.0,
                     .help = "direction response: how far the tone's gradient is smoothed, so the "
                             "lines bend gently"},
-                   {.key = "strength",
-                    .label = "Strength",
-                    .min = 0,
-                    .max = 1,
-                    .ui_min = 0,
-                    .ui_max = 1,
-                    .default_value = 1.0,
-                    .help = "ink coverage of a solid line"}},
+                   strength_param(1.0, "ink coverage of a solid line")},
         .create = make,
         .example = {"--set", "response=direction", "--set", "spacing=5", "--set", "thickness=1.1",
                     "--set", "smoothing=12", "--colour", "0.02,0.02,0.03"},

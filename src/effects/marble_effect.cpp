@@ -19,49 +19,29 @@ public:
     MarbleEffect(const EffectContext& context, glm::vec3 axis, float spacing, float turbulence,
                  float scale, int octaves, float sharpness, std::uint64_t seed, float tone,
                  float strength)
-        : m_input(context.input.colour), m_depth(context.depth), m_rays(context.input.camera),
-          m_noise(seed), m_axis(axis / spacing), m_inv_spacing(1.0f / spacing),
-          m_turbulence(turbulence), m_inv_scale(1.0f / scale), m_octaves(octaves),
-          m_sharpness(sharpness),
-          m_mean(period_mean([&](float p) { return vein_profile(p, sharpness); })), m_tone(tone),
-          m_colour(context.colour), m_strength(strength) {}
+        : m_rows(context, tone, strength), m_noise(seed), m_axis(axis / spacing),
+          m_inv_spacing(1.0f / spacing), m_turbulence(turbulence), m_inv_scale(1.0f / scale),
+          m_octaves(octaves), m_sharpness(sharpness),
+          m_mean(period_mean([&](float p) { return vein_profile(p, sharpness); })) {}
 
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
-        const float* depth_row = m_depth.row(y).data();
-        float px[k_row_chunk], py[k_row_chunk], pz[k_row_chunk];
-        for (int c0 = x0; c0 < x1; c0 += k_row_chunk) {
-            const int n = std::min(k_row_chunk, x1 - c0);
-            const float* depth = depth_row + c0;
-            world_points(m_rays, y, c0, n, depth, px, py, pz);
-            for (int i = 0; i < n; ++i) {
-                if (!hit(depth[i])) {
-                    px[i] = 0;
-                    continue;
-                }
-                const glm::vec3 p(px[i], py[i], pz[i]);
-                const glm::vec3 q = p * m_inv_scale;
-                // One vein per spacing along the axis, moved by up to `turbulence` spacings.
-                const float phase = glm::dot(p, m_axis) +
-                                    m_turbulence * m_noise.turbulence(q.x, q.y, q.z, m_octaves);
-                const float periods = m_rays.pixel_footprint(depth[i]) * m_inv_spacing;
-                px[i] = fade_to_mean(vein_profile(phase, m_sharpness), m_mean, periods);
-            }
-            apply_tone(m_input, m_tone, y, c0, n, px);
-            write_amounts(m_colour, m_strength, px, depth, n, out + (c0 - x0));
-        }
+        m_rows.colour_row(y, x0, x1, out, [&](glm::vec3 p, float depth) {
+            const glm::vec3 q = p * m_inv_scale;
+            // One vein per spacing along the axis, moved by up to `turbulence` spacings.
+            const float phase =
+                glm::dot(p, m_axis) + m_turbulence * m_noise.turbulence(q.x, q.y, q.z, m_octaves);
+            const float periods = m_rows.rays().pixel_footprint(depth) * m_inv_spacing;
+            return fade_to_mean(vein_profile(phase, m_sharpness), m_mean, periods);
+        });
     }
 
 private:
-    const Plane<Rgba>& m_input;
-    const Plane<float>& m_depth;
-    CameraRays m_rays;
+    SolidTextureRows m_rows;
     GradientNoise m_noise;
     glm::vec3 m_axis; ///< the unit axis divided by the spacing
     float m_inv_spacing, m_turbulence, m_inv_scale;
     int m_octaves;
-    float m_sharpness, m_mean, m_tone;
-    Rgb m_colour;
-    float m_strength;
+    float m_sharpness, m_mean;
 };
 
 std::unique_ptr<paint::ColourSource> make(const EffectContext& context,
@@ -86,16 +66,8 @@ const EffectInfo& marble_effect() {
         .params = {axis_param("direction", "the direction across the veins: the scene's up, a "
                                            "world axis, or 'direction'"),
                    direction_param(glm::dvec3(1, 0.4, 0.7)),
-                   {.key = "spacing",
-                    .label = "Vein spacing",
-                    .min = 1e-4,
-                    .max = 1e5,
-                    .ui_min = 0.01,
-                    .ui_max = 20,
-                    .unit = "m",
-                    .default_value = 2.0,
-                    .help = "the distance between veins before the turbulence bends them",
-                    .logarithmic = true},
+                   length_param("spacing", "Vein spacing", 0.01, 20, 2.0,
+                                "the distance between veins before the turbulence bends them"),
                    {.key = "turbulence",
                     .label = "Turbulence",
                     .min = 0,
@@ -104,34 +76,10 @@ const EffectInfo& marble_effect() {
                     .ui_max = 6,
                     .default_value = 2.5,
                     .help = "how far the veins are bent, in vein spacings"},
-                   {.key = "scale",
-                    .label = "Turbulence scale",
-                    .min = 1e-4,
-                    .max = 1e5,
-                    .ui_min = 0.01,
-                    .ui_max = 50,
-                    .unit = "m",
-                    .default_value = 3.0,
-                    .help = "the size of the largest bends, in scene units",
-                    .logarithmic = true},
-                   {.key = "octaves",
-                    .label = "Octaves",
-                    .type = ParamType::Integer,
-                    .min = 1,
-                    .max = 10,
-                    .ui_min = 1,
-                    .ui_max = 8,
-                    .default_value = 5.0,
-                    .help = "layers of detail in the turbulence"},
-                   {.key = "sharpness",
-                    .label = "Sharpness",
-                    .min = 0.1,
-                    .max = 64,
-                    .ui_min = 0.25,
-                    .ui_max = 32,
-                    .default_value = 6.0,
-                    .help = "higher values draw thinner veins",
-                    .logarithmic = true},
+                   length_param("scale", "Turbulence scale", 0.01, 50, 3.0,
+                                "the size of the largest bends, in scene units"),
+                   octaves_param("layers of detail in the turbulence"),
+                   sharpness_param(32, 6.0, "higher values draw thinner veins"),
                    seed_param(),
                    tone_param(),
                    strength_param()},

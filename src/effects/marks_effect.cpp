@@ -151,13 +151,9 @@ const EffectInfo& marks_effect() {
                     .default_value = 1.0,
                     .help = "1 gives each mark the picture's colour at its middle, 0 the "
                             "current colour, between a blend"},
-                   {.key = "colour_from",
-                    .label = "Pick up from",
-                    .type = ParamType::Choice,
-                    .default_value = std::string("input"),
-                    .help = "where marks pick up their colour: the input rendering, or the "
-                            "canvas as painted so far",
-                    .choices = {"input", "canvas"}},
+                   picture_choice_param("colour_from", "Pick up from",
+                                        "where marks pick up their colour: the input rendering, "
+                                        "or the canvas as painted so far"),
                    {.key = "variation",
                     .label = "Variation",
                     .min = 0,
@@ -181,14 +177,7 @@ const EffectInfo& marks_effect() {
                     .help = "the region precise marks keep to: the plane (its material where "
                             "there is no plane), or the material",
                     .choices = {"plane", "material"}},
-                   {.key = "strength",
-                    .label = "Strength",
-                    .min = 0,
-                    .max = 1,
-                    .ui_min = 0,
-                    .ui_max = 1,
-                    .default_value = 1.0,
-                    .help = "how much a solid mark covers"}},
+                   strength_param(1.0, "how much a solid mark covers")},
         .create = make,
         .needs_geometry = true,
         .example = {"--set", "density=30", "--set", "length=18", "--set", "width=2.2", "--set",

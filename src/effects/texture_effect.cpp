@@ -124,14 +124,7 @@ std::vector<ParamSpec> texture_params() {
                  .type = ParamType::Toggle,
                  .default_value = false,
                  .help = "uses the texture's negative: light and dark swap"});
-    p.push_back({.key = "strength",
-                 .label = "Strength",
-                 .min = 0,
-                 .max = 1,
-                 .ui_min = 0,
-                 .ui_max = 1,
-                 .default_value = 1.0,
-                 .help = "how much of the texture is painted; 0 paints nothing"});
+    p.push_back(strength_param(1.0, "how much of the texture is painted; 0 paints nothing"));
     return p;
 }
 

@@ -153,12 +153,9 @@ std::vector<ParamSpec> threshold_params() {
                  .default_value = 0.05,
                  .help = "sigmoid: the width of the transition, in tone",
                  .logarithmic = true});
-    p.push_back({.key = "tone",
-                 .label = "Tone from",
-                 .type = ParamType::Choice,
-                 .default_value = std::string("input"),
-                 .help = "the tone of the input rendering, or of the canvas as painted so far",
-                 .choices = {"input", "canvas"}});
+    p.push_back(picture_choice_param(
+        "tone", "Tone from",
+        "the tone of the input rendering, or of the canvas as painted so far"));
     p.push_back({.key = "bias",
                  .label = "Darken",
                  .min = -1,

@@ -11,18 +11,6 @@
 
 namespace capriccio::effects {
 
-/// "strength": the largest effect scale; 0 changes nothing.
-inline ParamSpec strength_param(double default_value = 1.0) {
-    return {.key = "strength",
-            .label = "Strength",
-            .min = 0,
-            .max = 1,
-            .ui_min = 0,
-            .ui_max = 1,
-            .default_value = default_value,
-            .help = "how much of the effect applies where it is fullest; 0 changes nothing"};
-}
-
 /// "tone": how far a pattern follows the input's tone.
 inline ParamSpec tone_param() {
     return {.key = "tone",
@@ -125,5 +113,117 @@ inline void write_amounts(Rgb colour, float strength, const float* value, const 
         out[i] = {colour.r, colour.g, colour.b, where_hit(depth[i], a, 0.0f)};
     }
 }
+
+/// A length in scene units on a log slider, from 0.1 mm to 100 km.
+inline ParamSpec length_param(std::string key, std::string label, double ui_min, double ui_max,
+                              double default_value, std::string help) {
+    return {.key = std::move(key),
+            .label = std::move(label),
+            .min = 1e-4,
+            .max = 1e5,
+            .ui_min = ui_min,
+            .ui_max = ui_max,
+            .unit = "m",
+            .default_value = default_value,
+            .help = std::move(help),
+            .logarithmic = true};
+}
+
+/// "octaves": how many layers of noise are added, each finer than the last.
+inline ParamSpec octaves_param(std::string help) {
+    return {.key = "octaves",
+            .label = "Octaves",
+            .type = ParamType::Integer,
+            .min = 1,
+            .max = 10,
+            .ui_min = 1,
+            .ui_max = 8,
+            .default_value = 5.0,
+            .help = std::move(help)};
+}
+
+/// "sharpness": the power a periodic profile is raised to; higher draws thinner lines.
+inline ParamSpec sharpness_param(double ui_max, double default_value, std::string help) {
+    return {.key = "sharpness",
+            .label = "Sharpness",
+            .min = 0.1,
+            .max = 64,
+            .ui_min = 0.25,
+            .ui_max = ui_max,
+            .default_value = default_value,
+            .help = std::move(help),
+            .logarithmic = true};
+}
+
+/// "density": how thick a medium (fog, mist) is, as an extinction per metre.
+inline ParamSpec density_param(double default_value, std::string help) {
+    return {.key = "density",
+            .label = "Density",
+            .min = 0,
+            .max = 100,
+            .ui_min = 0.0001,
+            .ui_max = 1,
+            .unit = "1/m",
+            .default_value = default_value,
+            .help = std::move(help),
+            .logarithmic = true};
+}
+
+/// "centre": a world point, picked in the picture.
+inline ParamSpec centre_param(std::string help) {
+    return {.key = "centre",
+            .label = "Centre",
+            .type = ParamType::Point,
+            .default_value = glm::dvec3(0, 0, 0),
+            .help = std::move(help)};
+}
+
+/// Calls shade(c0, n, depth, px, py, pz) for each chunk [c0, c0 + n) of the span [x0, x1) of row
+/// y, with the pixels' depths and world positions; shade leaves the chunk's amounts in px, which
+/// are then written as `colour` at `strength` (0 on the background). Chunks keep the buffers on
+/// the stack, so that no row allocates.
+template <class Shade>
+void world_chunks(const CameraRays& rays, const Plane<float>& depth_plane, Rgb colour,
+                  float strength, int y, int x0, int x1, Rgba* out, Shade&& shade) noexcept {
+    const float* depth_row = depth_plane.row(y).data();
+    float px[k_row_chunk], py[k_row_chunk], pz[k_row_chunk];
+    for (int c0 = x0; c0 < x1; c0 += k_row_chunk) {
+        const int n = std::min(k_row_chunk, x1 - c0);
+        const float* depth = depth_row + c0;
+        world_points(rays, y, c0, n, depth, px, py, pz);
+        shade(c0, n, depth, px, py, pz);
+        write_amounts(colour, strength, px, depth, n, out + (c0 - x0));
+    }
+}
+
+/// What a solid texture reads from its context (positions, the input's tone) and how it writes;
+/// its row is value(p, depth) at each world point p that the scene covers, weighted by tone.
+class SolidTextureRows {
+public:
+    SolidTextureRows(const EffectContext& context, float tone, float strength)
+        : m_input(context.input.colour), m_depth(context.depth), m_rays(context.input.camera),
+          m_tone(tone), m_colour(context.colour), m_strength(strength) {}
+
+    const CameraRays& rays() const noexcept { return m_rays; }
+
+    template <class Value>
+    void colour_row(int y, int x0, int x1, Rgba* out, Value&& value) const noexcept {
+        world_chunks(
+            m_rays, m_depth, m_colour, m_strength, y, x0, x1, out,
+            [&](int c0, int n, const float* depth, float* px, const float* py, const float* pz) {
+                for (int i = 0; i < n; ++i)
+                    px[i] = hit(depth[i]) ? value(glm::vec3(px[i], py[i], pz[i]), depth[i]) : 0.0f;
+                apply_tone(m_input, m_tone, y, c0, n, px);
+            });
+    }
+
+private:
+    const Plane<Rgba>& m_input;
+    const Plane<float>& m_depth;
+    CameraRays m_rays;
+    float m_tone;
+    Rgb m_colour;
+    float m_strength;
+};
 
 } // namespace capriccio::effects
