@@ -125,6 +125,27 @@ inline float reduce(float u, int size) noexcept {
     return std::isfinite(u) ? std::fmod(u, float(size)) : 0.0f;
 }
 
+/// Where a sample falls in the pyramid: the finer of the two levels it blends, how far towards
+/// the coarser one, and the reduced texel coordinates.
+struct PyramidSpot {
+    int level;
+    float towards_next;
+    float u, v;
+};
+inline PyramidSpot pyramid_spot(float u, float v, float footprint, int levels, int width,
+                                int height) noexcept {
+    const float lod = level_of_detail(footprint, levels);
+    const int l0 = int(lod);
+    return {l0, lod - float(l0), reduce(u, width), reduce(v, height)};
+}
+
+/// The bilinear taps at (u, v) in level `level` of a pyramid whose level 0 is `p`'s scale.
+template <class T>
+inline Bilinear level_taps(const Plane<T>& p, int level, float u, float v) noexcept {
+    const float k = level_scale(level);
+    return bilinear(u * k, v * k, p.width(), p.height());
+}
+
 } // namespace
 
 std::shared_ptr<const Texture> Texture::grey(std::string name, const Plane<float>& values) {
@@ -164,23 +185,20 @@ void Texture::build_levels() {
 }
 
 float Texture::sample_grey(float u, float v, float footprint) const noexcept {
-    const float lod = level_of_detail(footprint, levels());
-    const int l0 = int(lod);
-    const float tl = lod - float(l0);
-    u = reduce(u, m_width);
-    v = reduce(v, m_height);
+    const PyramidSpot s = pyramid_spot(u, v, footprint, levels(), m_width, m_height);
     auto at_level = [&](int l) {
         const Plane<float>& p = m_grey_levels[std::size_t(l)];
-        const float k = level_scale(l);
-        const Bilinear b = bilinear(u * k, v * k, p.width(), p.height());
+        const Bilinear b = level_taps(p, l, s.u, s.v);
         const float* ra = p.row(b.ya).data();
         const float* rb = p.row(b.yb).data();
         const float top = ra[b.xa] + (ra[b.xb] - ra[b.xa]) * b.tx;
         const float bottom = rb[b.xa] + (rb[b.xb] - rb[b.xa]) * b.tx;
         return top + (bottom - top) * b.ty;
     };
-    const float a = at_level(l0);
-    return tl > 0.0f && l0 + 1 < levels() ? a + (at_level(l0 + 1) - a) * tl : a;
+    const float a = at_level(s.level);
+    return s.towards_next > 0.0f && s.level + 1 < levels()
+               ? a + (at_level(s.level + 1) - a) * s.towards_next
+               : a;
 }
 
 Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
@@ -188,21 +206,18 @@ Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
         const float g = sample_grey(u, v, footprint);
         return {g, g, g, 1.0f};
     }
-    const float lod = level_of_detail(footprint, levels());
-    const int l0 = int(lod);
-    const float tl = lod - float(l0);
-    u = reduce(u, m_width);
-    v = reduce(v, m_height);
+    const PyramidSpot s = pyramid_spot(u, v, footprint, levels(), m_width, m_height);
     auto at_level = [&](int l) {
         const Plane<Rgba>& p = m_colour_levels[std::size_t(l)];
-        const float k = level_scale(l);
-        const Bilinear b = bilinear(u * k, v * k, p.width(), p.height());
+        const Bilinear b = level_taps(p, l, s.u, s.v);
         const Rgba top = p.at(b.xa, b.ya) * (1 - b.tx) + p.at(b.xb, b.ya) * b.tx;
         const Rgba bottom = p.at(b.xa, b.yb) * (1 - b.tx) + p.at(b.xb, b.yb) * b.tx;
         return top * (1 - b.ty) + bottom * b.ty;
     };
-    const Rgba a = at_level(l0);
-    return tl > 0.0f && l0 + 1 < levels() ? a * (1 - tl) + at_level(l0 + 1) * tl : a;
+    const Rgba a = at_level(s.level);
+    return s.towards_next > 0.0f && s.level + 1 < levels()
+               ? a * (1 - s.towards_next) + at_level(s.level + 1) * s.towards_next
+               : a;
 }
 
 namespace {

@@ -24,6 +24,19 @@ glm::dvec3 axis_vector(char axis) noexcept {
 /// Floors and roofs (normals within 45° of up) get world-aligned axes.
 constexpr double kFloorCosine = 0.7071;
 
+/// A shift of the texture along one of its axes, in tiles (one tile either way covers them all).
+ParamSpec offset_param(std::string key, std::string label, std::string help) {
+    return {.key = std::move(key),
+            .label = std::move(label),
+            .min = -1,
+            .max = 1,
+            .ui_min = -1,
+            .ui_max = 1,
+            .unit = "tiles",
+            .default_value = 0.0,
+            .help = std::move(help)};
+}
+
 } // namespace
 
 std::vector<ParamSpec> mapping_params(const std::string& default_mapping, double default_size,
@@ -71,24 +84,8 @@ std::vector<ParamSpec> mapping_params(const std::string& default_mapping, double
          .default_value = std::string("z"),
          .help = "projected: the world axis the texture is projected along",
          .choices = {"x", "y", "z"}},
-        {.key = "offset_u",
-         .label = "Offset across",
-         .min = -1,
-         .max = 1,
-         .ui_min = -1,
-         .ui_max = 1,
-         .unit = "tiles",
-         .default_value = 0.0,
-         .help = "shifts the texture across, in tiles"},
-        {.key = "offset_v",
-         .label = "Offset down",
-         .min = -1,
-         .max = 1,
-         .ui_min = -1,
-         .ui_max = 1,
-         .unit = "tiles",
-         .default_value = 0.0,
-         .help = "shifts the texture down, in tiles"},
+        offset_param("offset_u", "Offset across", "shifts the texture across, in tiles"),
+        offset_param("offset_v", "Offset down", "shifts the texture down, in tiles"),
     };
 }
 
@@ -176,10 +173,11 @@ TextureMapper::Projective TextureMapper::plane_map(const glm::dvec3& normal, dou
     at(0, 1, ev, n2, d2);
     // Image rows run down, world up runs up: v is minus the height.
     hv[0] = -k * (n1 - n0), hv[1] = -k * (n2 - n0), hv[2] = -k * n0;
-    hu[2] += m_settings.offset_u * w * hw[2], hu[0] += m_settings.offset_u * w * hw[0],
-        hu[1] += m_settings.offset_u * w * hw[1];
-    hv[2] += m_settings.offset_v * w * hw[2], hv[0] += m_settings.offset_v * w * hw[0],
-        hv[1] += m_settings.offset_v * w * hw[1];
+    // The offsets, in tiles, shift u and v by that many texture widths at every point.
+    for (int i = 0; i < 3; ++i) {
+        hu[i] += m_settings.offset_u * w * hw[i];
+        hv[i] += m_settings.offset_v * w * hw[i];
+    }
     // Whole tiles do not matter: shift the map so the plane's texels are near zero (float
     // precision), and scale it so that hw is of order one.
     const double ref_w = hw[0] * ref_x + hw[1] * ref_y + hw[2];
