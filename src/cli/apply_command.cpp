@@ -42,18 +42,6 @@ void show_progress(const std::string& label, std::size_t done, std::size_t total
         fmt::print(stderr, "\n");
 }
 
-void save_result(const Document& doc, const std::string& output) {
-    if (output.ends_with(".epix.exr")) {
-        EPix out = doc.input();
-        out.colour = doc.canvas();
-        out.depth = doc.depth();
-        out.material = doc.material();
-        save_epix(out, output);
-    } else {
-        save_display_image(doc.canvas(), output);
-    }
-}
-
 } // namespace
 
 void add_apply_command(CLI::App& app) {
@@ -91,7 +79,7 @@ void add_apply_command(CLI::App& app) {
             apply_recipe(recipe, doc, anchor, [&](std::size_t done, std::size_t total) {
                 show_progress(std::filesystem::path(in).filename().string(), done, total);
             });
-            save_result(doc, out);
+            write_document(doc, out);
             fmt::print("wrote {} ({} steps)\n", out, recipe.steps.size());
         };
         if (!is_sequence(args->input)) {

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "capriccio/core/error.h"
+#include "capriccio/document/document.h"
 #include "capriccio/io/load.h"
 
 namespace capriccio::cli {
@@ -20,6 +21,10 @@ struct LoadFlags {
     /// The options, after checking the combinations the flags cannot express (ParameterError).
     LoadOptions finish() const;
 };
+
+/// Writes a painted document: `.epix.exr` keeps the current depth, materials and normals with
+/// the canvas as colour (the input of a second pass); any other extension is a picture.
+void write_document(const Document& document, const std::string& output);
 
 void add_info_command(CLI::App& app);
 void add_sample_command(CLI::App& app);

@@ -62,13 +62,6 @@ model::Cutout cutout_from(const std::string& spec, double height, const std::vec
     return c;
 }
 
-void write_output(const Document& doc, const std::string& output) {
-    if (output.size() > 9 && output.ends_with(".epix.exr"))
-        save_epix(doc.model_epix(true), output);
-    else
-        save_display_image(doc.canvas(), output);
-}
-
 } // namespace
 
 void add_cutouts_command(CLI::App& app) {
@@ -177,7 +170,7 @@ void add_paste_command(CLI::App& app) {
         if (!args->tint.empty())
             op.colour.flat = {float(args->tint[0]), float(args->tint[1]), float(args->tint[2]), 1};
         doc.apply(op);
-        write_output(doc, args->output);
+        write_document(doc, args->output);
         fmt::print("wrote {} ({} placed at {},{})\n", args->output, cut.name, args->at[0],
                    args->at[1]);
     });

@@ -73,10 +73,6 @@ void parse_setting(const effects::EffectInfo& effect, const std::string& setting
     throw ParameterError(fmt::format("{}: no parameter '{}'", effect.name, key));
 }
 
-bool is_epix_output(const std::string& path) {
-    return path.size() > 9 && path.ends_with(".epix.exr");
-}
-
 } // namespace
 
 void add_fill_command(CLI::App& app) {
@@ -162,15 +158,7 @@ void add_fill_command(CLI::App& app) {
         } else {
             doc.apply(op);
         }
-        if (is_epix_output(args->output)) {
-            EPix out = e;
-            out.colour = doc.canvas();
-            out.depth = doc.depth();
-            out.material = doc.material();
-            save_epix(out, args->output);
-        } else {
-            save_display_image(doc.canvas(), args->output);
-        }
+        write_document(doc, args->output);
         fmt::print("wrote {} ({} over {}x{})\n", args->output, effect->name, e.width(), e.height());
     });
 }

@@ -72,10 +72,7 @@ void add_zbrush_command(CLI::App& app) {
         Document doc(load_epix(args->input, args->load.finish()));
         attach_geometry(doc);
         doc.apply(op);
-        if (args->output.size() > 9 && args->output.ends_with(".epix.exr"))
-            save_epix(doc.model_epix(true), args->output);
-        else
-            save_display_image(doc.canvas(), args->output);
+        write_document(doc, args->output);
         fmt::print("wrote {} ({} stroke of {} samples)\n", args->output, args->mode,
                    op.samples.size());
     });
