@@ -1,10 +1,10 @@
 // Threshold: a screen texture against the picture's tone, pen and ink (a step: ink or paper,
 // nothing between; Piranesi paper Fig 18) or wood engraving (a sigmoid whose softness lets the
 // lines swell and taper; Fig 19), in paper space or in perspective.
-#include "capriccio/core/parallel_for.h"
 #include "capriccio/effects/texture.h"
 #include "effect_support.h"
 #include "texture_mapping.h"
+#include "tone.h"
 
 #include <array>
 #include <cmath>
@@ -42,35 +42,13 @@ private:
     std::array<float, kSteps + 1> m_table{};
 };
 
-/// The tone of each pixel as seen over white paper, in display terms (sRGB-encoded luminance,
-/// so a middle grey is half dark).
-Plane<float> tone_of(const Plane<Rgba>& image, int threads) {
-    Plane<float> tone(image.width(), image.height());
-    parallel_for(
-        0, image.height(),
-        [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y) {
-                const Rgba* in = image.row(y).data();
-                float* out = tone.row(y).data();
-                for (int x = 0; x < image.width(); ++x) {
-                    const Rgba p = in[x];
-                    const float paper = 1.0f - p.a;
-                    const float l = luminance({p.r + paper, p.g + paper, p.b + paper});
-                    out[x] = linear_to_srgb(std::clamp(l, 0.0f, 1.0f));
-                }
-            }
-        },
-        threads);
-    return tone;
-}
-
 class ThresholdEffect final : public paint::ColourSource {
 public:
     ThresholdEffect(const EffectContext& context, std::shared_ptr<const Texture> screen,
                     const MappingSettings& mapping, bool from_canvas, float softness, float bias,
                     bool paint_paper, Rgb paper)
         : m_screen(std::move(screen)), m_mapper(context, mapping, m_screen->width()),
-          m_tone(tone_of(from_canvas ? context.canvas : context.input.colour, context.threads)),
+          m_tone(tone_plane(from_canvas ? context.canvas : context.input.colour, context.threads)),
           m_ink(context.colour), m_paper(paper), m_softness(softness),
           m_inverse_softness(softness > 0.0f ? 1.0f / softness : 0.0f), m_bias(bias),
           m_paint_paper(paint_paper) {}
