@@ -9,6 +9,7 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev libopencv-imgproc-dev
     libglfw3-dev libimgui-dev libstb-dev libgl-dev
     xvfb xauth libgl1-mesa-dri xdotool
+    libassimp-dev libusb-1.0-0-dev blender clang libclang-rt-14-dev
 )
 missing=()
 for p in "${packages[@]}"; do
