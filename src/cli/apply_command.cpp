@@ -1,5 +1,6 @@
-// `capriccio apply INPUT RECIPE -o OUTPUT`: replays a recipe headless on one image or on a
-// sequence of frames (`frame.%04d.epix.exr` → `out.%04d.png`).
+// `capriccio apply INPUT RECIPE... -o OUTPUT`: replays recipes headless, one after another, on
+// one image or on a sequence of frames (`frame.%04d.epix.exr` → `out.%04d.png`); `--each DIR`
+// keeps the picture after each recipe (the steps of a walkthrough).
 #include "capriccio/core/error.h"
 #include "capriccio/document/document.h"
 #include "capriccio/document/document_geometry.h"
@@ -46,15 +47,18 @@ void show_progress(const std::string& label, std::size_t done, std::size_t total
 
 void add_apply_command(CLI::App& app) {
     struct Args {
-        std::string input, recipe, output, anchor = "image";
+        std::string input, output, anchor = "image", each;
+        std::vector<std::string> recipes;
         int first = 1;
         LoadFlags load;
     };
     auto args = std::make_shared<Args>();
-    CLI::App* c = app.add_subcommand("apply", "Replay a recipe on an image or a sequence");
+    CLI::App* c =
+        app.add_subcommand("apply", "Replay recipes, one after another, on an image or a sequence");
     c->add_option("input", args->input, "An image with depth, or a pattern frame.%04d.epix.exr")
         ->required();
-    c->add_option("recipe", args->recipe, "The recipe (.json)")->required();
+    c->add_option("recipes", args->recipes, "The recipes (.json), applied in this order")
+        ->required();
     c->add_option("-o,--output", args->output,
                   "PNG/JPEG/TIFF or .epix.exr (a pattern for sequences)")
         ->required();
@@ -62,25 +66,45 @@ void add_apply_command(CLI::App& app) {
                   "image: strokes by position, fills by material name (the same view); world: "
                   "by their 3D points (another camera)");
     c->add_option("--first", args->first, "The first frame number of a sequence");
+    c->add_option("--each", args->each,
+                  "A folder: writes the picture after each recipe there, as RECIPE-NAME.png");
     args->load.add_to(*c);
     c->callback([args] {
         if (args->anchor != "image" && args->anchor != "world")
             throw ParameterError("--anchor must be image or world");
         const RecipeAnchor anchor =
             args->anchor == "world" ? RecipeAnchor::World : RecipeAnchor::Image;
-        std::vector<std::string> warnings;
-        const Recipe recipe = read_recipe(args->recipe, &warnings);
-        for (const std::string& w : warnings)
-            fmt::print(stderr, "warning: {}\n", w);
+        std::vector<Recipe> recipes;
+        std::size_t steps = 0;
+        for (const std::string& file : args->recipes) {
+            std::vector<std::string> warnings;
+            recipes.push_back(read_recipe(file, &warnings));
+            steps += recipes.back().steps.size();
+            for (const std::string& w : warnings)
+                fmt::print(stderr, "warning: {}\n", w);
+        }
+        if (!args->each.empty() && is_sequence(args->input))
+            throw ParameterError("--each keeps the steps of one image, not of a sequence");
         const LoadOptions options = args->load.finish();
         auto run = [&](const std::string& in, const std::string& out) {
             Document doc(load_epix(in, options));
             attach_geometry(doc);
-            apply_recipe(recipe, doc, anchor, [&](std::size_t done, std::size_t total) {
-                show_progress(std::filesystem::path(in).filename().string(), done, total);
-            });
+            std::size_t before = 0;
+            for (std::size_t r = 0; r < recipes.size(); ++r) {
+                apply_recipe(recipes[r], doc, anchor, [&](std::size_t done, std::size_t) {
+                    show_progress(std::filesystem::path(in).filename().string(), before + done,
+                                  steps);
+                });
+                before += recipes[r].steps.size();
+                if (!args->each.empty()) {
+                    std::filesystem::create_directories(args->each);
+                    const std::string name =
+                        std::filesystem::path(args->recipes[r]).stem().string() + ".png";
+                    write_document(doc, (std::filesystem::path(args->each) / name).string());
+                }
+            }
             write_document(doc, out);
-            fmt::print("wrote {} ({} steps)\n", out, recipe.steps.size());
+            fmt::print("wrote {} ({} steps)\n", out, steps);
         };
         if (!is_sequence(args->input)) {
             run(args->input, args->output);

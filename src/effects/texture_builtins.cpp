@@ -221,6 +221,31 @@ std::shared_ptr<const Texture> noise() {
     return Texture::grey("noise", p);
 }
 
+/// A sky shot at dusk, in colour: deep blue at the top of the tile to a sunset glow at its
+/// bottom, with streaks of cloud lit from below. It wraps across, not down: one tile spans the
+/// sky from high up (top) to the horizon (bottom), for the paper's Fig 8.
+std::shared_ptr<const Texture> sky() {
+    Plane<Rgba> p(kSize, kSize);
+    const Rgb zenith{0.012f, 0.02f, 0.07f}, middle{0.12f, 0.07f, 0.16f}, glow{0.95f, 0.36f, 0.1f};
+    auto mix = [](Rgb a, Rgb b, float t) {
+        return Rgb{a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t};
+    };
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            const float t = (float(y) + 0.5f) / kSize; // 0 high up, 1 at the horizon
+            const Rgb base = t < 0.6f ? mix(zenith, middle, t / 0.6f)
+                                      : mix(middle, glow, (t - 0.6f) / 0.4f * ((t - 0.6f) / 0.4f));
+            // Clouds: fractal noise stretched eight times across, thresholded softly, thicker
+            // towards the horizon; their undersides catch the glow.
+            const float n = fractal(float(x), float(y) * 8.0f, 4, 5, 59);
+            const float cloud = std::clamp((n - 0.55f + 0.12f * t) * 6.0f, 0.0f, 1.0f);
+            const Rgb lit = mix(Rgb{0.05f, 0.04f, 0.07f}, Rgb{0.8f, 0.3f, 0.16f}, t * t);
+            const Rgb c = mix(base, lit, cloud * 0.85f);
+            p.at(x, y) = {c.r, c.g, c.b, 1.0f};
+        }
+    return Texture::colour("sky", p);
+}
+
 constexpr std::array kBuiltins{
     BuiltinTexture{"bricks", "brick courses in running bond, 8 courses of 4 bricks", bricks},
     BuiltinTexture{"stones", "ashlar stone courses of unequal heights and lengths", stones},
@@ -231,6 +256,7 @@ constexpr std::array kBuiltins{
     BuiltinTexture{"engraving", "a wavy line screen for wood engraving", engraving},
     BuiltinTexture{"paper", "paper grain: fine equalised fractal noise", paper},
     BuiltinTexture{"noise", "fractal noise, six octaves, equalised", noise},
+    BuiltinTexture{"sky", "a dusk sky shot in colour: blue above, sunset glow, lit clouds", sky},
 };
 
 } // namespace

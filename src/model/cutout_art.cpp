@@ -174,10 +174,100 @@ Cutout lamp(int h) {
             .height_m = height};
 }
 
+/// A riveted steel lattice girder (a Warren truss), greyscale so that it takes the colour it is
+/// inserted with: the foreground of the paper's Fig 17.
+Cutout girder(int h) {
+    const double height = 3.0, width = 24.0, chord = 0.22, member = 0.09;
+    ArtCanvas c(width, height, h);
+    const Rgb steel{0.42f, 0.42f, 0.42f};
+    auto top_lit = [=](dvec2 p) { return 0.8 + 0.5 * std::fmod(p.y + 10 * height, chord * 2); };
+    const int bays = 12;
+    const double span = width - 0.4; // a margin so the picture's corners stay clear
+    const double bay = span / bays, x0 = -span / 2, lo = chord, hi = height - chord;
+    for (int i = 0; i < bays; ++i) {
+        const double a = x0 + i * bay;
+        c.fill([=](dvec2 p) { return capsule(p, {a, lo}, {a + bay / 2, hi}, member); }, steel);
+        c.fill(
+            [=](dvec2 p) {
+                return capsule(p, {a + bay / 2, hi}, {a + bay, lo}, member);
+            },
+            steel);
+        c.fill(
+            [=](dvec2 p) {
+                return box(p, {a + bay / 2, height / 2}, {member / 2, hi / 2});
+            },
+            steel, [](dvec2) { return 0.7; });
+    }
+    c.fill(
+        [=](dvec2 p) {
+            return box(p, {0, height - chord / 2}, {span / 2, chord / 2});
+        },
+        steel, top_lit);
+    c.fill([=](dvec2 p) { return box(p, {0, chord / 2}, {span / 2, chord / 2}); }, steel, top_lit);
+    for (int i = 0; i <= 4 * bays; ++i) // rivets along both chords
+        for (const double y : {chord / 2, height - chord / 2})
+            c.fill(
+                [=](dvec2 p) {
+                    return circle(p, {x0 + i * bay / 4, y}, 0.035);
+                },
+                Rgb{0.7f, 0.7f, 0.7f});
+    return {.name = "Girder",
+            .source = "capriccio cutouts: girder",
+            .image = c.take(),
+            .origin = {0.5, 1.0},
+            .height_m = height};
+}
+
+/// Stroke letters of a neon sign, on a unit cell 0.6 wide and 1 high: each a list of segments.
+std::vector<std::pair<dvec2, dvec2>> letter(char ch) {
+    switch (ch) {
+    case 'H':
+        return {{{0, 0}, {0, 1}}, {{0.6, 0}, {0.6, 1}}, {{0, 0.5}, {0.6, 0.5}}};
+    case 'O':
+        return {{{0, 0}, {0, 1}}, {{0.6, 0}, {0.6, 1}}, {{0, 0}, {0.6, 0}}, {{0, 1}, {0.6, 1}}};
+    case 'T':
+        return {{{0.3, 0}, {0.3, 1}}, {{0, 1}, {0.6, 1}}};
+    case 'E':
+        return {{{0, 0}, {0, 1}}, {{0, 0}, {0.6, 0}}, {{0, 0.5}, {0.45, 0.5}}, {{0, 1}, {0.6, 1}}};
+    case 'L':
+        return {{{0, 0}, {0, 1}}, {{0, 0}, {0.6, 0}}};
+    default:
+        return {};
+    }
+}
+
+/// A roof sign: "HOTEL" in neon tubes on a dark board, greyscale so that the colour is chosen
+/// when it is inserted (Figs 13 and 14).
+Cutout sign(int h) {
+    const double height = 1.6, width = 6.0, tube = 0.07;
+    const std::string text = "HOTEL";
+    ArtCanvas c(width, height, h);
+    c.fill(
+        [=](dvec2 p) {
+            return box(p, {0, height / 2}, {width / 2, height / 2}, 0.08);
+        },
+        Rgb{0.08f, 0.08f, 0.08f});
+    const double cell = 1.05, x0 = -cell * (double(text.size()) - 1) / 2 - 0.3;
+    for (std::size_t i = 0; i < text.size(); ++i)
+        for (const auto& [a, b] : letter(text[i])) {
+            const dvec2 o{x0 + cell * double(i), 0.35}, s{1.0, 0.9};
+            // A soft halo first, then the bright tube.
+            c.fill([=](dvec2 p) { return capsule(p, o + a * s, o + b * s, tube * 2.6); },
+                   Rgb{0.35f, 0.35f, 0.35f});
+            c.fill([=](dvec2 p) { return capsule(p, o + a * s, o + b * s, tube); },
+                   Rgb{1.0f, 1.0f, 1.0f});
+        }
+    return {.name = "Sign",
+            .source = "capriccio cutouts: sign",
+            .image = c.take(),
+            .origin = {0.5, 1.0},
+            .height_m = height};
+}
+
 } // namespace
 
 std::vector<std::string> cutout_art_names() {
-    return {"tree", "person", "lamp"};
+    return {"tree", "person", "lamp", "girder", "sign"};
 }
 
 Cutout make_cutout_art(const std::string& name, int height_px) {
@@ -190,7 +280,12 @@ Cutout make_cutout_art(const std::string& name, int height_px) {
         return person(height_px);
     if (name == "lamp")
         return lamp(height_px);
-    throw ParameterError(fmt::format("no cut-out art named '{}' (tree, person, lamp)", name));
+    if (name == "girder")
+        return girder(height_px);
+    if (name == "sign")
+        return sign(height_px);
+    throw ParameterError(
+        fmt::format("no cut-out art named '{}' (tree, person, lamp, girder, sign)", name));
 }
 
 } // namespace capriccio::model

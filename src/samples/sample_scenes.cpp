@@ -279,7 +279,17 @@ struct SceneEntry {
     Scene (*build)(const SampleOptions&);
 };
 
+/// The same city seen from above the roofs, as the seed paper's London is (the walkthrough's
+/// scene): roofs catch the light, the tower stands in the right foreground, the avenue runs
+/// away to the dome.
+Scene city_aerial(const SampleOptions& o) {
+    Scene s = city(o);
+    s.camera = make_camera(o, s.primitives, {-12, -150, 95}, {4, 160, 22}, 36, {-1.3, -0.75, 1.05});
+    return s;
+}
+
 constexpr std::array kScenes{SceneEntry{"boxes", boxes}, SceneEntry{"city", city},
+                             SceneEntry{"city_aerial", city_aerial},
                              SceneEntry{"courtyard", courtyard}};
 
 } // namespace

@@ -83,7 +83,25 @@ protected:
 
 TEST(SampleScenes, NamesAreStableAndUnique) {
     const std::vector<std::string> names = sample_scene_names();
-    EXPECT_EQ(names, (std::vector<std::string>{"boxes", "city", "courtyard"}));
+    EXPECT_EQ(names, (std::vector<std::string>{"boxes", "city", "city_aerial", "courtyard"}));
+}
+
+// The walkthrough's view: from above the roofs, so that roofs (facing up, above the street)
+// and a band of sky are in the picture, as in the seed paper's London.
+TEST(SampleScenes, AerialCitySeesRoofsAndSky) {
+    const EPix e = render_sample_scene("city_aerial", {.width = 240, .height = 150});
+    const std::uint32_t roof = e.materials.find("Roof");
+    ASSERT_NE(roof, 0u);
+    std::size_t roofs = 0, sky = 0;
+    for (int y = 0; y < e.height(); ++y)
+        for (int x = 0; x < e.width(); ++x) {
+            roofs += e.material.at(x, y) == roof;
+            sky += !std::isfinite(e.depth.at(x, y));
+        }
+    const double pixels = double(e.width()) * e.height();
+    EXPECT_GT(double(roofs) / pixels, 0.05);
+    EXPECT_GT(double(sky) / pixels, 0.08);
+    EXPECT_GT(e.camera.eye().z, 60.0); // above every block but the towers
 }
 
 TEST(SampleScenes, UnknownNameThrowsAndListsTheKnownNames) {

@@ -1,6 +1,7 @@
 #pragma once
-/// The project's own entourage: a tree, a person and a street lamp, drawn by code (signed
-/// distance shapes, shaded from the upper left), so the project ships cut-outs it made itself.
+/// The project's own entourage: a tree, a person, a street lamp, a girder and a neon sign, drawn
+/// by code (signed distance shapes, shaded from the upper left), so the project ships cut-outs
+/// it made itself.
 #include <string>
 #include <vector>
 
@@ -8,7 +9,8 @@
 
 namespace capriccio::model {
 
-/// The names `make_cutout_art` knows, in a stable order: "tree", "person", "lamp".
+/// The names `make_cutout_art` knows, in a stable order: "tree", "person", "lamp", "girder",
+/// "sign".
 std::vector<std::string> cutout_art_names();
 
 /// Draws cut-out `name` `height_px` pixels tall, with its origin (where it stands) and real

@@ -24,7 +24,8 @@
 
 namespace capriccio {
 
-/// Names of the built-in sample scenes, in a stable order: "boxes", "city", "courtyard".
+/// Names of the built-in sample scenes, in a stable order: "boxes", "city", "city_aerial",
+/// "courtyard".
 std::vector<std::string> sample_scene_names();
 
 /// How to render a sample scene.
