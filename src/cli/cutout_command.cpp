@@ -3,6 +3,7 @@
 #include "capriccio/core/error.h"
 #include "capriccio/document/document.h"
 #include "capriccio/document/document_geometry.h"
+#include "capriccio/document/recipe.h"
 #include "capriccio/io/epix_file.h"
 #include "capriccio/io/image_export.h"
 #include "capriccio/model/cutout.h"
@@ -64,6 +65,17 @@ model::Cutout cutout_from(const std::string& spec, double height, const std::vec
 
 } // namespace
 
+void record_and_apply(Document& doc, const Operation& op, const std::string& recipe_file) {
+    if (recipe_file.empty()) {
+        doc.apply(op);
+        return;
+    }
+    Recipe recipe = std::filesystem::exists(recipe_file) ? read_recipe(recipe_file) : Recipe{};
+    record_step(recipe, doc, op);
+    doc.apply(op); // before saving the recipe: a refused step is not recorded
+    save_recipe(recipe, recipe_file);
+}
+
 void add_cutouts_command(CLI::App& app) {
     struct Args {
         std::string output;
@@ -101,7 +113,7 @@ void add_cutouts_command(CLI::App& app) {
 
 void add_paste_command(CLI::App& app) {
     struct Args {
-        std::string input, output, cutout, name;
+        std::string input, output, cutout, name, record;
         std::vector<double> at, origin, tint, shadow;
         double height = -1, scale = 1, rotate = 0, slide = 0, lift = 0, shadow_strength = 0.6;
         bool flat = false, wall = false, tinted = false, transparent = false;
@@ -140,6 +152,7 @@ void add_paste_command(CLI::App& app) {
         ->delimiter(',')
         ->expected(3);
     c->add_option("--shadow-strength", args->shadow_strength, "0 to 1");
+    c->add_option("--record", args->record, "Append the paste to this recipe (.json)");
     args->load.add_to(*c);
     c->callback([args] {
         if (args->height != -1 && !(args->height > 0))
@@ -169,7 +182,7 @@ void add_paste_command(CLI::App& app) {
                 glm::dvec3{args->shadow[0], args->shadow[1], args->shadow[2]};
         if (!args->tint.empty())
             op.colour.flat = {float(args->tint[0]), float(args->tint[1]), float(args->tint[2]), 1};
-        doc.apply(op);
+        record_and_apply(doc, op, args->record);
         write_document(doc, args->output);
         fmt::print("wrote {} ({} placed at {},{})\n", args->output, cut.name, args->at[0],
                    args->at[1]);

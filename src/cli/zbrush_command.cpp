@@ -15,7 +15,7 @@ namespace capriccio::cli {
 
 void add_zbrush_command(CLI::App& app) {
     struct Args {
-        std::string input, output, mode = "extend", material, exposed = "keep";
+        std::string input, output, mode = "extend", material, exposed = "keep", record;
         std::vector<double> stroke, points;
         double radius = 8;
         LoadFlags load;
@@ -37,6 +37,7 @@ void add_zbrush_command(CLI::App& app) {
     c->add_option("--material", args->material, "The material written (default: the plane's)");
     c->add_option("--exposed", args->exposed,
                   "background: colour of demolished pixels, keep or background (the sky)");
+    c->add_option("--record", args->record, "Append the stroke to this recipe (.json)");
     args->load.add_to(*c);
     c->callback([args] {
         model::DepthStrokeSpec spec;
@@ -71,7 +72,7 @@ void add_zbrush_command(CLI::App& app) {
             op.samples.push_back({.x = float(args->stroke[i]), .y = float(args->stroke[i + 1])});
         Document doc(load_epix(args->input, args->load.finish()));
         attach_geometry(doc);
-        doc.apply(op);
+        record_and_apply(doc, op, args->record);
         write_document(doc, args->output);
         fmt::print("wrote {} ({} stroke of {} samples)\n", args->output, args->mode,
                    op.samples.size());

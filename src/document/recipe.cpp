@@ -2,9 +2,14 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/io/file_io.h"
+#include "capriccio/model/cutout_art.h"
 #include "json_codec.h"
+#include "operation_json.h"
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 
 #include <fmt/format.h>
@@ -78,227 +83,94 @@ glm::dvec2 nearest_of_material(const Document& d, glm::dvec2 at, const std::stri
     return out;
 }
 
-const char* kind_name(OperationKind k) {
-    switch (k) {
-    case OperationKind::Stroke:
-        return "stroke";
-    case OperationKind::Fill:
-        return "fill";
-    case OperationKind::Checkpoint:
-        return "checkpoint";
-    case OperationKind::ReleaseAccumulation:
-        return "release";
-    case OperationKind::PlaceCutout:
-        return "place_cutout";
-    case OperationKind::DepthStroke:
-        return "depth_stroke";
-    }
-    return "?";
+constexpr const char* kArtSource = "capriccio cutouts: "; // cutout_art.cpp's provenance
+
+/// A shipped cut-out's name: letters, digits, '-' and '_' only (it becomes a file name).
+bool plain_name(const std::string& name) {
+    if (name.empty())
+        return false;
+    for (char ch : name)
+        if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-' && ch != '_')
+            return false;
+    return true;
 }
 
-const char* colour_kind_name(ColourKind k) {
-    switch (k) {
-    case ColourKind::Flat:
-        return "flat";
-    case ColourKind::PickUp:
-        return "pick_up";
-    case ColourKind::Checkpoint:
-        return "checkpoint";
-    case ColourKind::Effect:
-        return "effect";
-    }
-    return "?";
+std::filesystem::path absolute_normal(const std::filesystem::path& p) {
+    std::error_code ec;
+    std::filesystem::path a = std::filesystem::weakly_canonical(std::filesystem::absolute(p), ec);
+    return ec ? std::filesystem::absolute(p).lexically_normal() : a;
 }
 
-nlohmann::json optional_point(const std::optional<glm::dvec3>& p) {
-    return p ? nlohmann::json{p->x, p->y, p->z} : nlohmann::json();
-}
-
-nlohmann::json step_to_json(const RecipeStep& s) {
-    const Operation& op = s.op;
-    if (op.kind == OperationKind::PlaceCutout || op.kind == OperationKind::DepthStroke)
-        throw ParameterError(fmt::format("a recipe cannot hold a {} step yet (cut-outs and "
-                                         "z-buffer strokes are kept in documents only)",
-                                         kind_name(op.kind)));
-    nlohmann::json j{{"op", kind_name(op.kind)}, {"seed", op.seed}};
-    if (op.kind == OperationKind::Checkpoint) {
-        j["name"] = op.name;
-        return j;
-    }
-    if (op.kind == OperationKind::ReleaseAccumulation)
-        return j;
-    j["mode"] = std::string(paint::paint_mode_name(op.paint.mode));
-    j["locks"] = json_codec::locks_to_json(op.paint.locks);
-    nlohmann::json colour{{"kind", colour_kind_name(op.colour.kind)},
-                          {"flat", {op.colour.flat.r, op.colour.flat.g, op.colour.flat.b}},
-                          {"strength", op.colour.flat.a}};
-    if (op.colour.kind == ColourKind::Checkpoint)
-        colour["checkpoint"] = op.colour.checkpoint;
-    if (op.colour.kind == ColourKind::Effect) {
-        colour["effect"] = op.colour.effect;
-        colour["params"] = json_codec::params_to_json(op.colour.params);
-    }
-    if (!op.colour.grain.empty())
-        colour["grain"] = json_codec::grain_to_json(op.colour);
-    j["colour"] = std::move(colour);
-    if (op.kind == OperationKind::Fill) {
-        j["at"] = {op.fill_x, op.fill_y};
-        j["opacity"] = op.fill_opacity;
-        j["world"] = optional_point(s.fill_world);
-        j["material"] = s.fill_material;
-        return j;
-    }
-    j["brush"] = json_codec::brush_to_json(op.brush);
-    nlohmann::json samples = nlohmann::json::array(), world = nlohmann::json::array();
-    for (std::size_t i = 0; i < op.samples.size(); ++i) {
-        const paint::StrokeSample& p = op.samples[i];
-        samples.push_back({p.x, p.y, p.pressure, p.tilt_x, p.tilt_y, p.time, p.buttons});
-        world.push_back(
-            optional_point(i < s.sample_world.size() ? s.sample_world[i] : std::nullopt));
-    }
-    j["samples"] = std::move(samples);
-    j["world"] = std::move(world);
-    return j;
-}
-
-std::optional<glm::dvec3> point_from_json(const json_codec::Reader& r, const nlohmann::json& j,
-                                          const std::string& where) {
-    if (j.is_null())
-        return std::nullopt;
-    if (!j.is_array() || j.size() != 3 || !j[0].is_number() || !j[1].is_number() ||
-        !j[2].is_number())
-        r.fail(where, "expected a world point [x, y, z] or null");
-    const glm::dvec3 p(j[0].get<double>(), j[1].get<double>(), j[2].get<double>());
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        r.fail(where, "a world point must be finite");
-    return p;
-}
-
-RecipeStep step_from_json(const json_codec::Reader& r, const nlohmann::json& j,
+/// Recipes refer to cut-out pictures by file (or by name for the shipped and drawn ones).
+operation_json::CutoutCodec file_cutouts(const std::filesystem::path& folder) {
+    operation_json::CutoutCodec codec;
+    codec.write = [folder](const model::Cutout& c) -> nlohmann::json {
+        if (c.source.rfind(kArtSource, 0) == 0)
+            return {{"art", c.source.substr(std::strlen(kArtSource))},
+                    {"height_px", c.image.height()}};
+        const std::filesystem::path file(c.source);
+        std::error_code ec;
+        if (c.source.empty() || !std::filesystem::is_regular_file(file, ec))
+            throw ParameterError(fmt::format(
+                "a recipe refers to cut-outs by their file, and cut-out '{}' was not read from "
+                "one (source \"{}\")",
+                c.name, c.source));
+        const std::filesystem::path abs = absolute_normal(file);
+        const std::filesystem::path shipped = absolute_normal(shipped_cutouts_folder());
+        if (abs.parent_path() == shipped && abs.extension() == ".png" &&
+            plain_name(abs.stem().string()))
+            return {{"sample", abs.stem().string()}};
+        if (folder.empty())
+            return {{"file", file.generic_string()}};
+        return {{"file", abs.lexically_relative(absolute_normal(folder)).generic_string()}};
+    };
+    codec.read = [folder](const json_codec::Reader& r, const nlohmann::json& j,
                           const std::string& where) {
-    if (!j.is_object())
-        r.fail(where, "expected an object");
-    RecipeStep s;
-    Operation& op = s.op;
-    const std::string kind = r.text(j, "op", where, "");
-    if (auto it = j.find("seed"); it != j.end()) {
-        if (!it->is_number_unsigned())
-            r.fail(path(where, "seed"), "expected a whole number");
-        op.seed = it->get<std::uint64_t>();
-    }
-    if (kind == "checkpoint") {
-        r.warn_unknown(j, where, {"op", "seed", "name"});
-        op.kind = OperationKind::Checkpoint;
-        op.name = r.text(j, "name", where, "");
-        if (op.name.empty())
-            r.fail(path(where, "name"), "a checkpoint needs a name");
-        return s;
-    }
-    if (kind == "release") {
-        r.warn_unknown(j, where, {"op", "seed"});
-        op.kind = OperationKind::ReleaseAccumulation;
-        return s;
-    }
-    if (kind != "stroke" && kind != "fill")
-        r.fail(path(where, "op"),
-               "expected stroke, fill, checkpoint or release, got \"" + kind + "\"");
-    op.kind = kind == "stroke" ? OperationKind::Stroke : OperationKind::Fill;
-    r.warn_unknown(j, where,
-                   {"op", "seed", "mode", "locks", "colour", "brush", "samples", "world", "at",
-                    "opacity", "material"});
-    if (j.contains("mode"))
-        op.paint.mode = json_codec::mode_from_json(r, j["mode"], path(where, "mode"));
-    op.paint.locks =
-        json_codec::locks_from_json(r, r.object(j, "locks", where), path(where, "locks"));
-    const nlohmann::json& c = r.object(j, "colour", where);
-    const std::string cw = path(where, "colour");
-    r.warn_unknown(c, cw, {"kind", "flat", "strength", "checkpoint", "effect", "params", "grain"});
-    const std::string ck = r.text(c, "kind", cw, "flat");
-    if (ck == "flat")
-        op.colour.kind = ColourKind::Flat;
-    else if (ck == "pick_up")
-        op.colour.kind = ColourKind::PickUp;
-    else if (ck == "checkpoint")
-        op.colour.kind = ColourKind::Checkpoint;
-    else if (ck == "effect")
-        op.colour.kind = ColourKind::Effect;
-    else
-        r.fail(path(cw, "kind"), "unknown colour kind \"" + ck + "\"");
-    if (c.contains("flat")) {
-        const Rgb f = json_codec::rgb_from_json(r, c["flat"], path(cw, "flat"));
-        op.colour.flat = {f.r, f.g, f.b, 1};
-    }
-    op.colour.flat.a = float(r.number(c, "strength", cw, 1, 0, 1));
-    op.colour.checkpoint = r.text(c, "checkpoint", cw, "");
-    if (op.colour.kind == ColourKind::Effect) {
-        op.colour.effect = r.text(c, "effect", cw, "");
-        op.colour.params = json_codec::params_from_json(
-            r, op.colour.effect, r.object(c, "params", cw), path(cw, "params"));
-    }
-    if (c.contains("grain"))
-        json_codec::grain_from_json(r, r.object(c, "grain", cw), path(cw, "grain"), op.colour);
-    if (op.kind == OperationKind::Fill) {
-        const auto at = j.find("at");
-        if (at == j.end() || !at->is_array() || at->size() != 2 || !(*at)[0].is_number() ||
-            !(*at)[1].is_number())
-            r.fail(path(where, "at"), "expected the fill's pixel [x, y]");
-        op.fill_x = (*at)[0].get<float>();
-        op.fill_y = (*at)[1].get<float>();
-        if (!std::isfinite(op.fill_x) || !std::isfinite(op.fill_y))
-            r.fail(path(where, "at"), "the fill's pixel must be finite");
-        op.fill_opacity = float(r.number(j, "opacity", where, 1, 0, 1));
-        s.fill_world = point_from_json(r, j.value("world", nlohmann::json()), path(where, "world"));
-        s.fill_material = r.text(j, "material", where, "");
-        return s;
-    }
-    op.brush = json_codec::brush_from_json(r, r.object(j, "brush", where), path(where, "brush"));
-    const auto samples = j.find("samples");
-    if (samples == j.end() || !samples->is_array())
-        r.fail(path(where, "samples"), "expected the stroke's samples");
-    const nlohmann::json world = j.value("world", nlohmann::json::array());
-    if (!world.is_array() || (!world.empty() && world.size() != samples->size()))
-        r.fail(path(where, "world"), "expected one world point (or null) per sample");
-    for (std::size_t i = 0; i < samples->size(); ++i) {
-        const nlohmann::json& p = (*samples)[i];
-        const std::string sw = path(path(where, "samples"), i);
-        if (!p.is_array() || p.size() < 2 || p.size() > 7)
-            r.fail(sw, "expected [x, y, pressure, tilt_x, tilt_y, time, buttons]");
-        double v[6] = {0, 0, 1, 0, 0, 0};
-        for (std::size_t k = 0; k < std::min<std::size_t>(p.size(), 6); ++k) {
-            if (!p[k].is_number() || !std::isfinite(p[k].get<double>()))
-                r.fail(sw, "sample values must be finite numbers");
-            v[k] = p[k].get<double>();
+        const double height = r.number(j, "height_m", where, 1, 1e-9, 1e9);
+        try {
+            if (j.contains("art")) {
+                const double px = r.number(j, "height_px", where, 512, 16, 4096);
+                return model::make_cutout_art(r.text(j, "art", where, ""), int(px));
+            }
+            std::filesystem::path file;
+            if (j.contains("sample")) {
+                const std::string name = r.text(j, "sample", where, "");
+                if (!plain_name(name))
+                    r.fail(json_codec::path(where, "sample"),
+                           "a shipped cut-out is named by letters, digits, - and _ only");
+                file = shipped_cutouts_folder() / (name + ".png");
+            } else if (j.contains("file")) {
+                file = std::filesystem::path(r.text(j, "file", where, ""));
+                if (file.empty())
+                    r.fail(json_codec::path(where, "file"), "the cut-out's file is empty");
+                if (file.is_relative() && !folder.empty())
+                    file = (folder / file).lexically_normal();
+            } else {
+                r.fail(where, "expected the cut-out's \"file\", \"sample\" or \"art\"");
+            }
+            return model::load_cutout(file, "", height);
+        } catch (const FormatError&) {
+            throw;
+        } catch (const Error& e) { // a missing or unreadable picture: say where it is asked for
+            r.fail(where, e.what());
         }
-        if (v[2] < 0 || v[2] > 1)
-            r.fail(sw, "pressure must be in [0, 1]");
-        paint::StrokeSample sample{.x = float(v[0]),
-                                   .y = float(v[1]),
-                                   .pressure = float(v[2]),
-                                   .tilt_x = float(v[3]),
-                                   .tilt_y = float(v[4]),
-                                   .time = v[5]};
-        if (p.size() == 7) {
-            if (!p[6].is_number_unsigned())
-                r.fail(sw, "buttons must be a whole number");
-            sample.buttons = p[6].get<std::uint32_t>();
-        }
-        op.samples.push_back(sample);
-        s.sample_world.push_back(world.empty()
-                                     ? std::nullopt
-                                     : point_from_json(r, world[i], path(path(where, "world"), i)));
-    }
-    return s;
+    };
+    return codec;
 }
-
 } // namespace
 
 void record_step(Recipe& recipe, const Document& d, const Operation& op) {
     recipe.width = d.canvas().width();
     recipe.height = d.canvas().height();
     RecipeStep s{.op = op};
-    if (op.kind == OperationKind::Stroke)
+    if (op.kind == OperationKind::Stroke || op.kind == OperationKind::DepthStroke)
         for (const paint::StrokeSample& p : op.samples)
             s.sample_world.push_back(world_at(d, p.x, p.y));
+    if (op.kind == OperationKind::DepthStroke)
+        for (const glm::dvec2& p : op.depth_stroke.plane_points)
+            s.plane_world.push_back(world_at(d, float(p.x), float(p.y)));
+    if (op.kind == OperationKind::PlaceCutout)
+        s.fill_world = world_at(d, op.placement.x, op.placement.y);
     if (op.kind == OperationKind::Fill) {
         s.fill_world = world_at(d, op.fill_x, op.fill_y);
         s.fill_material = material_name_at(d, op.fill_x, op.fill_y);
@@ -320,17 +192,32 @@ std::vector<Operation> place_recipe(const Recipe& recipe, const Document& target
     std::vector<Operation> ops;
     for (const RecipeStep& s : recipe.steps) {
         Operation op = s.op;
-        if (op.kind == OperationKind::Stroke)
+        // A pixel by its world point where the anchor asks for it and it is seen, else scaled.
+        auto place = [&](glm::dvec2 pixel, const std::optional<glm::dvec3>& world) {
+            std::optional<glm::dvec2> placed;
+            if (anchor == RecipeAnchor::World && world)
+                placed = visible_pixel(target, *world);
+            return placed ? *placed : glm::dvec2(pixel.x * sx, pixel.y * sy);
+        };
+        auto world_of = [](const std::vector<std::optional<glm::dvec3>>& points, std::size_t i) {
+            return i < points.size() ? points[i] : std::nullopt;
+        };
+        if (op.kind == OperationKind::Stroke || op.kind == OperationKind::DepthStroke)
             for (std::size_t i = 0; i < op.samples.size(); ++i) {
                 paint::StrokeSample& p = op.samples[i];
-                std::optional<glm::dvec2> placed;
-                if (anchor == RecipeAnchor::World && i < s.sample_world.size() && s.sample_world[i])
-                    placed = visible_pixel(target, *s.sample_world[i]);
-                if (!placed)
-                    placed = glm::dvec2(p.x * sx, p.y * sy);
-                p.x = float(placed->x);
-                p.y = float(placed->y);
+                const glm::dvec2 placed = place({p.x, p.y}, world_of(s.sample_world, i));
+                p.x = float(placed.x);
+                p.y = float(placed.y);
             }
+        if (op.kind == OperationKind::DepthStroke)
+            for (std::size_t i = 0; i < op.depth_stroke.plane_points.size(); ++i)
+                op.depth_stroke.plane_points[i] =
+                    place(op.depth_stroke.plane_points[i], world_of(s.plane_world, i));
+        if (op.kind == OperationKind::PlaceCutout) {
+            const glm::dvec2 placed = place({op.placement.x, op.placement.y}, s.fill_world);
+            op.placement.x = float(placed.x);
+            op.placement.y = float(placed.y);
+        }
         if (op.kind == OperationKind::Fill) {
             std::optional<glm::dvec2> placed;
             if (anchor == RecipeAnchor::World && s.fill_world)
@@ -356,10 +243,17 @@ void apply_recipe(const Recipe& recipe, Document& target, RecipeAnchor anchor,
     }
 }
 
-std::string recipe_json(const Recipe& recipe) {
+std::filesystem::path shipped_cutouts_folder() {
+    if (const char* dir = std::getenv("CAPRICCIO_DATA_DIR"); dir && *dir)
+        return std::filesystem::path(dir) / "samples" / "cutouts";
+    return std::filesystem::path(CAPRICCIO_DATA_DIR) / "samples" / "cutouts";
+}
+
+std::string recipe_json(const Recipe& recipe, const std::filesystem::path& folder) {
+    const operation_json::CutoutCodec cutouts = file_cutouts(folder);
     nlohmann::json steps = nlohmann::json::array();
     for (const RecipeStep& s : recipe.steps)
-        steps.push_back(step_to_json(s));
+        steps.push_back(operation_json::step_to_json(s, cutouts));
     const nlohmann::json j{{"capriccio_recipe", kRecipeVersion},
                            {"size", {recipe.width, recipe.height}},
                            {"steps", std::move(steps)}};
@@ -367,7 +261,7 @@ std::string recipe_json(const Recipe& recipe) {
 }
 
 Recipe parse_recipe(const std::string& text, const std::string& source,
-                    std::vector<std::string>* warnings) {
+                    std::vector<std::string>* warnings, const std::filesystem::path& folder) {
     const json_codec::Reader r{source, warnings};
     nlohmann::json j;
     try {
@@ -394,17 +288,23 @@ Recipe parse_recipe(const std::string& text, const std::string& source,
     const auto steps = j.find("steps");
     if (steps == j.end() || !steps->is_array())
         r.fail("steps", "expected an array of steps");
+    const operation_json::CutoutCodec cutouts = file_cutouts(folder);
     for (std::size_t i = 0; i < steps->size(); ++i)
-        recipe.steps.push_back(step_from_json(r, (*steps)[i], path("steps", i)));
+        recipe.steps.push_back(
+            operation_json::step_from_json(r, (*steps)[i], path("steps", i), cutouts));
     return recipe;
 }
 
 Recipe read_recipe(const std::filesystem::path& file, std::vector<std::string>* warnings) {
-    return parse_recipe(read_text_file(file, kMaxRecipeBytes, "recipe"), file.string(), warnings);
+    return parse_recipe(read_text_file(file, kMaxRecipeBytes, "recipe"), file.string(), warnings,
+                        file.parent_path().empty() ? std::filesystem::path(".")
+                                                   : file.parent_path());
 }
 
 void save_recipe(const Recipe& recipe, const std::filesystem::path& file) {
-    write_text_file_atomically(file, recipe_json(recipe));
+    write_text_file_atomically(file, recipe_json(recipe, file.parent_path().empty()
+                                                             ? std::filesystem::path(".")
+                                                             : file.parent_path()));
 }
 
 } // namespace capriccio

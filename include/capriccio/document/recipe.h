@@ -19,11 +19,14 @@ namespace capriccio {
 /// another render.
 struct RecipeStep {
     Operation op;
-    /// Stroke: the world point under each sample (none over the background).
+    /// Stroke, DepthStroke: the world point under each sample (none over the background).
     std::vector<std::optional<glm::dvec3>> sample_world;
     /// Fill: the world point under the pixel the locks are captured at, and its material's name.
+    /// PlaceCutout: the world point under the pixel clicked.
     std::optional<glm::dvec3> fill_world;
     std::string fill_material;
+    /// DepthStroke: the world point under each of the new plane's points.
+    std::vector<std::optional<glm::dvec3>> plane_world;
     bool operator==(const RecipeStep&) const = default;
 };
 
@@ -57,10 +60,19 @@ std::vector<Operation> place_recipe(const Recipe& recipe, const Document& target
 void apply_recipe(const Recipe& recipe, Document& target, RecipeAnchor anchor,
                   const std::function<void(std::size_t, std::size_t)>& progress = {});
 
-std::string recipe_json(const Recipe& recipe);
-/// Parses recipe JSON; `source` names it in messages. Throws FormatError naming the place.
+/// The recipe as JSON. A cut-out is referred to by its picture: the project's own drawings by
+/// name ("art"), the shipped samples/cutouts/ by name ("sample"), any other file by its path
+/// relative to `folder` (the recipe's folder; empty: as the cut-out was read). Throws
+/// ParameterError for a cut-out that was not read from a file.
+std::string recipe_json(const Recipe& recipe, const std::filesystem::path& folder = {});
+/// Parses recipe JSON; `source` names it in messages, cut-out files are found relative to
+/// `folder`. Throws FormatError naming the place (a cut-out picture that is missing or no longer
+/// the one recorded included).
 Recipe parse_recipe(const std::string& text, const std::string& source,
-                    std::vector<std::string>* warnings = nullptr);
+                    std::vector<std::string>* warnings = nullptr,
+                    const std::filesystem::path& folder = {});
+/// Where the shipped cut-outs are: $CAPRICCIO_DATA_DIR/samples/cutouts, else the source tree's.
+std::filesystem::path shipped_cutouts_folder();
 Recipe read_recipe(const std::filesystem::path& path, std::vector<std::string>* warnings = nullptr);
 void save_recipe(const Recipe& recipe, const std::filesystem::path& path);
 
