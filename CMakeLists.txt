@@ -37,6 +37,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED) # zip containers: documents, OpenRaster
 
 # libcapriccio: the core, io, sample, geometry, paint, effect and document modules. Never includes OpenGL, GLFW or ImGui.
 file(GLOB CAPRICCIO_CORE_SOURCES CONFIGURE_DEPENDS
@@ -47,8 +48,10 @@ target_include_directories(capriccio_core PUBLIC include PRIVATE src)
 target_link_libraries(capriccio_core
     PUBLIC glm::glm Threads::Threads
     PRIVATE capriccio_options OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
-            nlohmann_json::nlohmann_json fmt::fmt)
+            nlohmann_json::nlohmann_json fmt::fmt ZLIB::ZLIB)
 target_compile_definitions(capriccio_core PUBLIC GLM_FORCE_XYZW_ONLY)
+# Where the shipped data (samples/cutouts) is found when $CAPRICCIO_DATA_DIR is not set.
+target_compile_definitions(capriccio_core PRIVATE CAPRICCIO_DATA_DIR="${PROJECT_SOURCE_DIR}")
 
 # The command-line tool.
 file(GLOB CAPRICCIO_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

@@ -23,8 +23,12 @@ struct LoadFlags {
 };
 
 /// Writes a painted document: `.epix.exr` keeps the current depth, materials and normals with
-/// the canvas as colour (the input of a second pass); any other extension is a picture.
+/// the canvas as colour (the input of a second pass); `.capriccio` is the whole document with its
+/// history; any other extension is a picture.
 void write_document(const Document& document, const std::string& output);
+/// Applies `op` to `doc`; with a `recipe_file`, records it there too (appended;
+/// cutout_command.cpp).
+void record_and_apply(Document& doc, const Operation& op, const std::string& recipe_file);
 
 void add_info_command(CLI::App& app);
 void add_sample_command(CLI::App& app);
@@ -39,5 +43,7 @@ void add_textures_command(CLI::App& app);
 void add_cutouts_command(CLI::App& app);
 void add_paste_command(CLI::App& app);
 void add_zbrush_command(CLI::App& app);
+void add_document_command(CLI::App& app); ///< document_command.cpp, with add_recover_command
+void add_recover_command(CLI::App& app);
 
 } // namespace capriccio::cli
