@@ -18,3 +18,15 @@ add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format PROPERTIES LABELS lint)
 
 add_subdirectory(benchmarks)
+
+# The Blender add-on's export tests (tests/unit/blender_export_test.cpp) use this Blender, or
+# $CAPRICCIO_BLENDER, or `blender` on PATH; they skip with a message when there is none.
+find_program(CAPRICCIO_BLENDER_EXECUTABLE blender)
+# (On that one file, so the other tests' compile lines, and their ccache entries, stay the same.)
+if(NOT CAPRICCIO_BLENDER_EXECUTABLE)
+    set(CAPRICCIO_BLENDER_FOUND "")
+else()
+    set(CAPRICCIO_BLENDER_FOUND "${CAPRICCIO_BLENDER_EXECUTABLE}")
+endif()
+set_source_files_properties(unit/blender_export_test.cpp PROPERTIES
+    COMPILE_DEFINITIONS "CAPRICCIO_BLENDER_EXECUTABLE=\"${CAPRICCIO_BLENDER_FOUND}\"")

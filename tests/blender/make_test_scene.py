@@ -74,7 +74,7 @@ def build():
     # Frame 2 moves the camera: each frame's sidecar must follow it.
     persp.keyframe_insert("location", frame=1)
     persp.keyframe_insert("rotation_euler", frame=1)
-    persp.location = (7, -10, 3)
+    persp.location = (7, -10, 4)
     aim(persp, (0.5, 0, 1))
     persp.keyframe_insert("location", frame=2)
     persp.keyframe_insert("rotation_euler", frame=2)

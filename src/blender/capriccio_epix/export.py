@@ -187,11 +187,24 @@ class Overrides:
     def set(self, owner, name, value):
         if not hasattr(owner, name):
             return  # a property of another Blender version or engine
-        self.saved.append((owner, name, getattr(owner, name)))
+        self.remember(owner, name)
         setattr(owner, name, value)
 
+    def remember(self, owner, name):
+        """Saves a value before a change elsewhere alters it (the file format resets the colour
+        depth)."""
+        self.saved.append((owner, name, getattr(owner, name)))
+
     def restore(self):
+        # Some values are valid only once another is back (an 8-bit depth needs PNG again):
+        # those are set after every other one.
+        pending = []
         for owner, name, value in reversed(self.saved):
+            try:
+                setattr(owner, name, value)
+            except (TypeError, ValueError):
+                pending.append((owner, name, value))
+        for owner, name, value in reversed(pending):
             setattr(owner, name, value)
         self.saved.clear()
 
@@ -218,6 +231,8 @@ def configure_render(o, scene, view_layer, camera, settings):
     o.set(r, "use_multiview", False)
     o.set(camera.data.dof, "use_dof", False)
     f = r.image_settings
+    o.remember(f, "color_depth")
+    o.remember(f, "exr_codec")
     o.set(f, "file_format", "OPEN_EXR_MULTILAYER")
     o.set(f, "color_depth", "32")  # half floats would quantise depth and positions
     o.set(f, "exr_codec", "ZIP")
