@@ -1,5 +1,6 @@
-# Builds the tiny scene of tests/unit/blender_export_test.cpp and exports it once through the
-# add-on's operator (File > Export > Capriccio EPix, as .epix.exr via $CAPRICCIO):
+# Builds the tiny scene of tests/unit/blender_export_test.cpp, enables the add-on and exports the
+# scene once through its operator (File > Export > Capriccio EPix, as .epix.exr, with $CAPRICCIO
+# as the add-on's capriccio executable):
 #
 #   CAPRICCIO=build/capriccio blender -b --factory-startup --python tests/blender/make_test_scene.py -- OUTDIR
 #
@@ -14,8 +15,6 @@ import bpy
 from mathutils import Vector
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(SOURCE, "src", "blender"))
-import capriccio_epix  # noqa: E402
 
 WIDTH, HEIGHT, SAMPLES = 160, 120, 4
 
@@ -110,6 +109,23 @@ def aim(ob, target):
     ob.rotation_euler = direction.to_track_quat("Z", "Y").to_euler()
 
 
+def install_addon(out):
+    """Enables the add-on as a user would (from a scripts folder), with the capriccio executable
+    of $CAPRICCIO in its preferences rather than in the environment."""
+    import addon_utils
+    addons = os.path.join(out, "scripts", "addons")
+    os.makedirs(addons, exist_ok=True)
+    link = os.path.join(addons, "capriccio_epix")
+    if not os.path.exists(link):
+        os.symlink(os.path.join(SOURCE, "src", "blender", "capriccio_epix"), link)
+    bpy.context.preferences.filepaths.script_directory = os.path.join(out, "scripts")
+    bpy.utils.refresh_script_paths()
+    if addon_utils.enable("capriccio_epix", default_set=True, handle_error=None) is None:
+        raise RuntimeError("the add-on did not enable")
+    prefs = bpy.context.preferences.addons["capriccio_epix"].preferences
+    prefs.capriccio_path = os.environ.pop("CAPRICCIO", "")
+
+
 def settings_snapshot(scene):
     """The settings the export touches, to check that it puts them back."""
     r, vl = scene.render, scene.view_layers[0]
@@ -133,12 +149,15 @@ def main(out):
     scene = bpy.context.scene
     bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "scene.blend"))
     before = settings_snapshot(scene)
-    capriccio_epix.register()
+    install_addon(out)
     status = bpy.ops.export_scene.capriccio_epix(
         filepath=os.path.join(out, "operator.epix.exr"), output_kind="EPIX", engine="CYCLES",
         samples=SAMPLES, use_scene_size=False, width=WIDTH, height=HEIGHT)
     after = settings_snapshot(scene)
     truth["operator_status"] = sorted(status)
+    truth["export_menu_entries"] = sum(
+        getattr(f, "__module__", "") == "capriccio_epix"
+        for f in bpy.types.TOPBAR_MT_file_export._dyn_ui_initialize())
     truth["changed_settings"] = sorted(k for k in before if before[k] != after[k])
     truth["pass_indices_after_export"] = {
         "objects": {ob.name: ob.pass_index for ob in bpy.data.objects if ob.type == "MESH"},

@@ -290,6 +290,7 @@ TEST(BlenderExport, MaterialAndObjectNamesAreTheScenes) {
 
 TEST(BlenderExport, OperatorWritesOneEpixLikeTheBatchSidecarAndLeavesTheSceneAsItWas) {
     CAPRICCIO_EXPORT(x);
+    EXPECT_EQ(x.scene["export_menu_entries"], 1) << "File > Export > Capriccio EPix";
     EXPECT_EQ(x.scene["operator_status"], nlohmann::json::array({"FINISHED"}));
     EXPECT_EQ(x.scene["changed_settings"], nlohmann::json::array())
         << "the export must put the scene's render settings back";
