@@ -122,8 +122,18 @@ def install_addon(out):
     bpy.utils.refresh_script_paths()
     if addon_utils.enable("capriccio_epix", default_set=True, handle_error=None) is None:
         raise RuntimeError("the add-on did not enable")
+    # capriccio beside a stand-in capriccio-app that notes what it was asked to open.
+    tools = os.path.join(out, "bin")
+    os.makedirs(tools, exist_ok=True)
+    capriccio = os.path.join(tools, "capriccio")
+    if not os.path.exists(capriccio):
+        os.symlink(os.environ.pop("CAPRICCIO"), capriccio)
+    app = os.path.join(tools, "capriccio-app")
+    with open(app, "w") as f:
+        f.write('#!/bin/sh\nprintf "%s\\n" "$@" > "$0.opened"\n')
+    os.chmod(app, 0o755)
     prefs = bpy.context.preferences.addons["capriccio_epix"].preferences
-    prefs.capriccio_path = os.environ.pop("CAPRICCIO", "")
+    prefs.capriccio_path = capriccio
 
 
 def settings_snapshot(scene):
@@ -152,7 +162,7 @@ def main(out):
     install_addon(out)
     status = bpy.ops.export_scene.capriccio_epix(
         filepath=os.path.join(out, "operator.epix.exr"), output_kind="EPIX", engine="CYCLES",
-        samples=SAMPLES, use_scene_size=False, width=WIDTH, height=HEIGHT)
+        samples=SAMPLES, use_scene_size=False, width=WIDTH, height=HEIGHT, open_after=True)
     after = settings_snapshot(scene)
     truth["operator_status"] = sorted(status)
     truth["export_menu_entries"] = sum(

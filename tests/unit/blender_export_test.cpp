@@ -306,6 +306,11 @@ TEST(BlenderExport, OperatorWritesOneEpixLikeTheBatchSidecarAndLeavesTheSceneAsI
     EXPECT_EQ(material_indices.count(0), 0u);
 
     EXPECT_FALSE(fs::exists(x.dir / "operator.exr")) << "the intermediate EXR is removed";
+    // "Open in Capriccio" started the capriccio-app beside capriccio on the file it wrote.
+    std::ifstream opened(x.dir / "bin/capriccio-app.opened");
+    std::string opened_path;
+    std::getline(opened, opened_path);
+    EXPECT_EQ(fs::path(opened_path), x.dir / "operator.epix.exr");
     const LoadResult op = load(x.dir / "operator.epix.exr");
     EXPECT_EQ(op.report.format, "epix");
     const EPix batch = load_epix(x.dir / "batch_Persp_0001.exr");

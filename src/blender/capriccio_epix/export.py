@@ -6,12 +6,12 @@
 #   NAME.camera.json  the camera sidecar: matrix_world, calc_matrix_camera, resolution, clip,
 #                     and the name -> pass index maps of materials and objects
 # or, when the output ends in .epix.exr, the two converted by `capriccio convert` into one file.
+import dataclasses
 import json
 import os
 import shutil
 import subprocess
 import tempfile
-from dataclasses import dataclass, field
 
 import bpy
 
@@ -28,7 +28,7 @@ class ExportError(Exception):
     """A problem the user can fix (no camera, no capriccio executable...), in one line."""
 
 
-@dataclass
+@dataclasses.dataclass
 class ExportSettings:
     output: str  # NAME.exr (multilayer + sidecar) or NAME.epix.exr (converted)
     width: int = 0  # 0: the scene's resolution (with its percentage)
@@ -41,10 +41,10 @@ class ExportSettings:
     open_after: bool = False  # open the result in capriccio-app
 
 
-@dataclass
+@dataclasses.dataclass
 class ExportResult:
-    files: list = field(default_factory=list)  # what was written, the main file first
-    warnings: list = field(default_factory=list)
+    files: list = dataclasses.field(default_factory=list)  # what was written, the main file first
+    warnings: list = dataclasses.field(default_factory=list)
 
 
 def is_epix_path(path):
@@ -282,10 +282,11 @@ def convert(capriccio, exr, out):
 
 
 def open_in_capriccio(capriccio, path):
-    """Starts capriccio-app (beside the capriccio executable, or on PATH) on `path`."""
-    app = os.path.join(os.path.dirname(capriccio), "capriccio-app") if capriccio else ""
-    if not (app and os.access(app, os.X_OK)):
-        app = shutil.which("capriccio-app")
+    """Starts capriccio-app (beside the capriccio executable or the file it links to, else on
+    PATH) on `path`, without waiting for it."""
+    beside = {os.path.dirname(capriccio), os.path.dirname(os.path.realpath(capriccio))}
+    apps = [os.path.join(d, "capriccio-app") for d in sorted(beside)] if capriccio else []
+    app = next((a for a in apps if os.access(a, os.X_OK)), None) or shutil.which("capriccio-app")
     if not app:
         raise ExportError("capriccio-app was not found beside capriccio or on PATH")
     subprocess.Popen([app, path], start_new_session=True)
@@ -367,10 +368,9 @@ def export_batch(scene, view_layer, cameras, frames, settings):
         for frame in frames:
             scene.frame_set(frame)
             for camera in cameras:
-                one = ExportSettings(**{**settings.__dict__})
-                one.output = frame_output(settings.output, camera.name, frame,
-                                          len(cameras) > 1, len(frames) > 1)
-                one.open_after = False
+                output = frame_output(settings.output, camera.name, frame, len(cameras) > 1,
+                                      len(frames) > 1)
+                one = dataclasses.replace(settings, output=output, open_after=False)
                 results.append(export_frame(scene, view_layer, camera, one))
     finally:
         scene.frame_set(frame_before)
