@@ -44,8 +44,8 @@ fs::path blender_executable() {
 #define CAPRICCIO_REQUIRE_BLENDER()                                                                \
     const fs::path blender = blender_executable();                                                 \
     if (blender.empty())                                                                           \
-        GTEST_SKIP() << "Blender is not installed (nor $CAPRICCIO_BLENDER set): skipping the "     \
-                        "add-on's export tests";
+        GTEST_SKIP() << "Blender is not installed (or $CAPRICCIO_BLENDER names none): skipping "   \
+                        "the add-on's export tests";
 
 /// Runs a shell command, returning its exit status and its output (stdout and stderr).
 test::CliResult run_shell(const std::string& command) {
@@ -87,7 +87,7 @@ const Export& shared_export(const fs::path& blender) {
              {"src/blender/capriccio_epix/__init__.py", "src/blender/capriccio_epix/export.py",
               "src/blender/export_epix.py", "tests/blender/make_test_scene.py"})
             mix(file_text(source_dir / rel));
-        mix(blender.string());
+        mix(blender.string() + source_dir.string() + CAPRICCIO_CLI);
         mix(std::to_string(fs::last_write_time(CAPRICCIO_CLI).time_since_epoch().count()));
         Export e;
         const fs::path tmp = fs::temp_directory_path();
