@@ -160,6 +160,9 @@ def main(out):
     bpy.ops.wm.save_as_mainfile(filepath=os.path.join(out, "scene.blend"))
     before = settings_snapshot(scene)
     install_addon(out)
+    # A file of the user's where the intermediate multilayer EXR would go: it must survive.
+    with open(os.path.join(out, "operator.exr"), "w") as f:
+        f.write("the user's own file\n")
     status = bpy.ops.export_scene.capriccio_epix(
         filepath=os.path.join(out, "operator.epix.exr"), output_kind="EPIX", engine="CYCLES",
         samples=SAMPLES, use_scene_size=False, width=WIDTH, height=HEIGHT, open_after=True)

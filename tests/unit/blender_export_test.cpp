@@ -305,7 +305,9 @@ TEST(BlenderExport, OperatorWritesOneEpixLikeTheBatchSidecarAndLeavesTheSceneAsI
     EXPECT_EQ(object_indices.count(0), 0u);
     EXPECT_EQ(material_indices.count(0), 0u);
 
-    EXPECT_FALSE(fs::exists(x.dir / "operator.exr")) << "the intermediate EXR is removed";
+    // The intermediate EXR went to a scratch folder, not over the user's operator.exr.
+    EXPECT_EQ(file_text(x.dir / "operator.exr"), "the user's own file\n");
+    EXPECT_FALSE(fs::exists(x.dir / "operator.camera.json"));
     // "Open in Capriccio" started the capriccio-app beside capriccio on the file it wrote.
     std::ifstream opened(x.dir / "bin/capriccio-app.opened");
     std::string opened_path;

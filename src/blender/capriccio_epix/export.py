@@ -308,6 +308,7 @@ def export_frame(scene, view_layer, camera, settings):
         capriccio = find_capriccio(settings.capriccio)  # fail before a long render
     o = Overrides()
     o.set(scene, "camera", camera)
+    scratch = None
     try:
         configure_render(o, scene, view_layer, camera, settings)
         depsgraph = view_layer.depsgraph
@@ -325,21 +326,31 @@ def export_frame(scene, view_layer, camera, settings):
             result.warnings.append("EEVEE has no Position or index passes; names come from "
                                    "Cryptomatte")
         exr = multilayer_path(bpy.path.abspath(settings.output))
+        if is_epix_path(settings.output) and not settings.keep_multilayer:
+            # Only the .epix.exr stays: the intermediate goes to a scratch folder, never over a
+            # NAME.exr the user already has.
+            scratch = tempfile.mkdtemp(prefix="capriccio-export-")
+            exr = os.path.join(scratch, os.path.basename(exr))
         render_still(scene, view_layer, exr)
         with open(sidecar_path(exr), "w", encoding="utf-8") as f:
             json.dump(sidecar, f, indent=1, ensure_ascii=False)
             f.write("\n")
+    except BaseException:
+        if scratch:
+            shutil.rmtree(scratch, ignore_errors=True)
+        raise
     finally:
         o.restore()
     if is_epix_path(settings.output):
         out = bpy.path.abspath(settings.output)
-        result.warnings += convert(capriccio, exr, out)
+        try:
+            result.warnings += convert(capriccio, exr, out)
+        finally:
+            if not settings.keep_multilayer:
+                shutil.rmtree(os.path.dirname(exr), ignore_errors=True)
         result.files.append(out)
         if settings.keep_multilayer:
             result.files += [exr, sidecar_path(exr)]
-        else:
-            os.remove(exr)
-            os.remove(sidecar_path(exr))
     else:
         result.files += [exr, sidecar_path(exr)]
     if settings.open_after:
