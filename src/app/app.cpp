@@ -3,7 +3,6 @@
 #include "capriccio/core/error.h"
 #include "capriccio/document/document_geometry.h"
 #include "capriccio/effects/effect.h"
-#include "capriccio/paint/dab_footprint.h"
 #include "gl.h"
 #include "glfw_callbacks.h"
 #include "pixel_info.h"
@@ -48,6 +47,7 @@ App::App(const AppOptions& options)
       m_imgui(m_window.handle()) {
     install_input_callbacks(m_window.handle(), m_input);
     m_last_frame_time = glfwGetTime();
+    load_cutout_library();
     load_palette(options.palette ? *options.palette
                                  : std::filesystem::path(CAPRICCIO_DATA_DIR) / "brushes" /
                                        "default.palette.json");
@@ -59,6 +59,7 @@ App::App(const AppOptions& options)
 
 App::~App() {
     // Workers may still hold the document; let them finish before the GL objects go.
+    m_fill_job.wait();
     m_open_job.wait();
     m_geometry_job.wait();
 }
@@ -90,6 +91,7 @@ void App::frame() {
 void App::run_frame(bool capture) {
     glfwPollEvents();
     poll_jobs();
+    poll_fill();
     const glm::dvec2 window = m_window.size();
     const glm::ivec2 framebuffer = m_window.framebuffer_size();
     m_imgui.begin_frame(m_input.state());
@@ -100,13 +102,18 @@ void App::run_frame(bool capture) {
     const UiCapture capture_state{.mouse = popup_open() || ImGui::IsAnyItemActive(),
                                   .keyboard = ImGui::GetIO().WantTextInput};
     for (const InputEvent& e : m_input.take())
-        m_tools.handle(e, capture_state);
+        if (!model_tool_event(e, capture_state))
+            m_tools.handle(e, capture_state);
     for (const Command& c : m_tools.take_commands())
         execute(c);
     m_painter.flush();
     if (const auto pick = m_painter.take_pick())
         pick_point(*pick);
-    update_pixel_text();
+    const bool filling = m_fill_job.running(); // the document is the worker's meanwhile
+    if (!filling) {
+        update_pixel_text();
+        m_history.sync(m_document.get(), m_painter.revision());
+    }
 
     std::vector<Command> commands;
     const PanelContext context = panel_context();
@@ -114,17 +121,24 @@ void App::run_frame(bool capture) {
     draw_toolbox(m_layout.toolbox, m_ui, context, commands);
     draw_info_bar(m_layout.info_bar, context);
     draw_popups(m_ui, context, commands);
+    draw_fill_progress();
     draw_brush_cursor();
     for (const Command& c : commands)
         execute(c);
 
     if (auto message = m_painter.take_error())
         set_status(*message, true);
-    if (m_document) {
-        m_canvas_texture.mark_dirty(m_painter.take_changed());
-        m_canvas_texture.upload(m_document->canvas());
+    if (m_document && !m_fill_job.running()) {
+        const Rect changed = m_painter.take_changed();
+        // A modelling operation changes depth and materials too: inspection views are remade.
+        if (!changed.empty() && !m_painter.stroking())
+            m_inspection_shown.reset();
+        m_canvas_texture.mark_dirty(changed);
+        m_canvas_texture.mark_dirty(update_cutout_preview(changed));
+        m_canvas_texture.upload(m_cutout.active() ? m_cutout.preview() : m_document->canvas());
     }
-    update_inspection();
+    if (!m_fill_job.running())
+        update_inspection();
     const bool inspecting = m_ui.view_mode != ViewMode::Colour && m_inspection_shown;
     CanvasTexture& shown = inspecting ? m_inspection_texture : m_canvas_texture;
     if (m_view.zoom() < 1.0)
@@ -199,6 +213,14 @@ void App::execute(const Command& command) {
         break;
     case CommandKind::Quit:
         m_window.request_close();
+        break;
+    case CommandKind::SelectCutout:
+    case CommandKind::SelectDepthBrush:
+    case CommandKind::LoadCutout:
+    case CommandKind::CommitCutout:
+    case CommandKind::CancelCutout:
+    case CommandKind::HistoryGoTo:
+        execute_model_command(command);
         break;
     }
 }
@@ -302,6 +324,8 @@ void App::install(OpenedDocument opened) {
     CanvasTexture texture;
     texture.allocate(w, h);
     m_tools.release_all();
+    m_cutout.cancel();
+    m_cutout_hidden = {};
     m_canvas_texture = std::move(texture);
     m_document = std::move(opened.document);
     m_source = std::move(opened.source);
@@ -331,7 +355,8 @@ void App::update_pixel_text() {
     const glm::dvec2 cursor = m_input.state().cursor;
     if (!m_document || !m_view.viewport().contains(cursor))
         return;
-    if (const auto info = pixel_info(*m_document, m_geometry.get(), m_view.screen_to_image(cursor)))
+    if (const auto info =
+            pixel_info(*m_document, m_document->geometry(), m_view.screen_to_image(cursor)))
         m_pixel_text = format_pixel_info(*info);
 }
 
@@ -339,13 +364,13 @@ void App::update_inspection() {
     const ViewMode mode = m_ui.view_mode;
     if (mode == ViewMode::Colour || !m_document || m_inspection_shown == mode)
         return;
-    if (needs_geometry(mode) && !m_geometry) {
+    if (needs_geometry(mode) && !m_document->geometry()) {
         m_inspection_shown.reset();
         return;
     }
     const auto failure = error_of([&] {
         const Plane<Rgba> image = view_mode_image(mode, m_document->input(), m_document->depth(),
-                                                  m_document->material(), m_geometry.get());
+                                                  m_document->material(), m_document->geometry());
         if (m_inspection_texture.width() != image.width() ||
             m_inspection_texture.height() != image.height())
             m_inspection_texture.allocate(image.width(), image.height());
@@ -359,38 +384,9 @@ void App::update_inspection() {
     }
 }
 
-void App::draw_brush_cursor() {
-    const glm::dvec2 cursor = m_input.state().cursor;
-    if (!m_document || !m_view.viewport().contains(cursor) || popup_open())
-        return;
-    if (m_tools.space_held() || m_tools.panning()) {
-        ImGui::SetMouseCursor(ImGuiMouseCursor_Hand);
-        return;
-    }
-    const paint::Brush& b = m_ui.brush.brush;
-    double radius = b.radius * m_view.zoom();
-    if (b.space == paint::BrushSpace::Perspective) {
-        const glm::dvec2 p = m_view.screen_to_image(cursor);
-        const int x = int(std::floor(p.x)), y = int(std::floor(p.y));
-        const float ppu =
-            m_document->depth().contains(x, y)
-                ? paint::pixels_per_unit(m_document->input().camera, m_document->depth(), x, y)
-                : 0.0f;
-        radius *= ppu;
-    }
-    ImDrawList* draw = ImGui::GetBackgroundDrawList();
-    const ImVec2 c(float(cursor.x), float(cursor.y));
-    const float r = float(std::clamp(radius, 1.0, 4000.0));
-    // Dark under light, so the outline shows on any picture.
-    draw->AddCircle(c, r + 1, IM_COL32(0, 0, 0, 160), 0, 1.5f);
-    draw->AddCircle(c, r, IM_COL32(255, 255, 255, 220), 0, 1.0f);
-    draw->AddLine(ImVec2(c.x - 4, c.y), ImVec2(c.x + 5, c.y), IM_COL32(255, 255, 255, 200));
-    draw->AddLine(ImVec2(c.x, c.y - 4), ImVec2(c.x, c.y + 5), IM_COL32(255, 255, 255, 200));
-}
-
 PanelContext App::panel_context() const {
-    return {.document = m_document.get(),
-            .geometry = m_geometry.get(),
+    return {.document = m_fill_job.running() ? nullptr : m_document.get(),
+            .geometry = m_document ? m_document->geometry() : nullptr,
             .document_label = m_source.label(),
             .opening = m_open_job.running(),
             .deriving = m_geometry_job.running() || m_geometry_wanted,
@@ -398,7 +394,8 @@ PanelContext App::panel_context() const {
             .frame_ms = m_frame_ms,
             .pixel_text = m_pixel_text,
             .status = m_status,
-            .status_is_error = m_status_is_error};
+            .status_is_error = m_status_is_error,
+            .history = &m_history};
 }
 
 } // namespace capriccio::app

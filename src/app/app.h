@@ -9,8 +9,10 @@
 #include "canvas_texture.h"
 #include "canvas_view.h"
 #include "command.h"
+#include "cutout_tool.h"
 #include "document_painter.h"
 #include "document_source.h"
+#include "history_panel.h"
 #include "imgui_layer.h"
 #include "input_event.h"
 #include "panels.h"
@@ -56,7 +58,11 @@ public:
     /// Carries out `command` now, as a shortcut, menu or panel would.
     void execute(const Command& command);
     bool should_close() const noexcept { return m_window.should_close(); }
-    bool busy() const noexcept { return m_open_job.running() || m_geometry_job.running(); }
+    bool busy() const noexcept {
+        return m_open_job.running() || m_geometry_job.running() || m_fill_job.running();
+    }
+    /// A fill is running on its worker thread (the document must not be read meanwhile).
+    bool filling() const noexcept { return m_fill_job.running(); }
 
     GLFWwindow* window_handle() const noexcept { return m_window.handle(); }
     const ViewTransform& view() const noexcept { return m_view; }
@@ -68,6 +74,8 @@ public:
     UiState& ui() noexcept { return m_ui; }
     const ToolController& tools() const noexcept { return m_tools; }
     const CanvasTexture& canvas_texture() const noexcept { return m_canvas_texture; }
+    const CutoutTool& cutout_tool() const noexcept { return m_cutout; }
+    const HistoryList& history() const noexcept { return m_history; }
     /// The info bar's text about the pixel under the cursor (empty off the image).
     const std::string& pixel_text() const noexcept { return m_pixel_text; }
     const std::string& status() const noexcept { return m_status; }
@@ -92,7 +100,20 @@ private:
     void set_status(std::string message, bool error);
     void update_pixel_text();
     void update_inspection();
-    void draw_brush_cursor();
+    void draw_brush_cursor(); ///< brush_cursor.cpp
+    // The modelling tools (model_tools.cpp).
+    /// Gives `e` to the cut-out tool or the z-buffer brush's point picking; true when taken.
+    bool model_tool_event(const InputEvent& e, const UiCapture& capture);
+    void execute_model_command(const Command& command);
+    /// Brings the cut-out preview up to date after the canvas changed in `changed`; returns the
+    /// rectangle of the texture to upload again.
+    Rect update_cutout_preview(const Rect& changed);
+    void load_cutout_library();
+    // Fills on a worker thread, with progress and Cancel (fill_job.cpp).
+    void start_fill(glm::dvec2 image_point);
+    void cancel_fill();
+    void poll_fill();
+    void draw_fill_progress();
     void run_frame(bool capture);
     PanelContext panel_context() const;
 
@@ -124,6 +145,19 @@ private:
     double m_last_frame_time = 0;
     double m_frame_ms = 0;
     Screenshot m_capture;
+
+    CutoutTool m_cutout;
+    bool m_cutout_dragging = false;
+    glm::dvec2 m_cutout_drag_last{0.0};
+    Rect m_cutout_hidden; ///< where the preview was shown and the canvas must come back
+    HistoryList m_history;
+
+    BackgroundJob<std::string> m_fill_job; ///< the refusal's message, or empty
+    std::shared_ptr<Document> m_fill_document;
+    Operation m_fill_op;
+    std::uint64_t m_fill_seed = 0;
+    bool m_fill_cancelled = false;
+    double m_fill_started = 0;
 };
 
 } // namespace capriccio::app

@@ -64,6 +64,14 @@ Operation fill_operation(const BrushState& state, float x, float y, std::uint64_
 
 Operation stroke_operation(const BrushState& state, std::vector<paint::StrokeSample> samples,
                            std::uint64_t seed) {
+    if (state.tool == Tool::DepthBrush) {
+        Operation op;
+        op.kind = OperationKind::DepthStroke;
+        op.depth_stroke = state.depth;
+        op.samples = std::move(samples);
+        op.seed = seed;
+        return op;
+    }
     Operation op = painting_operation(state, OperationKind::Stroke, seed);
     op.brush = state.brush;
     op.samples = std::move(samples);

@@ -18,10 +18,12 @@
 namespace capriccio::app {
 
 enum class Tool {
-    Brush,     ///< strokes with the current effect
-    Eraser,    ///< strokes back to the input
-    Fill,      ///< a click fills what the locks select there with the current effect
-    PickPoint, ///< a click sets the Point parameter `BrushState::picking`, then the tool returns
+    Brush,      ///< strokes with the current effect
+    Eraser,     ///< strokes back to the input
+    Fill,       ///< a click fills what the locks select there with the current effect
+    PickPoint,  ///< a click sets the Point parameter `BrushState::picking`, then the tool returns
+    Cutout,     ///< a click places the chosen cut-out (cutout_tool.h)
+    DepthBrush, ///< strokes paint depth: the z-buffer brush (`BrushState::depth`)
 };
 
 /// Everything a stroke takes from the toolbox. Plain value.
@@ -39,6 +41,9 @@ struct BrushState {
     ColourSpec grain{};
     std::string picking{}; ///< PickPoint: the parameter a click sets
     Tool tool_before_pick = Tool::Brush;
+    /// The z-buffer brush; its plane points are picked by clicks before the strokes.
+    model::DepthStrokeSpec depth{};
+    bool depth_vertical = false; ///< NewPlane through two ground points, not three points
     bool operator==(const BrushState&) const = default;
 };
 
@@ -62,7 +67,8 @@ inline constexpr float kMinPerspectiveRadius = 0.001f, kMaxPerspectiveRadius = 1
 /// Multiplies the radius by `factor`, within its space's limits.
 void scale_brush(BrushState& state, float factor) noexcept;
 
-/// The stroke operation for `samples` with the brush of `state`.
+/// The stroke operation for `samples` with the brush of `state` (a DepthStroke with the
+/// z-buffer brush).
 Operation stroke_operation(const BrushState& state, std::vector<paint::StrokeSample> samples,
                            std::uint64_t seed);
 

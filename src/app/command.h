@@ -23,7 +23,13 @@ enum class CommandKind {
     OpenSample,     ///< opens the built-in sample scene `argument`
     ShowOpenDialog, ///< Ctrl+O
     ReleaseAccumulation,
-    Quit, ///< Ctrl+Q
+    SelectCutout,     ///< C: the cut-out tool
+    SelectDepthBrush, ///< D: the z-buffer brush
+    LoadCutout,       ///< reads the cut-out picture `argument` (a path) for the cut-out tool
+    CommitCutout,     ///< Enter: places the previewed cut-out (one undoable operation)
+    CancelCutout,     ///< Esc: drops the preview
+    HistoryGoTo,      ///< undoes or redoes until `argument` operations are applied
+    Quit,             ///< Ctrl+Q
 };
 
 struct Command {

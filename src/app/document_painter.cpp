@@ -1,16 +1,58 @@
 #include "document_painter.h"
 
 #include "capriccio/core/error.h"
+#include "capriccio/paint/dab_footprint.h"
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace capriccio::app {
+namespace {
+
+/// Samples before the first new one whose dabs may still change when samples are added (the
+/// spacing carries over from the last segment).
+constexpr std::size_t kSettlingSamples = 3;
+
+/// The pixels the dabs of `op.samples[first..]` may cover. Perspective dabs are measured at
+/// their centres (pixels per scene unit there), with room for a disc seen at an angle.
+Rect stroke_tail_bounds(const Operation& op, std::size_t first, const Document& document) {
+    const int w = document.canvas().width(), h = document.canvas().height();
+    Operation tail;
+    tail.kind = op.kind;
+    tail.brush = op.brush;
+    tail.samples.assign(op.samples.begin() + std::ptrdiff_t(std::min(first, op.samples.size())),
+                        op.samples.end());
+    if (op.kind != OperationKind::Stroke || op.brush.space == paint::BrushSpace::Paper)
+        return operation_bounds(tail, w, h);
+    Rect bounds;
+    for (const paint::StrokeSample& s : tail.samples) {
+        const int x = int(std::floor(s.x)), y = int(std::floor(s.y));
+        if (!document.depth().contains(x, y))
+            continue;
+        const float ppu = paint::pixels_per_unit(document.input().camera, document.depth(), x, y);
+        const float r = 1.5f * op.brush.radius * ppu *
+                            std::max(op.brush.pressure_to_size(s.pressure), 0.0f) *
+                            (1 + std::abs(op.brush.jitter)) +
+                        3;
+        if (!std::isfinite(r) || r > float(w + h))
+            return Rect::of_size(w, h);
+        bounds = bounds.united({.x0 = int(std::floor(s.x - r)),
+                                .y0 = int(std::floor(s.y - r)),
+                                .x1 = int(std::ceil(s.x + r)) + 1,
+                                .y1 = int(std::ceil(s.y + r)) + 1});
+    }
+    return bounds.intersected(Rect::of_size(w, h));
+}
+
+} // namespace
 
 void DocumentPainter::set_document(Document* document) {
     if (document != m_document) {
         m_stroking = m_applied = m_pending = false;
         m_samples.clear();
         m_document = document;
+        ++m_revision;
     }
 }
 
@@ -21,6 +63,8 @@ void DocumentPainter::begin_stroke(const paint::StrokeSample& first) {
         m_pick = first;
         return;
     }
+    if (m_brush.tool == Tool::Cutout) // the cut-out tool takes its own clicks
+        return;
     if (m_brush.tool == Tool::Fill) {
         apply(fill_operation(m_brush, first.x, first.y, ++m_seed));
         return;
@@ -29,6 +73,7 @@ void DocumentPainter::begin_stroke(const paint::StrokeSample& first) {
     m_applied = false;
     m_pending = true;
     m_samples = {first};
+    m_reported = 0;
     m_stroke_brush = m_brush;
     ++m_seed;
 }
@@ -44,6 +89,8 @@ void DocumentPainter::end_stroke() {
     if (!m_stroking)
         return;
     flush();
+    if (m_applied)
+        ++m_revision;
     m_stroking = m_applied = m_pending = false;
     m_samples.clear();
 }
@@ -69,8 +116,11 @@ void DocumentPainter::flush() {
 void DocumentPainter::reapply() {
     m_pending = false;
     Operation op = stroke_operation(m_stroke_brush, m_samples, m_seed);
-    const Rect bounds =
-        operation_bounds(op, m_document->canvas().width(), m_document->canvas().height());
+    // Undoing and re-applying gives the same pixels where the dabs are the same: only the
+    // newest dabs (and those the last samples may move) need showing again.
+    const std::size_t first = m_applied ? m_reported - std::min(m_reported, kSettlingSamples) : 0;
+    const Rect bounds = stroke_tail_bounds(op, first, *m_document);
+    m_reported = m_samples.size();
     if (m_applied)
         m_document->undo();
     m_applied = false;
@@ -92,6 +142,7 @@ bool DocumentPainter::undo() {
     const std::vector<Operation> ops = m_document->operations();
     if (!m_document->undo())
         return false;
+    ++m_revision;
     if (!ops.empty())
         m_changed = m_changed.united(operation_bounds(ops.back(), m_document->canvas().width(),
                                                       m_document->canvas().height()));
@@ -101,6 +152,7 @@ bool DocumentPainter::undo() {
 bool DocumentPainter::redo() {
     if (!m_document || m_stroking || !m_document->redo())
         return false;
+    ++m_revision;
     const std::vector<Operation> ops = m_document->operations();
     if (!ops.empty())
         m_changed = m_changed.united(operation_bounds(ops.back(), m_document->canvas().width(),
@@ -113,6 +165,7 @@ void DocumentPainter::apply(const Operation& op) {
         return;
     try {
         m_document->apply(op);
+        ++m_revision;
         m_changed = m_changed.united(
             operation_bounds(op, m_document->canvas().width(), m_document->canvas().height()));
     } catch (const Error& e) {

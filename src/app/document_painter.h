@@ -41,6 +41,9 @@ public:
     void apply(const Operation& op);
 
     bool stroking() const noexcept { return m_stroking; }
+    /// Counts the changes of the document's history (a stroke ended, an operation applied, an
+    /// undo, a redo, another document), so that the history panel re-reads it only then.
+    std::uint64_t revision() const noexcept { return m_revision; }
     /// The canvas rectangle changed since the last call (empty when none).
     Rect take_changed() noexcept;
     /// The image pixel of the last click with the PickPoint tool, once.
@@ -60,6 +63,10 @@ private:
     std::vector<paint::StrokeSample> m_samples;
     BrushState m_stroke_brush; ///< the brush when the stroke began: it stays for the stroke
     std::uint64_t m_seed = 0;
+    std::uint64_t m_revision = 0;
+    /// Samples whose dabs the last reapply already reported: the next one reports only the
+    /// pixels of newer dabs, so a long stroke does not re-upload its whole length every frame.
+    std::size_t m_reported = 0;
     Rect m_changed;
     std::optional<std::string> m_error;
     std::optional<paint::StrokeSample> m_pick;

@@ -17,6 +17,8 @@
 ///                             the line
 ///   view NAME                 the inspection view: colour, depth, materials, normals, ...
 ///   screenshot PATH           the framebuffer as a PNG
+///   click LABEL               a left click on the toolbox control drawn under LABEL (see
+///                             UiState::widgets: "Cut-out (C)", "cutout:Tree", "history:0"...)
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -41,7 +43,8 @@ enum class ScriptOp {
     KeyUp,
     Drop,
     View,
-    Screenshot
+    Screenshot,
+    Click
 };
 
 /// A key and its modifiers (kMod* bits), as "ctrl+shift+z" names them.
@@ -57,7 +60,7 @@ struct ScriptStep {
     std::vector<double> numbers{}; ///< Frames: N; Move: X Y; Drag: X0 Y0 X1 Y1 STEPS; Scroll: DY DX
     int button = 0;                ///< Press, Release, Drag: GLFW mouse button
     KeyChord chord{};              ///< Key, KeyDown, KeyUp; modifiers for the mouse commands
-    std::string text{};            ///< Drop, Screenshot: the path
+    std::string text{};            ///< Drop, Screenshot: the path; Click: the label
     ViewMode view = ViewMode::Colour;
     bool operator==(const ScriptStep&) const = default;
 };

@@ -108,6 +108,19 @@ void run_step(App& app, const ScriptStep& s) {
     case ScriptOp::Screenshot:
         write_screenshot(app.capture_frame(), s.text);
         return;
+    case ScriptOp::Click: {
+        const auto& widgets = app.ui().widgets;
+        const auto it = widgets.find(s.text);
+        if (it == widgets.end())
+            throw ParameterError("no toolbox control '" + s.text + "' is shown");
+        const glm::dvec2 c = it->second.centre();
+        on_cursor_pos(w, c.x, c.y);
+        app.frame();
+        on_mouse_button(w, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+        app.frame();
+        on_mouse_button(w, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+        break;
+    }
     }
     app.frame();
 }

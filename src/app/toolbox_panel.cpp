@@ -1,4 +1,6 @@
 #include "capriccio/paint/paint_mode.h"
+#include "history_panel.h"
+#include "model_panels.h"
 #include "panels.h"
 
 #include <string>
@@ -72,6 +74,8 @@ void view_section(UiState& ui, const PanelContext& context, std::vector<Command>
     ImGui::SameLine();
     if (ImGui::SmallButton("+"))
         commands.push_back({.kind = CommandKind::ZoomIn});
+    ImGui::SameLine();
+    ImGui::TextDisabled("%.1f ms", context.frame_ms);
 }
 
 void brush_section(UiState& ui, std::vector<Command>& commands) {
@@ -87,6 +91,9 @@ void brush_section(UiState& ui, std::vector<Command>& commands) {
     if (ImGui::RadioButton("Fill (F)", b.tool == Tool::Fill))
         commands.push_back({.kind = CommandKind::SelectFill});
     note_widget(ui, "Fill (F)");
+    model_tool_buttons(ui, commands);
+    if (b.tool == Tool::Cutout || b.tool == Tool::DepthBrush)
+        return; // their own sections follow
     if (b.tool == Tool::PickPoint)
         ImGui::TextColored(ImVec4(1, 0.8f, 0.3f, 1), "Click the picture to pick %s",
                            b.picking.c_str());
@@ -122,10 +129,15 @@ void brush_section(UiState& ui, std::vector<Command>& commands) {
     else
         ImGui::SliderFloat("Size", &b.brush.radius, 0.01f, 10, "%.3f units",
                            ImGuiSliderFlags_Logarithmic);
-    ImGui::SliderFloat("Hardness", &b.brush.hardness, 0, 1, "%.2f");
     ImGui::SliderFloat("Opacity", &b.brush.opacity, 0, 1, "%.2f");
-    ImGui::SliderFloat("Flow", &b.brush.flow, 0.01f, 1, "%.2f");
-    ImGui::SliderFloat("Spacing", &b.brush.spacing, 0.02f, 2, "%.2f", ImGuiSliderFlags_Logarithmic);
+    // The settings changed less often fold away, so the toolbox fits without scrolling.
+    if (ImGui::TreeNode("Hardness, flow, spacing")) {
+        ImGui::SliderFloat("Hardness", &b.brush.hardness, 0, 1, "%.2f");
+        ImGui::SliderFloat("Flow", &b.brush.flow, 0.01f, 1, "%.2f");
+        ImGui::SliderFloat("Spacing", &b.brush.spacing, 0.02f, 2, "%.2f",
+                           ImGuiSliderFlags_Logarithmic);
+        ImGui::TreePop();
+    }
 }
 
 void locks_section(paint::LockSpec& locks, const PanelContext& context,
@@ -160,11 +172,29 @@ void locks_section(paint::LockSpec& locks, const PanelContext& context,
         commands.push_back({.kind = CommandKind::ReleaseAccumulation});
 }
 
+/// "Locks: auto, material" (the locks on, shown while the section is closed).
+std::string locks_label(const paint::LockSpec& l) {
+    std::string on;
+    auto add = [&](bool set, const char* name) {
+        if (set)
+            on += (on.empty() ? ": " : ", ") + std::string(name);
+    };
+    add(l.automatic, "auto");
+    add(l.material, "material");
+    add(l.plane, "plane");
+    add(l.orientation, "orientation");
+    add(l.colour, "colour");
+    add(l.background, "background");
+    add(l.depth_range, "depth range");
+    add(l.accumulation, "accumulation");
+    return "Locks" + on + "###Locks";
+}
+
 void presets_section(UiState& ui) {
     ImGui::TextDisabled("%s", ui.palette_label.c_str());
     if (ui.palette.presets.empty())
         return;
-    if (ImGui::BeginListBox("##presets", ImVec2(-1, 6 * ImGui::GetTextLineHeightWithSpacing()))) {
+    if (ImGui::BeginListBox("##presets", ImVec2(-1, 4 * ImGui::GetTextLineHeightWithSpacing()))) {
         for (const ToolPreset& p : ui.palette.presets) {
             if (ImGui::Selectable(p.name.c_str(), false))
                 apply_preset(ui.brush, p);
@@ -174,24 +204,6 @@ void presets_section(UiState& ui) {
         }
         ImGui::EndListBox();
     }
-}
-
-void history_section(UiState& ui, const PanelContext& context, std::vector<Command>& commands) {
-    const Document* d = context.document;
-    ImGui::BeginDisabled(!d || !d->can_undo());
-    if (ImGui::Button("Undo"))
-        commands.push_back({.kind = CommandKind::Undo});
-    ImGui::EndDisabled();
-    note_widget(ui, "Undo");
-    ImGui::SameLine();
-    ImGui::BeginDisabled(!d || !d->can_redo());
-    if (ImGui::Button("Redo"))
-        commands.push_back({.kind = CommandKind::Redo});
-    ImGui::EndDisabled();
-    note_widget(ui, "Redo");
-    if (d)
-        ImGui::Text("%zu operations, %.1f MB of undo", d->operations().size(),
-                    double(d->history_bytes()) / (1024.0 * 1024.0));
 }
 
 } // namespace
@@ -205,7 +217,9 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
                                    ImGuiWindowFlags_NoBringToFrontOnFocus;
     if (ImGui::Begin("Toolbox", nullptr, flags)) {
         ImGui::PushItemWidth(-90);
-        if (ImGui::CollapsingHeader("Document", ImGuiTreeNodeFlags_DefaultOpen))
+        // Closed at first (the window title and the info bar say the same): with Locks closed
+        // too the toolbox fits a 1280 x 800 window without scrolling.
+        if (ImGui::CollapsingHeader("Document"))
             document_section(context);
         if (ImGui::CollapsingHeader("View", ImGuiTreeNodeFlags_DefaultOpen))
             view_section(ui, context, commands);
@@ -213,15 +227,22 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
             presets_section(ui);
         if (ImGui::CollapsingHeader("Brush", ImGuiTreeNodeFlags_DefaultOpen))
             brush_section(ui, commands);
-        if (ImGui::CollapsingHeader("Effect", ImGuiTreeNodeFlags_DefaultOpen))
-            effect_section(ui, commands);
-        if (ImGui::CollapsingHeader("Locks", ImGuiTreeNodeFlags_DefaultOpen))
-            locks_section(ui.brush.locks, context, commands);
-        if (ImGui::CollapsingHeader("History", ImGuiTreeNodeFlags_DefaultOpen))
-            history_section(ui, context, commands);
-        ImGui::Separator();
-        ImGui::TextDisabled("%.1f ms per frame", context.frame_ms);
+        if (ui.brush.tool == Tool::Cutout) {
+            if (ImGui::CollapsingHeader("Cut-out", ImGuiTreeNodeFlags_DefaultOpen))
+                cutout_section(ui, commands);
+        } else if (ui.brush.tool == Tool::DepthBrush) {
+            if (ImGui::CollapsingHeader("Z-buffer brush", ImGuiTreeNodeFlags_DefaultOpen))
+                depth_brush_section(ui, context);
+        } else {
+            if (ImGui::CollapsingHeader("Effect", ImGuiTreeNodeFlags_DefaultOpen))
+                effect_section(ui, commands);
+            if (ImGui::CollapsingHeader(locks_label(ui.brush.locks).c_str()))
+                locks_section(ui.brush.locks, context, commands);
+        }
+        if (ImGui::CollapsingHeader("History", ImGuiTreeNodeFlags_DefaultOpen) && context.history)
+            draw_history_list(ui, context.document, *context.history, commands);
         ImGui::PopItemWidth();
+        ui.toolbox_overflow = ImGui::GetScrollMaxY();
     }
     ImGui::End();
 }

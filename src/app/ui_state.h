@@ -6,10 +6,13 @@
 #include "brush_state.h"
 #include "capriccio/document/document.h"
 #include "capriccio/geometry/geometry.h"
+#include "cutout_tool.h"
 #include "view_mode.h"
 #include "view_transform.h"
 
 namespace capriccio::app {
+
+class HistoryList;
 
 /// What the user set in the UI.
 struct UiState {
@@ -25,6 +28,9 @@ struct UiState {
     std::map<std::string, ScreenRect> widgets{};
     Palette palette{};           ///< the presets the toolbox lists
     std::string palette_label{}; ///< where they came from, or why there are none
+    CutoutSettings cutout{};     ///< the cut-out tool
+    /// How far the toolbox could scroll in the last frame (0: everything shows).
+    double toolbox_overflow = 0;
 };
 
 /// What the panels show about the application this frame.
@@ -39,6 +45,7 @@ struct PanelContext {
     std::string pixel_text{}; ///< the pixel under the cursor, or empty
     std::string status{};     ///< the last message, shown in the info bar
     bool status_is_error = false;
+    const HistoryList* history = nullptr; ///< the history panel's list
 };
 
 } // namespace capriccio::app

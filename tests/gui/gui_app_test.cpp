@@ -4,7 +4,9 @@
 #include "app.h"
 #include "capriccio/core/colour.h"
 #include "capriccio/core/error.h"
+#include "capriccio/document/document_geometry.h"
 #include "capriccio/io/epix_file.h"
+#include "capriccio/model/document_view.h"
 #include "capriccio/samples/sample_scenes.h"
 #include "glfw_callbacks.h"
 #include "script.h"
@@ -14,8 +16,11 @@
 #include <glm/common.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -504,6 +509,7 @@ TEST_F(AppTest, TheFillToolFillsTheLockedMaterialWithTheChosenEffect) {
     app->ui().brush.locks.material = true;
     const glm::dvec2 street = app->view().image_to_screen({480.5, 560.5});
     click(street);
+    ASSERT_TRUE(app->run_until_idle()); // the fill runs on a worker thread
     const Document& d = *app->document();
     ASSERT_EQ(d.operations().size(), 1u);
     const std::uint32_t material = d.material().at(480, 560);
@@ -630,6 +636,431 @@ TEST_F(AppTest, RealXEventsClickPaintAndUndo) {
         else
             EXPECT_TRUE(near(png.at(800, 330), paint));
     }
+}
+
+// ---- The modelling tools, the history panel, the toolbox's height, the frame time -----------
+
+/// The colour, depth and material of a document: what an undo must restore byte for byte.
+struct ModelBytes {
+    Plane<Rgba> canvas;
+    Plane<float> depth;
+    Plane<std::uint32_t> material;
+    bool operator==(const ModelBytes&) const = default;
+};
+
+ModelBytes model_bytes(const Document& d) {
+    return {d.canvas(), d.depth(), d.material()};
+}
+
+class ModelToolTest : public AppTest {
+protected:
+    void click(glm::dvec2 at) {
+        move(at);
+        on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+        app->frame();
+        on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+        app->frame();
+    }
+    void click_widget(const std::string& label) {
+        ASSERT_TRUE(app->ui().widgets.count(label)) << label;
+        click(app->ui().widgets.at(label).centre());
+    }
+    void open_sample(const std::string& name) {
+        app->execute({.kind = CommandKind::OpenSample, .argument = name});
+        ASSERT_TRUE(app->run_until_idle());
+        ASSERT_TRUE(app->run_until_idle());
+        ASSERT_TRUE(app->document() && app->document()->geometry());
+        key(GLFW_KEY_0, kModCtrl);
+    }
+    glm::dvec2 screen_of(int x, int y) const {
+        return app->view().image_to_screen({x + 0.5, y + 0.5});
+    }
+};
+
+TEST_F(ModelToolTest, ACutOutIsPreviewedMovedScaledRotatedCommittedBehindABoxAndUndone) {
+    open_sample("boxes");
+    const Document& d = *app->document();
+    const EPix& in = d.input();
+    const std::uint32_t block = in.objects.find("Block");
+    ASSERT_NE(block, 0u);
+    // C selects the tool; a click on the toolbox chooses the project's tree (8 m).
+    key(GLFW_KEY_C, 0);
+    ASSERT_EQ(app->ui().brush.tool, Tool::Cutout);
+    app->frame();
+    click_widget("cutout:Tree");
+    ASSERT_TRUE(app->cutout_tool().cutout());
+    const model::Cutout& tree = *app->cutout_tool().cutout();
+    EXPECT_EQ(tree.name, "Tree");
+    EXPECT_EQ(tree.height_m, 8.0);
+
+    // The ground pixel where the standing tree passes behind the block over the most of its
+    // opaque pixels.
+    const model::ModelView view = model::model_view(d);
+    int best_x = -1, best_y = -1, best_hidden = 0;
+    for (int y = 4; y < in.height(); y += 8)
+        for (int x = 4; x < in.width(); x += 8) {
+            const std::uint32_t m = d.material().at(x, y);
+            const std::string ground = m ? d.materials().entry(m).name : "";
+            if (ground != "Ground" && ground != "Paving" && ground != "Street")
+                continue;
+            const glm::dvec2 at{x + 0.5, y + 0.5};
+            const model::CutoutFrame f =
+                model::cutout_frame(view, tree, cutout_placement(app->ui().cutout, at, in.units));
+            const model::WorldPlane card{f.normal, glm::dot(f.normal, f.anchor)};
+            int hidden = 0;
+            for (int j = f.bounds.y0; j < f.bounds.y1; j += 2)
+                for (int i = f.bounds.x0; i < f.bounds.x1; i += 2) {
+                    if (in.object->at(i, j) != block)
+                        continue;
+                    const double z = model::plane_depth(in.camera, card, i, j);
+                    if (!(z > d.depth().at(i, j)))
+                        continue;
+                    const glm::dvec3 q = in.camera.pixel_centre_world(i, j, z) - f.anchor;
+                    const double u = f.origin_u + glm::dot(q, f.right) / f.units_per_pixel;
+                    const double v = f.origin_v - glm::dot(q, f.up) / f.units_per_pixel;
+                    const int pu = int(u), pv = int(v);
+                    hidden += tree.image.contains(pu, pv) && tree.image.at(pu, pv).a > 0.9f;
+                }
+            if (hidden > best_hidden) {
+                best_hidden = hidden;
+                best_x = x;
+                best_y = y;
+            }
+        }
+    ASSERT_GT(best_hidden, 50) << "no ground pixel where the tree stands behind the block";
+    const ModelBytes before = model_bytes(d);
+
+    // A click starts the live preview: the window shows it, the document is untouched.
+    const glm::dvec2 at = screen_of(best_x, best_y);
+    click(at);
+    ASSERT_TRUE(app->cutout_tool().active()) << app->status();
+    EXPECT_TRUE(app->ui().cutout.previewing);
+    EXPECT_TRUE(model_bytes(d) == before);
+    const Rect shown = app->cutout_tool().bounds();
+    ASSERT_FALSE(shown.empty());
+    Screenshot s = shot();
+    expect_framebuffer_shows(s, 7, app->cutout_tool().preview(), false);
+    int previewed = 0;
+    for (int y = shown.y0; y < shown.y1; ++y)
+        for (int x = shown.x0; x < shown.x1; ++x)
+            previewed += !(app->cutout_tool().preview().at(x, y) == d.canvas().at(x, y));
+    EXPECT_GT(previewed, 500);
+
+    // The wheel over it scales it, about its foot.
+    move(screen_of((shown.x0 + shown.x1) / 2, (shown.y0 + shown.y1) / 2));
+    on_scroll(window, 0, 2);
+    app->frame();
+    EXPECT_NEAR(app->ui().cutout.scale, 1.21, 1e-4);
+    const Rect bigger = app->cutout_tool().bounds();
+    EXPECT_GT(bigger.width(), shown.width() * 1.1);
+    if (bigger.y0 > 0 && shown.y0 > 0) // not cut by the top of the picture
+        EXPECT_NEAR(double(bigger.height()) / shown.height(), 1.21, 0.06);
+    on_scroll(window, 0, -2);
+    app->frame();
+    EXPECT_NEAR(app->ui().cutout.scale, 1.0, 1e-4);
+    // R rotates it; Shift+R back.
+    key(GLFW_KEY_R, 0);
+    EXPECT_EQ(app->ui().cutout.rotation_deg, 5.0f);
+    key(GLFW_KEY_R, kModShift);
+    EXPECT_EQ(app->ui().cutout.rotation_deg, 0.0f);
+    // A drag moves it with the cursor, then back.
+    const double zoom = app->view().zoom();
+    const glm::dvec2 anchor = app->cutout_tool().anchor();
+    drag(GLFW_MOUSE_BUTTON_LEFT, at, at + glm::dvec2{40, 0}, 8);
+    EXPECT_NEAR(app->cutout_tool().anchor().x - anchor.x, 40 / zoom, 1e-6);
+    EXPECT_NEAR(app->cutout_tool().anchor().y, anchor.y, 1e-6);
+    EXPECT_NE(app->cutout_tool().bounds(), shown);
+    drag(GLFW_MOUSE_BUTTON_LEFT, at + glm::dvec2{40, 0}, at, 8);
+    EXPECT_NEAR(app->cutout_tool().anchor().x, anchor.x, 1e-6);
+    EXPECT_EQ(app->cutout_tool().bounds(), shown);
+    EXPECT_TRUE(model_bytes(d) == before) << "the preview changed the document";
+
+    // Enter commits one operation: the tree is in the model, hidden behind the block. The
+    // card's frame, on the model as it is before the commit, says where it is behind.
+    const model::CutoutFrame card_frame = model::cutout_frame(
+        view, tree, cutout_placement(app->ui().cutout, app->cutout_tool().anchor(), in.units));
+    const model::WorldPlane card{card_frame.normal, glm::dot(card_frame.normal, card_frame.anchor)};
+    key(GLFW_KEY_ENTER, 0);
+    EXPECT_FALSE(app->cutout_tool().active());
+    const std::vector<Operation> ops = d.operations();
+    ASSERT_EQ(ops.size(), 1u);
+    EXPECT_EQ(ops[0].kind, OperationKind::PlaceCutout);
+    EXPECT_NEAR(ops[0].placement.x, best_x + 0.5, 1e-3);
+    EXPECT_NEAR(ops[0].placement.y, best_y + 0.5, 1e-3);
+    const std::uint32_t tree_id = d.materials().find("Tree");
+    ASSERT_NE(tree_id, 0u);
+    int tree_pixels = 0, box_pixels = 0, hidden = 0;
+    for (int y = 0; y < in.height(); ++y)
+        for (int x = 0; x < in.width(); ++x) {
+            tree_pixels += d.material().at(x, y) == tree_id;
+            if (in.object->at(x, y) != block)
+                continue;
+            // Block pixels nearer than the tree's card, or outside it, are left as they were.
+            const double z = model::plane_depth(in.camera, card, x, y);
+            const bool inside = x >= card_frame.bounds.x0 && x < card_frame.bounds.x1 &&
+                                y >= card_frame.bounds.y0 && y < card_frame.bounds.y1;
+            if (inside && !(z > before.depth.at(x, y)))
+                continue;
+            ++box_pixels;
+            hidden += inside;
+            ASSERT_EQ(d.canvas().at(x, y), before.canvas.at(x, y)) << x << "," << y;
+            ASSERT_EQ(d.depth().at(x, y), before.depth.at(x, y)) << x << "," << y;
+            ASSERT_EQ(d.material().at(x, y), before.material.at(x, y)) << x << "," << y;
+        }
+    EXPECT_GT(hidden, 200) << "block pixels in front of the tree's card";
+    EXPECT_GT(box_pixels, 1000);
+    EXPECT_GT(tree_pixels, 500);
+    s = shot();
+    expect_framebuffer_shows_canvas(s, 7);
+    EXPECT_NE(app->history().applied().back().find("Cut-out Tree: upright"), std::string::npos);
+
+    // One undo restores every byte of colour, depth and material; redo brings it back.
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_TRUE(model_bytes(d) == before);
+    expect_framebuffer_shows_canvas(shot(), 7);
+    key(GLFW_KEY_Z, kModCtrl | kModShift);
+    EXPECT_EQ(d.materials().find("Tree"), tree_id);
+    EXPECT_FALSE(model_bytes(d) == before);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_TRUE(model_bytes(d) == before);
+}
+
+TEST_F(ModelToolTest, EscapeCancelsThePreviewAndTheCanvasShowsAgain) {
+    key(GLFW_KEY_C, 0);
+    app->execute({.kind = CommandKind::LoadCutout,
+                  .argument = std::string(CAPRICCIO_SOURCE_DIR) + "/samples/cutouts/person.png"});
+    ASSERT_TRUE(app->cutout_tool().cutout());
+    EXPECT_EQ(app->cutout_tool().cutout()->name, "Person");
+    const Document& d = *app->document();
+    const ModelBytes before = model_bytes(d);
+    // A click on the sky places nothing and says why.
+    click(screen_of(480, 3));
+    EXPECT_FALSE(app->cutout_tool().active());
+    EXPECT_TRUE(app->status_is_error());
+    click(screen_of(480, 560)); // the street
+    ASSERT_TRUE(app->cutout_tool().active()) << app->status();
+    expect_framebuffer_shows(shot(), 5, app->cutout_tool().preview(), false);
+    key(GLFW_KEY_ESCAPE, 0);
+    EXPECT_FALSE(app->cutout_tool().active());
+    EXPECT_TRUE(model_bytes(d) == before);
+    EXPECT_FALSE(d.can_undo());
+    expect_framebuffer_shows_canvas(shot(), 5);
+}
+
+TEST_F(ModelToolTest, TheZBufferBrushDemolishesExtendsAndLaysInPlanesAsTheCoreDoes) {
+    const Document& d = *app->document();
+    key(GLFW_KEY_D, 0);
+    ASSERT_EQ(app->ui().brush.tool, Tool::DepthBrush);
+    // A building pixel a stroke can cross: finite depth, not the street.
+    const std::uint32_t street = d.materials().find("Street");
+    int bx = -1, by = -1;
+    for (int y = 150; y < 450 && bx < 0; y += 5)
+        for (int x = 200; x < 760; x += 5) {
+            bool ok = true;
+            for (int i = -40; i <= 40 && ok; i += 4)
+                ok = std::isfinite(d.depth().at(x + i, y)) && d.material().at(x + i, y) != 0 &&
+                     d.material().at(x + i, y) != street;
+            if (ok) {
+                bx = x;
+                by = y;
+                break;
+            }
+        }
+    ASSERT_GE(bx, 0) << "no building to demolish";
+    const ModelBytes before = model_bytes(d);
+    Document expected(d.input());
+    attach_geometry(expected, std::make_shared<const Geometry>(*d.geometry()));
+
+    // Demolition: a stroke through the input path pushes the building back to the sky.
+    app->ui().brush.depth = {.mode = model::DepthBrushMode::Background, .radius = 6};
+    drag(GLFW_MOUSE_BUTTON_LEFT, screen_of(bx - 30, by), screen_of(bx + 30, by), 12);
+    std::vector<Operation> ops = d.operations();
+    ASSERT_EQ(ops.size(), 1u);
+    ASSERT_EQ(ops[0].kind, OperationKind::DepthStroke);
+    EXPECT_EQ(ops[0].depth_stroke.mode, model::DepthBrushMode::Background);
+    for (int i = -30; i <= 30; i += 10) {
+        EXPECT_TRUE(std::isinf(d.depth().at(bx + i, by))) << i;
+        EXPECT_EQ(d.material().at(bx + i, by), 0u) << i;
+    }
+    EXPECT_TRUE(std::isfinite(d.depth().at(bx, by + 20))) << "only under the brush";
+    // The same operation on the same model in the core gives the same bytes.
+    expected.apply(ops[0]);
+    EXPECT_TRUE(model_bytes(d) == model_bytes(expected));
+    expect_framebuffer_shows_canvas(shot(), 9);
+
+    // New plane: two clicks pick a vertical plane through two street points, then it is
+    // painted in over the building.
+    app->ui().brush.depth = {.mode = model::DepthBrushMode::NewPlane, .radius = 5};
+    app->ui().brush.depth_vertical = true;
+    app->frame();
+    int gy = 595;
+    while (gy > 400 && (d.material().at(400, gy) != street || d.material().at(560, gy) != street))
+        --gy;
+    ASSERT_GT(gy, 400) << "no street row";
+    click(screen_of(400, gy));
+    click(screen_of(560, gy));
+    ASSERT_EQ(app->ui().brush.depth.plane_points.size(), 2u);
+    EXPECT_FALSE(d.can_redo());
+    EXPECT_EQ(d.operations().size(), 1u) << "picking points painted";
+    drag(GLFW_MOUSE_BUTTON_LEFT, screen_of(bx - 10, by + 30), screen_of(bx + 10, by + 30), 6);
+    ops = d.operations();
+    ASSERT_EQ(ops.size(), 2u);
+    EXPECT_EQ(ops[1].depth_stroke.plane_points.size(), 2u);
+    expected.apply(ops[1]);
+    EXPECT_TRUE(model_bytes(d) == model_bytes(expected));
+    EXPECT_EQ(d.materials().name_or_placeholder(d.material().at(bx, by + 30)), "New plane");
+    EXPECT_NE(app->history().applied().back().find("Z-brush: new plane"), std::string::npos);
+
+    // Undo restores every byte.
+    key(GLFW_KEY_Z, kModCtrl);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_TRUE(model_bytes(d) == before);
+}
+
+TEST_F(ModelToolTest, TheHistoryPanelListsOperationsAndAClickGoesBackToOne) {
+    key(GLFW_KEY_1, kModCtrl);
+    app->ui().brush.brush.radius = 5;
+    app->ui().brush.colour = {0, 0, 1};
+    const Document& d = *app->document();
+    drag(GLFW_MOUSE_BUTTON_LEFT, {650, 300}, {800, 300}, 10);
+    const Plane<Rgba> one = d.canvas();
+    app->ui().brush.brush.radius = 9;
+    drag(GLFW_MOUSE_BUTTON_LEFT, {650, 400}, {800, 400}, 10);
+    const Plane<Rgba> two = d.canvas();
+    app->frame();
+    ASSERT_EQ(app->history().applied().size(), 2u);
+    EXPECT_EQ(app->history().applied()[0].rfind("Stroke: colour, gouache, 5 px", 0), 0u)
+        << app->history().applied()[0];
+    EXPECT_EQ(app->history().applied()[1].rfind("Stroke: colour, gouache, 9 px", 0), 0u);
+    // A click on "Opened" goes back to the input; on the second stroke, forward again; on the
+    // first, back one.
+    click_widget("history:0");
+    EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
+    EXPECT_EQ(app->history().undone().size(), 2u);
+    expect_framebuffer_shows_canvas(shot(), 11);
+    click_widget("history:2");
+    EXPECT_EQ(difference(d.canvas(), two), "");
+    click_widget("history:1");
+    EXPECT_EQ(difference(d.canvas(), one), "");
+    EXPECT_EQ(app->history().undone().size(), 1u);
+    expect_framebuffer_shows_canvas(shot(), 11);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
+}
+
+TEST_F(ModelToolTest, TheToolboxNeedsNoScrollingAtTheDefaultWindowSize) {
+    ASSERT_EQ(app->layout().toolbox.height + app->layout().menu_bar.height +
+                  app->layout().info_bar.height,
+              800);
+    for (int k : {GLFW_KEY_B, GLFW_KEY_E, GLFW_KEY_F, GLFW_KEY_C, GLFW_KEY_D}) {
+        key(k, 0);
+        app->frame();
+        EXPECT_EQ(app->ui().toolbox_overflow, 0) << "tool key " << k;
+    }
+    app->ui().brush.depth.mode = model::DepthBrushMode::NewPlane;
+    app->ui().cutout.shadow = true;
+    key(GLFW_KEY_D, 0);
+    app->frame();
+    EXPECT_EQ(app->ui().toolbox_overflow, 0);
+    key(GLFW_KEY_C, 0);
+    app->frame();
+    EXPECT_EQ(app->ui().toolbox_overflow, 0);
+}
+
+TEST_F(ModelToolTest, StrokesInProgressUploadOnlyTheirNewDabsAndTheFrameTimeIsMeasured) {
+    key(GLFW_KEY_1, kModCtrl);
+    app->ui().brush.brush.radius = 10;
+    app->ui().brush.colour = {0.1f, 0.6f, 0.1f};
+    const Document& d = *app->document();
+    // A long stroke, one sample per frame, timed frame by frame.
+    const glm::dvec2 a{560, 200}, b{1200, 560};
+    const int steps = 120;
+    move(a);
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    app->frame();
+    std::vector<double> ms;
+    std::vector<std::uint64_t> sent;
+    for (int i = 1; i <= steps; ++i) {
+        on_cursor_pos(window, a.x + (b.x - a.x) * i / steps, a.y + (b.y - a.y) * i / steps);
+        const std::uint64_t up = app->canvas_texture().uploaded_pixels();
+        const auto t0 = std::chrono::steady_clock::now();
+        app->frame();
+        ms.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+        sent.push_back(app->canvas_texture().uploaded_pixels() - up);
+        if (i == steps / 2) {
+            // Mid-stroke the window shows the canvas as painted so far (away from the cursor's
+            // outline).
+            const Screenshot s = app->capture_frame();
+            const glm::dvec2 cursor = (a + b) / 2.0;
+            int mismatches = 0, checked = 0;
+            for (int y = 60; y < 740; y += 5)
+                for (int x = 320; x < 1270; x += 5) {
+                    if (!well_inside(x, y) || glm::length(glm::dvec2(x, y) - cursor) < 20)
+                        continue;
+                    ++checked;
+                    mismatches += !near(pixel(s, x, y), expected_at(x, y));
+                }
+            EXPECT_GT(checked, 10000);
+            EXPECT_EQ(mismatches, 0);
+        }
+    }
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    app->frame();
+    ASSERT_EQ(d.operations().size(), 1u);
+    // Late in the stroke a frame uploads the tiles of its newest dabs, not the whole stroke
+    // (which by then spans some 10 x 6 tiles).
+    std::sort(sent.begin() + steps / 2, sent.end());
+    const std::uint64_t late = sent[std::size_t(steps * 3 / 4)];
+    EXPECT_LE(late, 6u * 64u * 64u) << "pixels uploaded by a late frame of the stroke";
+    // The first and last 20 frames apart: the stroke is re-applied whole every frame, so its
+    // later frames cost more.
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v[v.size() / 2];
+    };
+    const double early = median({ms.begin(), ms.begin() + 20});
+    const double later = median({ms.end() - 20, ms.end()});
+    std::sort(ms.begin(), ms.end());
+    std::printf("[ frame time ] painting a %dx%d canvas at 100%%: median %.2f ms, 90th "
+                "percentile %.2f ms over %d frames; first 20 frames %.2f ms, last 20 %.2f ms\n",
+                d.canvas().width(), d.canvas().height(), ms[ms.size() / 2], ms[ms.size() * 9 / 10],
+                steps, early, later);
+    expect_framebuffer_shows_canvas(shot(), 9);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
+}
+
+TEST_F(ModelToolTest, AFillRunsBesideTheWindowWithProgressAndEscCancelsIt) {
+    key(GLFW_KEY_F, 0);
+    app->ui().brush.colour = {1, 0, 1};
+    const Document& d = *app->document();
+    const glm::dvec2 street = screen_of(480, 560);
+    // The click and Esc in the same frame: the fill starts, and is cancelled before it ends.
+    move(street);
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    on_key(window, GLFW_KEY_ESCAPE, 0, GLFW_PRESS, 0);
+    app->frame();
+    EXPECT_TRUE(app->filling());
+    EXPECT_TRUE(app->busy());
+    EXPECT_TRUE(app->ui().widgets.count("Cancel fill")) << "no progress window";
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    on_key(window, GLFW_KEY_ESCAPE, 0, GLFW_RELEASE, 0);
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_FALSE(app->filling());
+    EXPECT_EQ(app->status(), "Fill cancelled");
+    EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
+    EXPECT_FALSE(d.can_undo());
+    expect_framebuffer_shows_canvas(shot(), 13);
+    // Without Esc it lands, and the window shows it.
+    click(street);
+    ASSERT_TRUE(app->run_until_idle());
+    ASSERT_TRUE(d.can_undo());
+    EXPECT_NE(app->status().find("Filled with colour in"), std::string::npos) << app->status();
+    expect_framebuffer_shows_canvas(shot(), 13);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
 }
 
 } // namespace

@@ -67,5 +67,14 @@ TEST(Script, ErrorsNameTheLine) {
     EXPECT_THROW(parse_script("frames many\n", "s"), ParameterError);
 }
 
+TEST(Script, ClickNamesAToolboxControlByTheRestOfTheLine) {
+    const auto steps = parse_script("click cutout:Street lamp\nclick Commit cut-out\n", "t");
+    ASSERT_EQ(steps.size(), 2u);
+    EXPECT_EQ(steps[0].op, ScriptOp::Click);
+    EXPECT_EQ(steps[0].text, "cutout:Street lamp");
+    EXPECT_EQ(steps[1].text, "Commit cut-out");
+    EXPECT_THROW(parse_script("click\n", "s"), ParameterError);
+}
+
 } // namespace
 } // namespace capriccio::app

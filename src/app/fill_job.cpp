@@ -1,0 +1,100 @@
+// Fills run on a worker thread: a whole-image effect on a large document takes seconds, and the
+// window keeps drawing meanwhile, with a progress line and Cancel. While the fill runs nothing
+// else reads or writes the document (the painter is detached from it, the panels and the info
+// bar leave it alone).
+#include "app.h"
+#include "capriccio/core/error.h"
+
+#include <GLFW/glfw3.h>
+
+#include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
+#include <imgui.h>
+
+namespace capriccio::app {
+
+void App::start_fill(glm::dvec2 image_point) {
+    if (m_fill_job.running() || !m_document)
+        return;
+    m_fill_op =
+        fill_operation(m_ui.brush, float(image_point.x), float(image_point.y), ++m_fill_seed);
+    m_fill_document = m_document;
+    m_fill_cancelled = false;
+    m_fill_started = glfwGetTime();
+    m_painter.set_document(nullptr);
+    m_fill_job.start([document = m_fill_document, op = m_fill_op]() -> std::string {
+        try {
+            document->apply(op);
+        } catch (const Error& e) {
+            return e.what(); // the document is unchanged
+        }
+        return {};
+    });
+    set_status(fmt::format("Filling with {}...", m_fill_op.colour.effect), false);
+}
+
+void App::cancel_fill() {
+    if (m_fill_job.running() && !m_fill_cancelled) {
+        m_fill_cancelled = true;
+        set_status("Cancelling the fill: it is taken back as soon as it stops", false);
+    }
+}
+
+void App::poll_fill() {
+    if (!m_fill_job.ready())
+        return;
+    std::string failure;
+    try {
+        failure = m_fill_job.take();
+    } catch (const std::exception& e) {
+        failure = std::string("unexpected error: ") + e.what();
+    }
+    const std::shared_ptr<Document> document = std::exchange(m_fill_document, nullptr);
+    if (document != m_document) // another document was opened meanwhile
+        return;
+    m_painter.set_document(m_document.get());
+    if (!failure.empty()) {
+        set_status(failure, true);
+        return;
+    }
+    const double seconds = glfwGetTime() - m_fill_started;
+    if (m_fill_cancelled) {
+        m_document->undo();
+        set_status("Fill cancelled", false);
+    } else {
+        set_status(fmt::format("Filled with {} in {:.2f} s", m_fill_op.colour.effect, seconds),
+                   false);
+    }
+    m_canvas_texture.mark_dirty(
+        operation_bounds(m_fill_op, m_document->canvas().width(), m_document->canvas().height()));
+}
+
+void App::draw_fill_progress() {
+    if (!m_fill_job.running())
+        return;
+    // The fill does not report how far it is: the bar sweeps while the seconds count.
+    const double t = glfwGetTime() - m_fill_started;
+    const ScreenRect& c = m_layout.canvas;
+    ImGui::SetNextWindowPos(ImVec2(float(c.x + c.width / 2), float(c.y + 40)), ImGuiCond_Always,
+                            ImVec2(0.5f, 0));
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
+                                   ImGuiWindowFlags_AlwaysAutoResize |
+                                   ImGuiWindowFlags_NoSavedSettings;
+    if (ImGui::Begin("##fill progress", nullptr, flags)) {
+        ImGui::Text("%s %s: %.1f s", m_fill_cancelled ? "Cancelling" : "Filling with",
+                    m_fill_op.colour.effect.c_str(), t);
+        const float sweep = float(0.5 + 0.5 * std::sin(t * 3.0));
+        ImGui::ProgressBar(sweep, ImVec2(240, 0), "");
+        ImGui::SameLine();
+        ImGui::BeginDisabled(m_fill_cancelled);
+        if (ImGui::Button("Cancel (Esc)"))
+            cancel_fill();
+        ImGui::EndDisabled();
+        note_widget(m_ui, "Cancel fill");
+    }
+    ImGui::End();
+}
+
+} // namespace capriccio::app
