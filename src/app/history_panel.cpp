@@ -134,11 +134,15 @@ void draw_history_list(UiState& ui, const Document* d, const HistoryList& histor
     if (!d)
         return;
     ImGui::SameLine();
-    ImGui::TextDisabled("%.1f MB of undo", double(d->history_bytes()) / (1024.0 * 1024.0));
+    ImGui::TextDisabled("History: %.1f MB of undo", double(d->history_bytes()) / (1024.0 * 1024.0));
     const std::size_t n = history.applied().size();
-    const float rows = float(std::clamp<std::size_t>(n + history.undone().size() + 1, 3, 4));
+    const float rows = float(kHistoryRows);
     if (!ImGui::BeginListBox("##history", ImVec2(-1, rows * ImGui::GetTextLineHeightWithSpacing())))
         return;
+    ImGuiStorage* storage = ImGui::GetStateStorage();
+    const ImGuiID shown_key = ImGui::GetID("##shown");
+    const bool scroll = storage->GetInt(shown_key, -1) != int(n);
+    storage->SetInt(shown_key, int(n));
     auto line = [&](std::size_t keep, const std::string& label, bool undone) {
         if (undone)
             ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
@@ -146,6 +150,8 @@ void draw_history_list(UiState& ui, const Document* d, const HistoryList& histor
         if (ImGui::Selectable(id.c_str(), keep == n && !undone) && keep != n)
             commands.push_back(
                 {.kind = CommandKind::HistoryGoTo, .argument = std::to_string(keep)});
+        if (keep == n && !undone && scroll)
+            ImGui::SetScrollHereY(0.5f); // the current state in view after each change
         if (undone)
             ImGui::PopStyleColor();
         note_widget(ui, "history:" + std::to_string(keep));

@@ -32,6 +32,9 @@ private:
     std::vector<std::string> m_applied, m_undone;
 };
 
+/// Lines of the history list shown at once (it scrolls beyond).
+inline constexpr int kHistoryRows = 4;
+
 /// The history section of the toolbox: Undo, Redo, the list (a click pushes a HistoryGoTo
 /// command with the number of operations to keep applied; the first line is the input) and the
 /// memory the undo data takes.

@@ -216,6 +216,13 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
                                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoTitleBar |
                                    ImGuiWindowFlags_NoBringToFrontOnFocus;
     if (ImGui::Begin("Toolbox", nullptr, flags)) {
+        // The history stays in view at the bottom; the tools above it scroll only when an
+        // effect with many parameters needs it.
+        const ImGuiStyle& style = ImGui::GetStyle();
+        const float history_height = ImGui::GetFrameHeightWithSpacing() +
+                                     kHistoryRows * ImGui::GetTextLineHeightWithSpacing() +
+                                     2 * style.FramePadding.y + 3 * style.ItemSpacing.y;
+        ImGui::BeginChild("##tools", ImVec2(0, -history_height));
         ImGui::PushItemWidth(-90);
         // Closed at first (the window title and the info bar say the same): with Locks closed
         // too the toolbox fits a 1280 x 800 window without scrolling.
@@ -239,10 +246,12 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
             if (ImGui::CollapsingHeader(locks_label(ui.brush.locks).c_str()))
                 locks_section(ui.brush.locks, context, commands);
         }
-        if (ImGui::CollapsingHeader("History", ImGuiTreeNodeFlags_DefaultOpen) && context.history)
-            draw_history_list(ui, context.document, *context.history, commands);
         ImGui::PopItemWidth();
         ui.toolbox_overflow = ImGui::GetScrollMaxY();
+        ImGui::EndChild();
+        ImGui::Separator();
+        if (context.history)
+            draw_history_list(ui, context.document, *context.history, commands);
     }
     ImGui::End();
 }

@@ -753,8 +753,9 @@ TEST_F(ModelToolTest, ACutOutIsPreviewedMovedScaledRotatedCommittedBehindABoxAnd
     EXPECT_NEAR(app->ui().cutout.scale, 1.21, 1e-4);
     const Rect bigger = app->cutout_tool().bounds();
     EXPECT_GT(bigger.width(), shown.width() * 1.1);
-    if (bigger.y0 > 0 && shown.y0 > 0) // not cut by the top of the picture
+    if (bigger.y0 > 0 && shown.y0 > 0) { // not cut by the top of the picture
         EXPECT_NEAR(double(bigger.height()) / shown.height(), 1.21, 0.06);
+    }
     on_scroll(window, 0, -2);
     app->frame();
     EXPECT_NEAR(app->ui().cutout.scale, 1.0, 1e-4);
@@ -976,6 +977,16 @@ TEST_F(ModelToolTest, StrokesInProgressUploadOnlyTheirNewDabsAndTheFrameTimeIsMe
     const glm::dvec2 a{560, 200}, b{1200, 560};
     const int steps = 120;
     move(a);
+    // The frame time with nothing painted, for comparison (drawing the window alone).
+    std::vector<double> idle;
+    for (int i = 0; i < 30; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        app->frame();
+        idle.push_back(
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count());
+    }
+    std::sort(idle.begin(), idle.end());
     on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
     app->frame();
     std::vector<double> ms;
@@ -1024,9 +1035,10 @@ TEST_F(ModelToolTest, StrokesInProgressUploadOnlyTheirNewDabsAndTheFrameTimeIsMe
     const double later = median({ms.end() - 20, ms.end()});
     std::sort(ms.begin(), ms.end());
     std::printf("[ frame time ] painting a %dx%d canvas at 100%%: median %.2f ms, 90th "
-                "percentile %.2f ms over %d frames; first 20 frames %.2f ms, last 20 %.2f ms\n",
+                "percentile %.2f ms over %d frames; first 20 frames %.2f ms, last 20 %.2f ms; "
+                "idle frames %.2f ms\n",
                 d.canvas().width(), d.canvas().height(), ms[ms.size() / 2], ms[ms.size() * 9 / 10],
-                steps, early, later);
+                steps, early, later, idle[idle.size() / 2]);
     expect_framebuffer_shows_canvas(shot(), 9);
     key(GLFW_KEY_Z, kModCtrl);
     EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
