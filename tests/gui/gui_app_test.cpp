@@ -2,6 +2,7 @@
 // same GLFW callback functions that a real mouse and keyboard reach. Every check reads back the
 // framebuffer as well as the app's state.
 #include "app.h"
+#include "brush_cursor.h"
 #include "capriccio/core/colour.h"
 #include "capriccio/core/error.h"
 #include "capriccio/document/document_geometry.h"
@@ -1073,6 +1074,67 @@ TEST_F(ModelToolTest, AFillRunsBesideTheWindowWithProgressAndEscCancelsIt) {
     expect_framebuffer_shows_canvas(shot(), 13);
     key(GLFW_KEY_Z, kModCtrl);
     EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
+}
+
+TEST_F(ModelToolTest, ATransparentPasteChangesOnlyTheMaterial) {
+    key(GLFW_KEY_C, 0);
+    app->frame();
+    click_widget("cutout:Person");
+    click_widget("Transparent");
+    ASSERT_EQ(app->ui().cutout.colour, model::CutoutColour::Transparent);
+    const Document& d = *app->document();
+    const ModelBytes before = model_bytes(d);
+    click(screen_of(480, 560));
+    ASSERT_TRUE(app->cutout_tool().active()) << app->status();
+    click_widget("Commit cut-out");
+    EXPECT_FALSE(app->cutout_tool().active());
+    ASSERT_EQ(d.operations().size(), 1u);
+    const std::uint32_t person = d.materials().find("Person");
+    ASSERT_NE(person, 0u);
+    int owned = 0;
+    for (std::uint32_t m : d.material().pixels())
+        owned += m == person;
+    EXPECT_GT(owned, 100);
+    EXPECT_EQ(d.canvas(), before.canvas);
+    EXPECT_EQ(d.depth(), before.depth);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_TRUE(model_bytes(d) == before);
+}
+
+TEST_F(ModelToolTest, ThePerspectiveBrushCursorIsTheDiscLyingOnTheSurface) {
+    app->ui().brush.brush.space = paint::BrushSpace::Perspective;
+    app->ui().brush.brush.radius = 1.5f;
+    const glm::dvec2 at{480.5, 540.5}; // the street, near the camera
+    const glm::dvec2 cursor = app->view().image_to_screen(at);
+    const Screenshot without = shot();
+    move(cursor);
+    const Screenshot s = app->capture_frame();
+    const std::vector<glm::dvec2> outline = perspective_footprint(*app->document(), at, 1.5, 48);
+    ASSERT_EQ(outline.size(), 48u);
+    // The white outline (lighter than the picture without the cursor) is drawn along the
+    // projected disc...
+    auto light_near = [&](glm::dvec2 screen) {
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+                if (pixel(s, int(screen.x) + dx, int(screen.y) + dy)[0] >
+                    pixel(without, int(screen.x) + dx, int(screen.y) + dy)[0] + 40)
+                    return true;
+        return false;
+    };
+    int drawn = 0;
+    double half_width = 0, half_height = 0;
+    for (const glm::dvec2& p : outline) {
+        const glm::dvec2 q = app->view().image_to_screen(p);
+        drawn += light_near(q);
+        half_width = std::max(half_width, std::abs(q.x - cursor.x));
+        half_height = std::max(half_height, std::abs(q.y - cursor.y));
+    }
+    EXPECT_GE(drawn, 44);
+    // ...which lies flat on the street: where a circle of its width would reach above the
+    // cursor there is street, not outline.
+    ASSERT_LT(half_height, 0.7 * half_width);
+    EXPECT_FALSE(light_near(cursor - glm::dvec2{0, 0.5 * (half_width + half_height)}));
+    park_cursor();
 }
 
 } // namespace
