@@ -1137,5 +1137,40 @@ TEST_F(ModelToolTest, ThePerspectiveBrushCursorIsTheDiscLyingOnTheSurface) {
     park_cursor();
 }
 
+TEST_F(ModelToolTest, ExtendingThePlaneUnderTheFirstPixelCarriesItsMaterialAndDepth) {
+    const Document& d = *app->document();
+    key(GLFW_KEY_D, 0);
+    const std::uint32_t street = d.materials().find("Street");
+    ASSERT_NE(street, 0u);
+    // A column where the street meets a building face above it.
+    int x = -1, top = -1;
+    for (int cx = 300; cx < 700 && x < 0; cx += 10) {
+        int y = 590;
+        while (y > 300 && d.material().at(cx, y) == street)
+            --y;
+        if (y < 590 && y > 400 && std::isfinite(d.depth().at(cx, y - 15)) &&
+            d.material().at(cx, y - 15) != street && d.material().at(cx, y - 15) != 0) {
+            x = cx;
+            top = y;
+        }
+    }
+    ASSERT_GE(x, 0) << "no building standing on the street";
+    const ModelBytes before = model_bytes(d);
+    Document expected(d.input());
+    attach_geometry(expected, std::make_shared<const Geometry>(*d.geometry()));
+    app->ui().brush.depth = {.mode = model::DepthBrushMode::ExtendPlane, .radius = 4};
+    drag(GLFW_MOUSE_BUTTON_LEFT, screen_of(x, top + 8), screen_of(x, top - 15), 8);
+    const std::vector<Operation> ops = d.operations();
+    ASSERT_EQ(ops.size(), 1u);
+    EXPECT_EQ(ops[0].depth_stroke.mode, model::DepthBrushMode::ExtendPlane);
+    // The street now runs on under where the building was: its material, farther away.
+    EXPECT_EQ(d.material().at(x, top - 10), street);
+    EXPECT_GT(d.depth().at(x, top - 10), before.depth.at(x, top - 10));
+    expected.apply(ops[0]);
+    EXPECT_TRUE(model_bytes(d) == model_bytes(expected));
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_TRUE(model_bytes(d) == before);
+}
+
 } // namespace
 } // namespace capriccio::app
