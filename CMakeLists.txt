@@ -55,6 +55,7 @@ file(GLOB CAPRICCIO_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(capriccio ${CAPRICCIO_CLI_SOURCES})
 target_link_libraries(capriccio PRIVATE capriccio_core capriccio_options CLI11::CLI11 fmt::fmt
                                         nlohmann_json::nlohmann_json)
+include(cmake/render.cmake)
 
 if(CAPRICCIO_TESTS)
     enable_testing()
