@@ -12,9 +12,11 @@ uniform vec3 u_ambient;
 uniform bool u_shadows;
 uniform mat4 u_world_to_light;
 uniform float u_shadow_texel; // world size of one shadow-map texel
+uniform vec2 u_depth_range;   // near and far clip planes
 in vec3 v_world;
 in vec3 v_normal;
 in vec2 v_uv;
+in float v_depth;
 layout(location = 0) out vec4 o_colour;
 
 float sun_visibility(vec3 n) {
@@ -33,6 +35,7 @@ float sun_visibility(vec3 n) {
 }
 
 void main() {
+    gl_FragDepth = (v_depth - u_depth_range.x) / (u_depth_range.y - u_depth_range.x);
     vec3 view = u_orthographic ? u_forward : v_world - u_eye;
     vec3 n = normalize(v_normal);
     if (dot(n, view) > 0.0)

@@ -140,8 +140,8 @@ void add_render_command(CLI::App& app) {
         }
         settings.lighting.shadows = args->shadows;
         settings.colour_samples = args->samples;
-        settings.progress = [](std::string_view line) {
-            fmt::print("  {}\n", line);
+        settings.progress = [&](std::string_view line) {
+            fmt::print("  {:6.2f} s  {}\n", seconds(), line);
             std::fflush(stdout);
         };
         fmt::print("rendering {}x{}\n", width, height);

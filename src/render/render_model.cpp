@@ -329,6 +329,7 @@ EPix render_model(const Model& model, const RenderSettings& settings) {
         set_vec3(program.uniform("u_eye"), camera.eye());
         set_vec3(program.uniform("u_forward"), forward);
         glUniform1i(program.uniform("u_orthographic"), ortho ? 1 : 0);
+        glUniform2f(program.uniform("u_depth_range"), float(near), float(far));
         const GLint material = program.uniform("u_material");
         const GLint object = program.uniform("u_object");
         for (std::size_t i = 0; i < ranges.size(); ++i) {
@@ -420,6 +421,8 @@ EPix render_model(const Model& model, const RenderSettings& settings) {
         set_vec3(program.uniform("u_eye"), camera.eye());
         set_vec3(program.uniform("u_forward"), forward);
         glUniform1i(program.uniform("u_orthographic"), ortho ? 1 : 0);
+        set_matrix(program.uniform("u_world_to_camera"), camera.world_to_camera());
+        glUniform2f(program.uniform("u_depth_range"), float(near), float(far));
         set_vec3(program.uniform("u_sun_direction"), sun);
         set_rgb(program.uniform("u_sun"), kSun);
         set_rgb(program.uniform("u_ambient"), kAmbient);
