@@ -18,7 +18,7 @@ mkdir -p "$out"
 # A street of the town seen from a first floor window, the cloister from a corner of its
 # arcade, the room from its doorway side: each with the sun where it shows the forms.
 "$cli" render "$models/city.obj" -o "$out/city.epix.exr" --size "$size" \
-    --eye 8,-10,24 --target 70,80,6 --fov 50 --sun 150,35 --shadows
+    --eye -30,-40,60 --target 85,95,0 --fov 45 --sun 150,35 --shadows
 "$cli" render "$models/courtyard.obj" -o "$out/courtyard.epix.exr" --size "$size" \
     --eye 2,6,1.7 --target 26,28,3.5 --fov 62 --sun 210,48 --shadows
 "$cli" render "$models/interior.obj" -o "$out/interior.epix.exr" --size "$size" \

@@ -13,6 +13,19 @@ target_compile_definitions(capriccio_tests PRIVATE
 add_dependencies(capriccio_tests capriccio)
 gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The renderer's tests (render_*_test.cpp) need OpenGL: without a display they skip with a
+# message, so the suite also runs them under Xvfb with Mesa's software renderer.
+target_link_libraries(capriccio_tests PRIVATE capriccio_render)
+add_test(NAME render.xvfb
+         COMMAND xvfb-run -a -s "-screen 0 640x480x24" env LIBGL_ALWAYS_SOFTWARE=1
+                 $<TARGET_FILE:capriccio_tests> --gtest_filter=Render* --gtest_brief=1
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The project's own models rendered as `make run` uses them (scripts/render-samples.sh).
+add_test(NAME render.samples
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render-samples.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(render.xvfb render.samples PROPERTIES
+    LABELS gui RESOURCE_LOCK xvfb TIMEOUT 600)
+
 # Formatting is part of the suite, as STYLE.md asks of CI.
 add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format PROPERTIES LABELS lint)

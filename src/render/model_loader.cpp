@@ -369,10 +369,13 @@ Model load_model(const fs::path& path, const ModelOptions& options) {
                            aiProcess_FindInvalidData | aiProcess_ValidateDataStructure;
     const aiScene* scene = importer.ReadFile(path.string(), flags);
     if (!scene || !scene->mRootNode) {
-        std::string why = importer.GetErrorString();
-        if (why.empty())
-            why = "not a model Assimp can read";
-        throw FormatError(path.string(), "cannot read the model: " + why);
+        const std::string why = importer.GetErrorString();
+        // Assimp refuses a scene whose meshes were all lines or points, or that had none.
+        if (why.find("No meshes") != std::string::npos ||
+            why.find("no meshes") != std::string::npos)
+            throw FormatError(path.string(), "the model has no triangles to render");
+        throw FormatError(path.string(), "cannot read the model: " +
+                                             (why.empty() ? "not a model Assimp can read" : why));
     }
 
     Model model;

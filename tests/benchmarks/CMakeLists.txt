@@ -33,3 +33,9 @@ if(CAPRICCIO_BENCHMARKS_SOURCES)
         target_compile_definitions(capriccio_bench PRIVATE CAPRICCIO_HAVE_OPENCV=0)
     endif()
 endif()
+
+# The renderer's benchmark (render_bench.cpp) reads ../shared/data and needs a display.
+if(TARGET capriccio_bench)
+    target_link_libraries(capriccio_bench PRIVATE capriccio_render)
+    target_compile_definitions(capriccio_bench PRIVATE CAPRICCIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
