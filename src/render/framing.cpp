@@ -73,9 +73,12 @@ Camera model_camera(const Model& model, const std::string& name, int width, int 
     // The stored horizontal angle spans the requested image's width.
     const double tan_x = std::tan(0.5 * it->fov_x_deg * kDegree);
     const double fov_y = 2.0 * std::atan(tan_x * height / width) / kDegree;
+    // Assimp's up vector is not in world space for every format (a 3DS camera keeps its roll
+    // apart, and its up comes out lying on its side): keep it only when it is near the world's
+    // up, else the camera stands level, as architectural views do.
     glm::dvec3 up = it->up;
     const glm::dvec3 forward = glm::normalize(it->target - it->eye);
-    if (glm::length(glm::cross(forward, up)) < 1e-9)
+    if (!(glm::dot(up, kUp) > 0.5) || glm::length(glm::cross(forward, up)) < 1e-9)
         up = std::abs(forward.z) < 0.99 ? kUp : glm::dvec3(0.0, 1.0, 0.0);
     return Camera::look_at(it->eye, it->target, up, fov_y, width, height);
 }

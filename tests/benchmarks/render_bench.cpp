@@ -1,6 +1,7 @@
 // `capriccio render` on Sponza (66,454 triangles, 20 materials, 11 textures) at 1920×1080 with
-// sun shadows: issue 10's target is ≤ 3 s for the whole render (context, upload, three passes,
-// read-back), model loading timed apart. Needs ../shared/data and a display (xvfb-run).
+// sun shadows, down the atrium: issue 10's target is ≤ 3 s for the whole render (context, upload,
+// three passes, read-back), model loading timed apart. Needs ../shared/data and a display
+// (xvfb-run).
 #include "capriccio/render/model.h"
 #include "capriccio/render/render_model.h"
 
@@ -33,8 +34,10 @@ void BM_RenderSponza(benchmark::State& state) {
     }
     const render::Model model = render::load_model(sponza());
     render::RenderSettings s;
-    s.camera = render::model_camera(model, model.cameras.at(0).name, int(state.range(0)),
-                                    int(state.range(1)));
+    // Down the length of the atrium from one end, at the height of the first gallery.
+    const glm::dvec3 lo = model.bounds_min, hi = model.bounds_max, c = 0.5 * (lo + hi);
+    s.camera = Camera::look_at({lo.x + 2, c.y, lo.z + 2}, {hi.x - 2, c.y, c.z}, {0, 0, 1}, 60,
+                               int(state.range(0)), int(state.range(1)));
     s.lighting.shadows = state.range(2) != 0;
     for (auto _ : state)
         benchmark::DoNotOptimize(render::render_model(model, s));
