@@ -26,12 +26,14 @@ float sun_visibility(vec3 n) {
     vec3 p = v_world + n * (1.5 * u_shadow_texel);
     vec4 s = u_world_to_light * vec4(p, 1.0);
     vec3 q = s.xyz / s.w * 0.5 + 0.5;
-    float size = float(textureSize(u_shadow_map, 0).x);
-    float lit = 0.0;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-            lit += texture(u_shadow_map, vec3(q.xy + vec2(dx, dy) / size, q.z));
-    return lit / 9.0;
+    // Four bilinear comparisons half a texel apart: a 3×3 tent filter for the price of four
+    // fetches (the software renderer pays for each one).
+    float h = 0.5 / float(textureSize(u_shadow_map, 0).x);
+    float lit = texture(u_shadow_map, vec3(q.xy + vec2(-h, -h), q.z)) +
+                texture(u_shadow_map, vec3(q.xy + vec2(h, -h), q.z)) +
+                texture(u_shadow_map, vec3(q.xy + vec2(-h, h), q.z)) +
+                texture(u_shadow_map, vec3(q.xy + vec2(h, h), q.z));
+    return 0.25 * lit;
 }
 
 void main() {

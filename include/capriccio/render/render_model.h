@@ -31,7 +31,7 @@ struct RenderSettings {
     /// taken at the pixel centre, exactly.
     int colour_samples = 8;
     /// Shadow map side in texels.
-    int shadow_map_size = 4096;
+    int shadow_map_size = 2048;
     /// Called with a short line per stage ("shadow map", "ids", ...), may be empty.
     std::function<void(std::string_view)> progress;
 };
