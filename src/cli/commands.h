@@ -45,5 +45,6 @@ void add_paste_command(CLI::App& app);
 void add_zbrush_command(CLI::App& app);
 void add_document_command(CLI::App& app); ///< document_command.cpp, with add_recover_command
 void add_recover_command(CLI::App& app);
+void add_render_command(CLI::App& app);
 
 } // namespace capriccio::cli
