@@ -284,7 +284,7 @@ struct SceneEntry {
 /// away to the dome.
 Scene city_aerial(const SampleOptions& o) {
     Scene s = city(o);
-    s.camera = make_camera(o, s.primitives, {-12, -150, 95}, {4, 160, 22}, 36, {-1.3, -0.75, 1.05});
+    s.camera = make_camera(o, s.primitives, {-12, -150, 95}, {4, 160, 40}, 36, {-1.3, -0.75, 1.05});
     return s;
 }
 
