@@ -50,11 +50,21 @@ target_link_libraries(capriccio_core
             nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(capriccio_core PUBLIC GLM_FORCE_XYZW_ONLY)
 
+# Pen tablets: HID report descriptors, pen reports, vendor protocols, and the libusb device layer.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAPRICCIO_LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+file(GLOB CAPRICCIO_TABLET_SOURCES CONFIGURE_DEPENDS src/tablet/*.cpp)
+add_library(capriccio_tablet STATIC ${CAPRICCIO_TABLET_SOURCES})
+target_include_directories(capriccio_tablet PUBLIC include PRIVATE src)
+target_link_libraries(capriccio_tablet PUBLIC capriccio_core Threads::Threads
+                                       PRIVATE capriccio_options PkgConfig::CAPRICCIO_LIBUSB fmt::fmt)
+
 # The command-line tool.
 file(GLOB CAPRICCIO_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(capriccio ${CAPRICCIO_CLI_SOURCES})
 target_link_libraries(capriccio PRIVATE capriccio_core capriccio_options CLI11::CLI11 fmt::fmt
                                         nlohmann_json::nlohmann_json)
+target_link_libraries(capriccio PRIVATE capriccio_tablet)
 
 if(CAPRICCIO_TESTS)
     enable_testing()

@@ -49,6 +49,7 @@ target_compile_definitions(capriccio_app_lib PUBLIC GLFW_INCLUDE_NONE
 target_link_libraries(capriccio_app_lib
     PUBLIC capriccio_core glfw OpenGL::GL PkgConfig::CAPRICCIO_IMGUI
     PRIVATE capriccio_options OpenImageIO::OpenImageIO fmt::fmt)
+target_link_libraries(capriccio_app_lib PUBLIC capriccio_tablet)
 
 add_executable(capriccio-app ${PROJECT_SOURCE_DIR}/src/app/main.cpp)
 target_link_libraries(capriccio-app PRIVATE capriccio_app_lib capriccio_options CLI11::CLI11)

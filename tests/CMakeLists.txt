@@ -11,6 +11,7 @@ target_compile_definitions(capriccio_tests PRIVATE
     CAPRICCIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CAPRICCIO_CLI="$<TARGET_FILE:capriccio>")
 add_dependencies(capriccio_tests capriccio)
+target_link_libraries(capriccio_tests PRIVATE capriccio_tablet)
 gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Formatting is part of the suite, as STYLE.md asks of CI.

@@ -39,5 +39,6 @@ void add_textures_command(CLI::App& app);
 void add_cutouts_command(CLI::App& app);
 void add_paste_command(CLI::App& app);
 void add_zbrush_command(CLI::App& app);
+void add_tablets_command(CLI::App& app);
 
 } // namespace capriccio::cli
