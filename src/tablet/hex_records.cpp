@@ -78,15 +78,18 @@ struct DumpHeader {
 std::optional<DumpHeader> dump_header(const std::vector<std::string_view>& tokens) {
     if (tokens.empty())
         return std::nullopt;
+    // "bus:dev:iface:KIND"; some recordings lost the leading fields ("000:DESCRIPTOR").
     const std::string_view t = tokens[0];
-    const std::size_t c1 = t.find(':'), c2 = t.find(':', c1 + 1), c3 = t.find(':', c2 + 1);
-    if (c1 == t.npos || c2 == t.npos || c3 == t.npos || c3 + 1 >= t.size())
+    const std::size_t last = t.rfind(':');
+    if (last == t.npos || last + 1 >= t.size())
         return std::nullopt;
     DumpHeader h;
-    h.kind = t.substr(c3 + 1);
+    h.kind = t.substr(last + 1);
     if (h.kind != "STREAM" && h.kind != "DESCRIPTOR")
         return std::nullopt;
-    const std::string_view iface = t.substr(c2 + 1, c3 - c2 - 1);
+    const std::size_t before = t.rfind(':', last - 1 < t.size() ? last - 1 : 0);
+    const std::string_view iface =
+        before == t.npos || last == 0 ? t.substr(0, last) : t.substr(before + 1, last - before - 1);
     std::from_chars(iface.data(), iface.data() + iface.size(), h.interface);
     if (tokens.size() > 1)
         h.time = number(tokens[1]);
