@@ -89,6 +89,10 @@ void App::frame() {
 
 void App::run_frame(bool capture) {
     glfwPollEvents();
+    for (const Command& c : m_tablet.pump(m_input, m_window.size()))
+        execute(c);
+    if (auto message = m_tablet.take_message())
+        set_status(*message, false);
     poll_jobs();
     const glm::dvec2 window = m_window.size();
     const glm::ivec2 framebuffer = m_window.framebuffer_size();

@@ -15,6 +15,7 @@
 #include "input_event.h"
 #include "panels.h"
 #include "screenshot.h"
+#include "tablet_input.h"
 #include "tool_controller.h"
 #include "ui_state.h"
 #include "view_transform.h"
@@ -109,6 +110,7 @@ private:
     Layout m_layout;
     DocumentPainter m_painter{m_ui.brush};
     ToolController m_tools{m_view, m_painter};
+    TabletInput m_tablet; ///< pens push into m_input, as the mouse does
 
     std::shared_ptr<Document> m_document;
     DocumentSource m_source;

@@ -37,6 +37,7 @@ struct InputEvent {
     std::vector<std::string> paths{};       ///< Drop: files dropped on the window
     bool focused = true;                    ///< Focus
     double time = 0;                        ///< seconds since GLFW started
+    float pressure = 1; ///< CursorMove, MouseButton: a pen's pressure 0..1 (a mouse: 1)
 };
 
 /// What the events so far say about the mouse, for Dear ImGui (which is fed the same state, so

@@ -51,8 +51,9 @@ void ToolController::release_all() {
 
 paint::StrokeSample ToolController::sample_at(const InputEvent& e) const noexcept {
     const glm::dvec2 p = m_view.screen_to_image(e.cursor);
-    // A mouse has no pressure: full pressure, so pressure curves give their 1.0 value.
-    return {.x = float(p.x), .y = float(p.y), .pressure = 1, .time = e.time - m_stroke_start};
+    // A mouse's events carry full pressure (curves give their 1.0 value); a pen's its own.
+    return {
+        .x = float(p.x), .y = float(p.y), .pressure = e.pressure, .time = e.time - m_stroke_start};
 }
 
 void ToolController::on_button(const InputEvent& e, const UiCapture& capture) {
