@@ -72,10 +72,11 @@ void TabletService::open_device(const TabletDeviceInfo& device) {
                     m_messages.push_back("Tablet unplugged: " + describe(d) + ".");
                 },
         };
-        auto reader = std::make_unique<TabletReader>(std::move(t), std::move(callbacks), m_clock);
+        // Under the lock, so that the reader's first callbacks (an unplug at once) find it.
         std::lock_guard lock(m_mutex);
+        m_readers[info.id()] =
+            std::make_unique<TabletReader>(std::move(t), std::move(callbacks), m_clock);
         m_capabilities[info.id()] = caps;
-        m_readers[info.id()] = std::move(reader);
         m_messages.push_back(fmt::format("Tablet in use: {}, pressure 0..{}{}.", describe(info),
                                          caps.pressure_max, caps.tilt ? ", tilt" : ""));
     } catch (const TabletOpenError& e) {

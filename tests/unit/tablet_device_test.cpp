@@ -273,5 +273,46 @@ TEST(TabletDevice, HotPluggedTabletStreamsSamples) {
     EXPECT_NE(all_messages(service).at(0).find("Tablet in use"), std::string::npos);
 }
 
+/// A bus whose tablet is unplugged during a stroke.
+class UnplugBus final : public TabletBus {
+public:
+    std::vector<TabletDeviceInfo> scan() override {
+        return {{.vid = 0x056A, .pid = 0x0061, .bus = 1, .address = 5, .name = "PenPartner"}};
+    }
+    OpenedTablet open(const TabletDeviceInfo& d) override {
+        OpenedTablet t = opened({{ReadStatus::Report, report(true, true, 500, 500, 800)},
+                                 {ReadStatus::Disconnected, {}}},
+                                true);
+        t.info = d;
+        return t;
+    }
+    bool watch(std::function<void(const TabletDeviceInfo&)>) override { return false; }
+};
+
+TEST(TabletDevice, ServiceEndsTheStrokeAndForgetsAnUnpluggedTablet) {
+    TabletService service(std::make_unique<UnplugBus>());
+    service.start();
+    std::vector<TabletSample> got;
+    for (int i = 0; i < 1000 && got.size() < 2; ++i) {
+        for (TabletSample& s : service.take_samples())
+            got.push_back(s);
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    ASSERT_EQ(got.size(), 2u);
+    EXPECT_TRUE(got[0].sample.tip);
+    EXPECT_TRUE(got[1].sample.unplugged);
+    EXPECT_FALSE(got[1].sample.tip);
+    std::vector<std::string> messages;
+    for (int i = 0; i < 1000 && !service.active().empty(); ++i) {
+        service.take_samples(); // joins the finished reader
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    EXPECT_TRUE(service.active().empty());
+    messages = all_messages(service);
+    ASSERT_EQ(messages.size(), 2u);
+    EXPECT_NE(messages[0].find("Tablet in use"), std::string::npos);
+    EXPECT_NE(messages[1].find("unplugged"), std::string::npos);
+}
+
 } // namespace
 } // namespace capriccio::tablet
