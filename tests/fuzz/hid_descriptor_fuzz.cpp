@@ -7,6 +7,7 @@
 #include "capriccio/tablet/pen_decoder.h"
 #include "capriccio/tablet/tablet_quirks.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
