@@ -31,6 +31,7 @@ test: build
 
 gallery: build
 	bash scripts/make-gallery.sh $(BUILD_DIR)
+	bash scripts/make-walkthrough.sh $(BUILD_DIR)
 
 format:
 	clang-format -i $$(find include src tests -name '*.cpp' -o -name '*.h')

@@ -235,11 +235,14 @@ std::vector<Operation> place_recipe(const Recipe& recipe, const Document& target
 
 void apply_recipe(const Recipe& recipe, Document& target, RecipeAnchor anchor,
                   const std::function<void(std::size_t, std::size_t)>& progress) {
-    const std::vector<Operation> ops = place_recipe(recipe, target, anchor);
-    for (std::size_t i = 0; i < ops.size(); ++i) {
-        target.apply(ops[i]);
+    // Each step is placed on the document as the steps before it left it: a fill locked to a
+    // cut-out's material finds the cut-out an earlier step placed.
+    Recipe one{.width = recipe.width, .height = recipe.height, .steps = {RecipeStep{}}};
+    for (std::size_t i = 0; i < recipe.steps.size(); ++i) {
+        one.steps[0] = recipe.steps[i];
+        target.apply(place_recipe(one, target, anchor).front());
         if (progress)
-            progress(i + 1, ops.size());
+            progress(i + 1, recipe.steps.size());
     }
 }
 
