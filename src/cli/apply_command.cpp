@@ -2,6 +2,7 @@
 // sequence of frames (`frame.%04d.epix.exr` → `out.%04d.png`).
 #include "capriccio/core/error.h"
 #include "capriccio/document/document.h"
+#include "capriccio/document/document_file.h"
 #include "capriccio/document/document_geometry.h"
 #include "capriccio/document/recipe.h"
 #include "capriccio/io/epix_file.h"
@@ -52,11 +53,12 @@ void add_apply_command(CLI::App& app) {
     };
     auto args = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand("apply", "Replay a recipe on an image or a sequence");
-    c->add_option("input", args->input, "An image with depth, or a pattern frame.%04d.epix.exr")
+    c->add_option("input", args->input,
+                  "An image with depth, a document (.capriccio), or a pattern frame.%04d.epix.exr")
         ->required();
     c->add_option("recipe", args->recipe, "The recipe (.json)")->required();
     c->add_option("-o,--output", args->output,
-                  "PNG/JPEG/TIFF or .epix.exr (a pattern for sequences)")
+                  "PNG/JPEG/TIFF, .epix.exr or .capriccio (a pattern for sequences)")
         ->required();
     c->add_option("--anchor", args->anchor,
                   "image: strokes by position, fills by material name (the same view); world: "
@@ -74,8 +76,15 @@ void add_apply_command(CLI::App& app) {
             fmt::print(stderr, "warning: {}\n", w);
         const LoadOptions options = args->load.finish();
         auto run = [&](const std::string& in, const std::string& out) {
-            Document doc(load_epix(in, options));
-            attach_geometry(doc);
+            // A document goes on from its history; an image starts one.
+            std::unique_ptr<Document> opened;
+            if (is_document_file(in)) {
+                opened = open_document(in);
+            } else {
+                opened = std::make_unique<Document>(load_epix(in, options));
+                attach_geometry(*opened);
+            }
+            Document& doc = *opened;
             apply_recipe(recipe, doc, anchor, [&](std::size_t done, std::size_t total) {
                 show_progress(std::filesystem::path(in).filename().string(), done, total);
             });

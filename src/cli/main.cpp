@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
     capriccio::cli::add_cutouts_command(app);
     capriccio::cli::add_paste_command(app);
     capriccio::cli::add_zbrush_command(app);
+    capriccio::cli::add_document_command(app);
+    capriccio::cli::add_recover_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

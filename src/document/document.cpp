@@ -306,6 +306,20 @@ std::vector<Operation> Document::operations() const {
     return ops;
 }
 
+std::vector<Operation> Document::undone_operations() const {
+    std::vector<Operation> ops;
+    for (std::size_t i = m_cursor; i < m_entries.size(); ++i)
+        ops.push_back(m_entries[i].op);
+    return ops;
+}
+
+std::vector<std::string> Document::checkpoint_names() const {
+    std::vector<std::string> names;
+    for (const auto& [name, plane] : m_checkpoints)
+        names.push_back(name);
+    return names;
+}
+
 Document Document::replayed() const {
     Document doc(m_input, m_settings);
     doc.m_plane_ids = m_plane_ids;

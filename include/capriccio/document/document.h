@@ -86,10 +86,14 @@ public:
     /// The operations that made the canvas from the input, in order (dropped undo data does not
     /// drop them).
     std::vector<Operation> operations() const;
+    /// The undone operations redo() would apply again, the next one first.
+    std::vector<Operation> undone_operations() const;
     /// A new document with the same input, ids and settings, replaying operations().
     Document replayed() const;
     /// The named checkpoint's canvas, or null.
     const Plane<Rgba>* checkpoint(const std::string& name) const;
+    /// The checkpoints' names, sorted.
+    std::vector<std::string> checkpoint_names() const;
     /// Bytes the undo history holds (tiles and replaced checkpoints).
     std::size_t history_bytes() const noexcept { return m_history_bytes; }
 
