@@ -24,6 +24,7 @@ if(CAPRICCIO_BENCHMARKS_SOURCES)
     target_include_directories(capriccio_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
     target_link_libraries(capriccio_bench PRIVATE capriccio_core capriccio_options
                                                   benchmark::benchmark_main)
+    target_link_libraries(capriccio_bench PRIVATE OpenImageIO::OpenImageIO) # document_bench's peer
     if(OpenCV_FOUND)
         target_include_directories(capriccio_bench SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
         target_link_libraries(capriccio_bench PRIVATE ${CAPRICCIO_OPENCV_LIBS})

@@ -213,7 +213,8 @@ TEST(DocumentFile, BrokenHostileAndTruncatedFilesGiveOneLine) {
     }
     EXPECT_THROW(open_document(dir / "absent.capriccio"), FileError);
     EXPECT_TRUE(is_document_file(good));
-    EXPECT_FALSE(is_document_file(dir / "bad.capriccio")); // the last case: half a file
+    write_bytes(dir / "half.capriccio", bytes.substr(0, bytes.size() / 2));
+    EXPECT_FALSE(is_document_file(dir / "half.capriccio"));
     EXPECT_EQ(read_bytes(good), bytes) << "reading never writes";
 }
 
