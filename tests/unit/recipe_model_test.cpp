@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 using namespace capriccio;
@@ -80,8 +81,9 @@ void expect_same_model(const Document& a, const Document& b) {
     EXPECT_TRUE(a.material() == b.material());
     EXPECT_TRUE(a.materials() == b.materials());
     ASSERT_EQ(a.normal().has_value(), b.normal().has_value());
-    if (a.normal())
+    if (a.normal()) {
         EXPECT_TRUE(*a.normal() == *b.normal());
+    }
 }
 
 std::string read_all(const std::filesystem::path& p) {
