@@ -9,18 +9,32 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(CAPRICCIO_WERROR "Treat warnings as errors (CI)" OFF)
 option(CAPRICCIO_TESTS "Build the test suite" ON)
 option(CAPRICCIO_BENCHMARKS "Build the benchmarks" OFF)
+option(CAPRICCIO_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan)" OFF)
+option(CAPRICCIO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; preset fuzz)" OFF)
+
+# Every target of the sanitizer build is instrumented; a report stops the test that made it.
+# With CAPRICCIO_FUZZ the code also carries libFuzzer's coverage counters (the sanitizer runtime
+# gives them a default home), so one clang build runs both the suite and the fuzz targets.
+if(CAPRICCIO_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+if(CAPRICCIO_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # -fno-math-errno lets per-pixel loops vectorise (see ARCHITECTURE.md, "Kernels the compiler
 # can vectorise"); GCC's -O2 cost model ("very cheap") refuses row loops of unknown length, so
-# the dynamic model is asked for everywhere. Measured on the paint kernels: a locked dab went
-# from 44 to 15 us. The shipped binary keeps the x86-64 baseline (no -march).
+# the dynamic model is asked for everywhere (GCC only: clang has no such flag). Measured on the
+# paint kernels: a locked dab went from 44 to 15 us. The shipped binary keeps the x86-64 baseline (no -march).
 # Designated initialisers that leave members at their defaults are the style (effect and
 # parameter declarations), so -Wextra's missing-field-initializers is turned off.
 add_library(capriccio_options INTERFACE)
 target_compile_options(capriccio_options INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     -Wno-missing-field-initializers -fno-math-errno
-    -ftree-vectorize -fvect-cost-model=dynamic
+    -ftree-vectorize $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>
     $<$<BOOL:${CAPRICCIO_WERROR}>:-Werror>)
 target_compile_definitions(capriccio_options INTERFACE CAPRICCIO_VERSION="${PROJECT_VERSION}")
 
@@ -61,3 +75,6 @@ if(CAPRICCIO_TESTS)
     add_subdirectory(tests)
 endif()
 include(cmake/app.cmake)
+if(CAPRICCIO_FUZZ)
+    add_subdirectory(tests/fuzz)
+endif()

@@ -5,7 +5,7 @@ PRESET ?= $(if $(CI),ci,default)
 BUILD_DIR := $(if $(filter ci,$(PRESET)),build-ci,$(if $(filter debug,$(PRESET)),build-debug,build))
 SAMPLE := $(BUILD_DIR)/samples/city.epix.exr
 
-.PHONY: deps configure build run test gallery format clean
+.PHONY: deps configure build run test test-asan fuzz fuzz-smoke gallery format clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -28,6 +28,26 @@ run: build $(SAMPLE)
 
 test: build
 	ctest --preset $(PRESET) -j2
+	$(if $(CI),$(MAKE) --no-print-directory test-asan fuzz-smoke)
+
+# CI's second pass of the suite: AddressSanitizer + UndefinedBehaviorSanitizer, zero reports
+# (options in CMakePresets.json, leak suppressions in tests/sanitizers/lsan.supp).
+test-asan:
+	cmake --preset asan
+	cmake --build --preset asan
+	ctest --preset asan -j2
+
+# Runs every fuzz target for FUZZ_SECONDS (corpora under build-fuzz/corpus); CI runs each for a
+# few seconds (fuzz-smoke). See docs/reliability.md.
+FUZZ_SECONDS ?= 60
+fuzz:
+	cmake --preset fuzz
+	cmake --build --preset fuzz
+	bash scripts/fuzz.sh build-fuzz/tests/fuzz build-fuzz/corpus $(FUZZ_SECONDS)
+
+# The fuzz targets of the sanitizer build (built by test-asan), a few seconds each.
+fuzz-smoke:
+	bash scripts/fuzz.sh build-asan/tests/fuzz build-fuzz/corpus $(or $(FUZZ_SMOKE_SECONDS),5)
 
 gallery: build
 	bash scripts/make-gallery.sh $(BUILD_DIR)
@@ -36,4 +56,4 @@ format:
 	clang-format -i $$(find include src tests -name '*.cpp' -o -name '*.h')
 
 clean:
-	rm -rf build build-ci build-debug
+	rm -rf build build-ci build-debug build-asan build-fuzz

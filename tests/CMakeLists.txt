@@ -3,7 +3,8 @@ include(GoogleTest)
 
 # Unit tests: one binary for the whole suite, each test file one concept.
 file(GLOB CAPRICCIO_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
-add_executable(capriccio_tests ${CAPRICCIO_UNIT_TESTS})
+# The fuzz targets' entry functions, so that tests/fuzz/regressions is replayed by the unit tests.
+add_executable(capriccio_tests ${CAPRICCIO_UNIT_TESTS} fuzz/fuzz_entries.cpp)
 target_include_directories(capriccio_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(capriccio_tests PRIVATE capriccio_core capriccio_options GTest::gtest_main
                                               OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
@@ -17,4 +18,7 @@ gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60
 add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
 set_tests_properties(format PROPERTIES LABELS lint)
 
-add_subdirectory(benchmarks)
+# The sanitizer build leaves the benchmarks out: ctest does not run them, and they take long to build.
+if(NOT CAPRICCIO_SANITIZE)
+    add_subdirectory(benchmarks)
+endif()

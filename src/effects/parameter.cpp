@@ -118,7 +118,8 @@ EffectParams resolve_params(std::string_view effect, const std::vector<ParamSpec
                             const EffectParams& given) {
     for (const auto& [key, value] : given.values())
         if (std::none_of(specs.begin(), specs.end(),
-                         [&](const ParamSpec& s) { return s.key == key; }))
+                         // An init-capture: clang before 16 cannot capture a binding.
+                         [&name = key](const ParamSpec& s) { return s.key == name; }))
             throw ParameterError(fmt::format("{}: no parameter '{}'", effect, key));
     EffectParams out;
     for (const ParamSpec& spec : specs) {

@@ -1,6 +1,7 @@
 #include "io/exr_reader.h"
 
 #include "capriccio/core/error.h"
+#include "capriccio/core/pixel_budget.h"
 #include "io/import_support.h"
 
 #include <algorithm>
@@ -42,8 +43,9 @@ ExrReader::ExrReader(const std::filesystem::path& path) : m_path(path) {
             m_width = s.full_width;
             m_height = s.full_height;
         }
-        check_image_size(s.width, s.height,
-                         p + " (data window of part " + std::to_string(part) + ")");
+        // Every channel of a part is decoded at once, as float: its size is checked first.
+        check_decoded_size(s.width, s.height, s.nchannels,
+                           p + " (data window of part " + std::to_string(part) + ")");
         if (s.depth > 1 || s.deep)
             throw FormatError(p, "deep or volume OpenEXR files are not supported");
         m_specs.push_back(s);

@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace capriccio {
@@ -18,16 +19,38 @@ std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
     return path.string() + ".tmp-" + std::to_string(rd()) + path.extension().string();
 }
 
+namespace {
+
+/// Flushes `path` (a file or a folder) to the disk; the errno of the failure, or 0.
+int sync_to_disk(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return errno;
+    const int error = ::fsync(fd) == 0 ? 0 : errno;
+    ::close(fd);
+    return error;
+}
+
+} // namespace
+
 void commit_temporary(const std::filesystem::path& temporary, const std::filesystem::path& path,
                       bool written, const std::string& what, const std::string& error) {
+    // The new bytes reach the disk before the name moves to them, so that a system crash just
+    // after the rename cannot leave an empty file where the old one was.
+    const int sync_error = written ? sync_to_disk(temporary) : 0;
     std::error_code ec;
-    if (written)
+    if (written && sync_error == 0)
         std::filesystem::rename(temporary, path, ec);
-    if (!written || ec) {
+    if (!written || sync_error != 0 || ec) {
         std::error_code ignored;
         std::filesystem::remove(temporary, ignored);
-        throw FileError(path.string(), what + " (" + (written ? ec.message() : error) + ")");
+        const std::string reason = !written          ? error
+                                   : sync_error != 0 ? std::strerror(sync_error)
+                                                     : ec.message();
+        throw FileError(path.string(), what + " (" + reason + ")");
     }
+    const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+    (void)sync_to_disk(folder); // the rename itself; the file is whole either way
 }
 
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text) {

@@ -1,6 +1,7 @@
 #include "io/image_depth_import.h"
 
 #include "capriccio/core/error.h"
+#include "capriccio/core/pixel_budget.h"
 #include "io/exr_reader.h"
 #include "io/import_support.h"
 #include "io/intrinsics_json.h"
@@ -128,7 +129,7 @@ PixelFile::PixelFile(const std::filesystem::path& path, const std::string& role)
         throw FormatError(m_path, "the " + role + " is not an image OpenImageIO can read (" +
                                       one_line(OIIO::geterror()) + ")");
     m_spec = m_input->spec();
-    check_image_size(m_spec.width, m_spec.height, m_path);
+    check_decoded_size(m_spec.width, m_spec.height, m_spec.nchannels, m_path);
     if (m_spec.depth > 1 || m_spec.deep)
         throw FormatError(m_path, "deep or volume images are not supported");
     if (m_spec.nchannels < 1)
