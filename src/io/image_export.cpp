@@ -4,10 +4,12 @@
 
 #include "capriccio/core/error.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string_view>
 #include <system_error>
 
 namespace capriccio {
@@ -41,16 +43,28 @@ void save_display_image(const Plane<Rgba>& colour, const std::filesystem::path& 
             out[2] = to_byte(p.b + paper);
         }
     }
-    const std::string tmp = temporary_sibling(path).string();
     auto out = OIIO::ImageOutput::create(path.string());
     if (!out)
         throw FileError(path.string(), "no writer for this file type (" + OIIO::geterror() + ")");
     OIIO::ImageSpec spec(w, h, nc, OIIO::TypeDesc::UINT8);
+    // Encoded in memory, then written with every write checked: OpenImageIO's PNG writer does
+    // not report a failed write, so on a full disk a truncated picture would replace the old one.
+    std::vector<unsigned char> encoded;
+    OIIO::Filesystem::IOVecOutput proxy(encoded);
+    const bool in_memory = out->supports("ioproxy") && out->set_ioproxy(&proxy);
+    const std::string tmp = in_memory ? path.string() : temporary_sibling(path).string();
     bool ok = out->open(tmp, spec) && out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
     ok = out->close() && ok;
     const std::string error = out->geterror();
     out.reset();
-    commit_temporary(tmp, path, ok, "cannot write the image", error);
+    if (!in_memory) {
+        commit_temporary(tmp, path, ok, "cannot write the image", error);
+        return;
+    }
+    if (!ok)
+        throw FileError(path.string(), "cannot encode the image (" + error + ")");
+    write_text_file_atomically(
+        path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 } // namespace capriccio

@@ -18,8 +18,8 @@ std::filesystem::path temporary_sibling(const std::filesystem::path& path);
 void commit_temporary(const std::filesystem::path& temporary, const std::filesystem::path& path,
                       bool written, const std::string& what, const std::string& error);
 
-/// Writes `text` to `path` through a temporary sibling, flushed before the rename. Throws
-/// FileError (and leaves no temporary behind) when it cannot.
+/// Writes `text` (any bytes) to `path` through a temporary sibling, flushed before the rename.
+/// Throws FileError (and leaves no temporary behind) when it cannot.
 void write_text_file_atomically(const std::filesystem::path& path, std::string_view text);
 
 /// The whole of a text file (a palette, a recipe). Throws FileError when it cannot be read and
