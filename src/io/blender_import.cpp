@@ -83,7 +83,10 @@ Camera sidecar_camera(const Sidecar& s, int width, int height) {
     const std::string where = s.path.string();
     try {
         const json& res = s.doc.at("resolution");
-        const int sw = res.at(0).get<int>(), sh = res.at(1).get<int>();
+        // Checked before converting: a float beyond int's range would be undefined behaviour.
+        if (!res.at(0).is_number_integer() || !res.at(1).is_number_integer())
+            throw std::invalid_argument("resolution must be two integers");
+        const long long sw = res.at(0).get<long long>(), sh = res.at(1).get<long long>();
         if (sw != width || sh != height)
             throw FormatError(where, "camera sidecar is for a " + std::to_string(sw) + "x" +
                                          std::to_string(sh) + " image but the EXR is " +
@@ -118,8 +121,12 @@ std::map<std::uint32_t, std::string> sidecar_names(const std::optional<Sidecar>&
     if (!s || !s->doc.contains(key))
         return names;
     try {
-        for (const auto& [name, index] : s->doc.at(key).items())
+        for (const auto& [name, index] : s->doc.at(key).items()) {
+            if (!index.is_number_unsigned() || index.get<std::uint64_t>() > UINT32_MAX)
+                throw FormatError(s->path.string(), std::string("sidecar '") + key + "': \"" +
+                                                        name + "\" is not a pass index");
             names[index.get<std::uint32_t>()] = name;
+        }
     } catch (const json::exception& e) {
         throw FormatError(s->path.string(), std::string("sidecar '") + key +
                                                 "' must map names to pass indices: " + e.what());

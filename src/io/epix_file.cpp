@@ -87,7 +87,9 @@ json table_json(const IdTable& t) {
 IdTable table_from_json(const json& a) {
     IdTable t;
     for (const json& j : a) {
-        if (j.at("id").get<std::uint32_t>() != t.size() + 1)
+        // Checked as JSON first: converting a float or a negative number would be undefined.
+        const json& id = j.at("id");
+        if (!id.is_number_unsigned() || id.get<std::uint64_t>() != std::uint64_t(t.size()) + 1)
             throw std::invalid_argument("ids must be dense and in order from 1");
         std::optional<Rgb> colour;
         if (j.contains("colour")) {

@@ -102,6 +102,10 @@ void require(bool ok, const char* what) {
 
 } // namespace
 
+void initialize_fuzzer() {
+    OIIO::attribute("try_all_readers", 0);
+}
+
 std::int64_t prepare() {
     (void)scratch();
     return set_image_pixel_limit(kFuzzPixelLimit);

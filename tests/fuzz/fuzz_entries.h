@@ -20,6 +20,11 @@ using Bytes = std::span<const std::uint8_t>;
 /// 2 GiB, less than the largest image; the limit path itself is what is exercised.
 inline constexpr std::int64_t kFuzzPixelLimit = std::int64_t{2048} * 2048;
 
+/// Once per fuzzer process (LLVMFuzzerInitialize): OpenImageIO tries only the reader its file
+/// name implies. By default, a file its reader refuses is offered to every format plugin (RAW,
+/// video, ...), which takes seconds per input and is not how Capriccio's readers are reached.
+void initialize_fuzzer();
+
 /// Lowers the pixel limit to kFuzzPixelLimit and creates the scratch folder; returns the
 /// previous limit. Every entry calls it.
 std::int64_t prepare();
