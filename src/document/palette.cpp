@@ -50,6 +50,8 @@ PaletteRead parse_palette(const std::string& text, const std::string& source) {
         j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
         throw FormatError(source, fmt::format("not valid JSON (byte {})", e.byte));
+    } catch (const nlohmann::json::exception& e) { // a number beyond a double (out_of_range 406)
+        throw FormatError(source, fmt::format("not valid JSON ({})", e.what()));
     }
     if (!j.is_object() || !j.contains("capriccio_palette"))
         r.fail("", "not a Capriccio palette (no \"capriccio_palette\" version)");

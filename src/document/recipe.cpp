@@ -374,6 +374,8 @@ Recipe parse_recipe(const std::string& text, const std::string& source,
         j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
         throw FormatError(source, fmt::format("not valid JSON (byte {})", e.byte));
+    } catch (const nlohmann::json::exception& e) { // a number beyond a double (out_of_range 406)
+        throw FormatError(source, fmt::format("not valid JSON ({})", e.what()));
     }
     if (!j.is_object() || !j.contains("capriccio_recipe"))
         r.fail("", "not a Capriccio recipe (no \"capriccio_recipe\" version)");
