@@ -5,7 +5,7 @@
 # EXRs cut down by oiiotool to a corner that keeps their channels and headers), and the kept
 # crash inputs of tests/fuzz/regressions. A crash is saved as CORPUS_ROOT/../artifacts/<target>-*
 # and fails the run. Writes CORPUS_ROOT/../fuzz-report.txt: executions and corpus size per target.
-#   scripts/fuzz.sh BIN_DIR CORPUS_ROOT SECONDS
+#   scripts/fuzz.sh BIN_DIR CORPUS_ROOT SECONDS     (FUZZ_TARGETS="epix palette" runs only those)
 set -uo pipefail
 bin_dir=$1 corpus_root=$2 seconds=$3
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -53,6 +53,9 @@ printf '%-22s %12s %10s %12s %s\n' target executions corpus corpus_kb result | t
 for fuzzer in "$bin_dir"/*_fuzz; do
     [ -x "$fuzzer" ] || continue
     name=$(basename "$fuzzer" _fuzz)
+    if [ -n "${FUZZ_TARGETS:-}" ] && [[ " $FUZZ_TARGETS " != *" $name "* ]]; then
+        continue
+    fi
     mkdir -p "$corpus_root/$name"
     dirs=("$corpus_root/$name")
     [ -d "$root/tests/fuzz/regressions/$name" ] && dirs+=("$root/tests/fuzz/regressions/$name")

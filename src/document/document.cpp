@@ -13,6 +13,16 @@
 namespace capriccio {
 namespace {
 
+/// The pixel column or row of an image coordinate; far outside any image (a recipe may say
+/// 1e12) it stays far outside instead of overflowing int, which is undefined.
+int pixel_of(float v) noexcept {
+    return int(std::clamp(v, -1.0e9f, 1.0e9f));
+}
+
+} // namespace
+
+namespace {
+
 void check_ids(const std::optional<Plane<std::uint32_t>>& ids, const EPix& input,
                const char* what) {
     if (ids && (ids->width() != input.width() || ids->height() != input.height()))
@@ -175,18 +185,18 @@ void Document::run(const Operation& op, Entry& entry) {
     const paint::LockSources sources = lock_sources();
     // Capture the locks before recording anything, so a missing source leaves no trace.
     (void)paint::capture_lock(op.paint.locks, sources,
-                              int(op.kind == OperationKind::Fill ? op.fill_x
-                                  : op.samples.empty()           ? 0.0f
-                                                                 : op.samples.front().x),
-                              int(op.kind == OperationKind::Fill ? op.fill_y
-                                  : op.samples.empty()           ? 0.0f
-                                                                 : op.samples.front().y));
+                              pixel_of(op.kind == OperationKind::Fill ? op.fill_x
+                                       : op.samples.empty()           ? 0.0f
+                                                                      : op.samples.front().x),
+                              pixel_of(op.kind == OperationKind::Fill ? op.fill_y
+                                       : op.samples.empty()           ? 0.0f
+                                                                      : op.samples.front().y));
     Plane<float>& alpha = accumulate ? m_accumulation : m_scratch;
     paint::CanvasSurface surface(m_input, sources, m_canvas, alpha, source, op.paint, &recorder);
     if (op.kind == OperationKind::Stroke)
         paint::paint_stroke(surface, op.brush, op.samples, op.seed);
     else
-        surface.fill(int(op.fill_x), int(op.fill_y), op.fill_opacity, m_settings.threads);
+        surface.fill(pixel_of(op.fill_x), pixel_of(op.fill_y), op.fill_opacity, m_settings.threads);
     if (!accumulate) // keep the scratch alpha zero between operations
         for (int index : recorder.touched_tiles()) {
             const Rect t = recorder.tile_rect(index);
