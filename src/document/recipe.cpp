@@ -16,6 +16,8 @@ using json_codec::path;
 
 constexpr int kRecipeVersion = 1;
 constexpr std::uintmax_t kMaxRecipeBytes = std::uintmax_t(512) << 20;
+/// The largest |x| or |y| of a recorded pixel: 300 times the largest image side.
+constexpr double kMaxPixelCoordinate = 1e7;
 
 std::optional<glm::dvec3> world_at(const Document& d, float fx, float fy) {
     const int x = int(std::floor(fx)), y = int(std::floor(fy));
@@ -244,8 +246,9 @@ RecipeStep step_from_json(const json_codec::Reader& r, const nlohmann::json& j,
             r.fail(path(where, "at"), "expected the fill's pixel [x, y]");
         op.fill_x = (*at)[0].get<float>();
         op.fill_y = (*at)[1].get<float>();
-        if (!std::isfinite(op.fill_x) || !std::isfinite(op.fill_y))
-            r.fail(path(where, "at"), "the fill's pixel must be finite");
+        if (!(std::abs(op.fill_x) <= kMaxPixelCoordinate) ||
+            !(std::abs(op.fill_y) <= kMaxPixelCoordinate))
+            r.fail(path(where, "at"), "the fill's pixel must be finite and within ±1e7");
         op.fill_opacity = float(r.number(j, "opacity", where, 1, 0, 1));
         s.fill_world = point_from_json(r, j.value("world", nlohmann::json()), path(where, "world"));
         s.fill_material = r.text(j, "material", where, "");
@@ -271,6 +274,9 @@ RecipeStep step_from_json(const json_codec::Reader& r, const nlohmann::json& j,
         }
         if (v[2] < 0 || v[2] > 1)
             r.fail(sw, "pressure must be in [0, 1]");
+        // Far beyond any image, and small enough that every pixel computed from it fits an int.
+        if (std::abs(v[0]) > kMaxPixelCoordinate || std::abs(v[1]) > kMaxPixelCoordinate)
+            r.fail(sw, "x and y must be within ±1e7 pixels");
         paint::StrokeSample sample{.x = float(v[0]),
                                    .y = float(v[1]),
                                    .pressure = float(v[2]),
