@@ -5,7 +5,7 @@ PRESET ?= $(if $(CI),ci,default)
 BUILD_DIR := $(if $(filter ci,$(PRESET)),build-ci,$(if $(filter debug,$(PRESET)),build-debug,build))
 SAMPLE := $(BUILD_DIR)/samples/city.epix.exr
 
-.PHONY: deps configure build run test gallery format clean
+.PHONY: deps configure build run test test-asan fuzz fuzz-smoke gallery format clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -26,8 +26,30 @@ run: build $(SAMPLE)
 	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then $(BUILD_DIR)/capriccio-app $(SAMPLE); \
 	else echo "no display: run $(BUILD_DIR)/capriccio-app $(SAMPLE) on a desktop"; fi
 
+# SANITIZE=1 adds the sanitizer pass and a short fuzz run (not yet in CI: the whole suite has
+# not yet run clean under the sanitizers; see docs/reliability.md).
 test: build
 	ctest --preset $(PRESET) -j2
+	$(if $(SANITIZE),$(MAKE) --no-print-directory test-asan fuzz-smoke)
+
+# A second pass of the suite: AddressSanitizer + UndefinedBehaviorSanitizer, zero reports
+# (options in CMakePresets.json, leak suppressions in tests/sanitizers/lsan.supp).
+test-asan:
+	cmake --preset asan
+	cmake --build --preset asan
+	ctest --preset asan -j2
+
+# Runs every fuzz target for FUZZ_SECONDS (corpora under build-fuzz/corpus); CI runs each for a
+# few seconds (fuzz-smoke). See docs/reliability.md.
+FUZZ_SECONDS ?= 60
+fuzz:
+	cmake --preset fuzz
+	cmake --build --preset fuzz
+	bash scripts/fuzz.sh build-fuzz/tests/fuzz build-fuzz/corpus $(FUZZ_SECONDS)
+
+# The fuzz targets of the sanitizer build (built by test-asan), a few seconds each.
+fuzz-smoke:
+	bash scripts/fuzz.sh build-asan/tests/fuzz build-fuzz/corpus $(or $(FUZZ_SMOKE_SECONDS),5)
 
 gallery: build
 	bash scripts/make-gallery.sh $(BUILD_DIR)
@@ -37,4 +59,4 @@ format:
 	clang-format -i $$(find include src tests -name '*.cpp' -o -name '*.h')
 
 clean:
-	rm -rf build build-ci build-debug
+	rm -rf build build-ci build-debug build-asan build-fuzz

@@ -45,6 +45,8 @@ const char* colour_kind_name(ColourKind k) {
 }
 
 /// The names of an enum's values in the files, in the enum's order.
+/// The largest |x| or |y| of a recorded pixel: 300 times the largest image side.
+constexpr double kMaxPixelCoordinate = 1e7;
 constexpr const char* kStances[] = {"upright", "flat", "wall"};
 constexpr const char* kCutoutColours[] = {"own", "tinted", "transparent"};
 constexpr const char* kDepthModes[] = {"extend_plane", "new_plane", "background"};
@@ -88,8 +90,8 @@ glm::dvec2 pixel_from_json(const json_codec::Reader& r, const nlohmann::json& j,
         !(*at)[1].is_number())
         r.fail(path(where, key), fmt::format("expected {} [x, y]", what));
     const glm::dvec2 p((*at)[0].get<double>(), (*at)[1].get<double>());
-    if (!std::isfinite(p.x) || !std::isfinite(p.y))
-        r.fail(path(where, key), fmt::format("{} must be finite", what));
+    if (!(std::abs(p.x) <= kMaxPixelCoordinate) || !(std::abs(p.y) <= kMaxPixelCoordinate))
+        r.fail(path(where, key), fmt::format("{} must be finite and within ±1e7", what));
     return p;
 }
 
@@ -143,6 +145,9 @@ samples_from_json(const json_codec::Reader& r, const nlohmann::json& j, const st
         }
         if (v[2] < 0 || v[2] > 1)
             r.fail(sw, "pressure must be in [0, 1]");
+        // Far beyond any image, and small enough that every pixel computed from it fits an int.
+        if (std::abs(v[0]) > kMaxPixelCoordinate || std::abs(v[1]) > kMaxPixelCoordinate)
+            r.fail(sw, "x and y must be within ±1e7 pixels");
         paint::StrokeSample sample{.x = float(v[0]),
                                    .y = float(v[1]),
                                    .pressure = float(v[2]),
