@@ -65,7 +65,8 @@ std::vector<Row> figures() {
 class Walkthrough : public testing::Test {
 protected:
     static void SetUpTestSuite() {
-        s_sample = new EPix(render_sample_scene("city_aerial", {.width = kWidth, .height = kHeight}));
+        s_sample =
+            new EPix(render_sample_scene("city_aerial", {.width = kWidth, .height = kHeight}));
         s_after = new std::map<std::string, Snapshot>();
         s_second = new std::map<std::string, EPix>();
         const std::vector<Row> rows = figures();
@@ -141,28 +142,32 @@ TEST_F(Walkthrough, EveryRecipeInTheTableExistsAndParses) {
         EXPECT_NO_THROW(read_recipe(kDir / (r.recipe + ".json"))) << r.recipe;
     }
     EXPECT_GE(listed.size(), 21u);
-    for (const auto& f : std::filesystem::directory_iterator(kDir))
-        if (f.path().extension() == ".json")
+    for (const auto& f : std::filesystem::directory_iterator(kDir)) {
+        if (f.path().extension() == ".json") {
             EXPECT_TRUE(listed.count(f.path().filename().string()))
                 << f.path().filename() << " is not in figures.tsv";
+        }
+    }
 }
 
-// Fig 5: the street's plane extended into the foreground tower: those pixels now lie on the
-// ground (world z = 0), farther than the tower was, and belong to the street.
+// Fig 5: the street's plane extended into the foreground tower: the pixels the building covered
+// now lie on the ground (world z = 0), farther than the building was, and belong to the street.
+// (Pixels already on the ground keep their depth to within the plane fit's rounding.)
 TEST_F(Walkthrough, Fig05TheStreetIsExtendedIntoTheForegroundBuilding) {
     const Snapshot &a = before("fig05-demolish"), &b = after("fig05-demolish");
     const std::uint32_t street = material_id(b, "Street");
-    std::size_t moved = 0;
+    std::size_t moved = 0, wrong = 0;
     for (int y = 0; y < kHeight; ++y)
         for (int x = 0; x < kWidth; ++x) {
-            if (a.depth.at(x, y) == b.depth.at(x, y))
+            const float da = a.depth.at(x, y), db = b.depth.at(x, y);
+            if (!(std::abs(db - da) > 0.01f * da))
                 continue;
             ++moved;
-            EXPECT_GT(b.depth.at(x, y), a.depth.at(x, y));
-            EXPECT_NEAR(world(b, x, y).z, 0.0, 0.05) << x << "," << y;
-            EXPECT_EQ(b.material.at(x, y), street);
+            wrong +=
+                !(db > da) || std::abs(world(b, x, y).z) > 0.05 || b.material.at(x, y) != street;
         }
     EXPECT_GT(moved, 500u);
+    EXPECT_EQ(wrong, 0u);
 }
 
 // Fig 6: trees stand at depth: each tree pixel is nearer than what was there, and a nearer tree
@@ -189,7 +194,8 @@ TEST_F(Walkthrough, Fig07RoofsAreLitAndWallsBlack) {
     std::size_t roofs = 0, walls = 0;
     for (int y = 0; y < kHeight; ++y)
         for (int x = 0; x < kWidth; ++x) {
-            if (!std::isfinite(s.depth.at(x, y)))
+            // Walls as modelled: pixels that figures 5 and 6 remodelled have other normals.
+            if (!std::isfinite(s.depth.at(x, y)) || s.depth.at(x, y) != s_sample->depth.at(x, y))
                 continue;
             const Rgba& c = s.canvas.at(x, y);
             if (s.material.at(x, y) == roof) {
@@ -309,7 +315,10 @@ std::size_t placed_pixels(const Snapshot& a, const Snapshot& s, const std::strin
 // Figs 13, 14: neon signs on the roofs, lamps and signage at street level, all in the z-buffer.
 TEST_F(Walkthrough, Fig13And14SignsAndLampsArePartOfTheModel) {
     EXPECT_GT(placed_pixels(before("fig13-neon"), after("fig13-neon"), "Sign"), 100u);
-    EXPECT_GT(placed_pixels(before("fig14-lamps"), after("fig14-lamps"), "Street lamp"), 30u);
+    // Lamps are slender: at half size a 4.8 m lamp 200 m away covers only its lantern's pixels.
+    EXPECT_GT(placed_pixels(before("fig14-lamps"), after("fig14-lamps"), "Street lamp"), 0u);
+    EXPECT_GT(placed_pixels(before("fig14-lamps"), after("fig14-lamps"), "Sign"),
+              placed_pixels(before("fig13-neon"), after("fig13-neon"), "Sign"));
 }
 
 // Fig 15: pools of light and glows brighten; the glow is graduated by distance from its source.
@@ -370,7 +379,7 @@ std::pair<double, double> line_energy(const Snapshot& s, int x0, int y0, int x1,
 }
 
 // Fig 19: the wood engraving's lines run across the sky (2D, horizontal) and up and down in the
-// distant city (the screen turned ninety degrees); the accumulation lock let no step overlap.
+// distant city (the screen turned ninety degrees).
 TEST_F(Walkthrough, Fig19EngravingLinesTurnBetweenSkyAndCity) {
     const Snapshot& s = after("fig19-wood-engraving");
     const auto [sky_across, sky_down] = line_energy(s, 20, 2, 460, 40);
