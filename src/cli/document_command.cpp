@@ -2,6 +2,7 @@
 // (*.capriccio, docs/document-format.md) from the command line. Other verbs read and write
 // documents too: `apply DOC.capriccio RECIPE -o DOC.capriccio` appends a recipe to a history.
 #include "capriccio/core/error.h"
+#include "capriccio/core/picture_digest.h"
 #include "capriccio/document/document.h"
 #include "capriccio/document/document_export.h"
 #include "capriccio/document/document_file.h"
@@ -20,23 +21,6 @@
 
 namespace capriccio::cli {
 namespace {
-
-/// The same digest as the library's picture digest (FNV-1a over size and pixel bits), so the
-/// crash test can compare what was on screen with what was recovered.
-std::uint64_t canvas_digest(const Plane<Rgba>& image) noexcept {
-    std::uint64_t h = 0xcbf29ce484222325ull;
-    auto mix = [&h](const unsigned char* bytes, std::size_t n) {
-        for (std::size_t i = 0; i < n; ++i) {
-            h ^= bytes[i];
-            h *= 0x100000001b3ull;
-        }
-    };
-    const std::int64_t size[2] = {image.width(), image.height()};
-    mix(reinterpret_cast<const unsigned char*>(size), sizeof(size));
-    mix(reinterpret_cast<const unsigned char*>(image.pixels().data()),
-        image.pixels().size() * sizeof(Rgba));
-    return h;
-}
 
 /// A painting session for the crash test: strokes, undos and background saves, each change
 /// journalled, reported on stdout as "next DIGEST" (applied, not yet journalled) and "done"
@@ -70,7 +54,7 @@ void run_session(const std::string& file, int steps, int save_every, std::uint32
             op.seed = random();
             doc->apply(op);
         }
-        fmt::print("next {:016x}\n", canvas_digest(doc->canvas()));
+        fmt::print("next {:016x}\n", picture_digest(doc->canvas()));
         std::fflush(stdout);
         if (undo)
             journal.append_undo();

@@ -2,6 +2,7 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/core/limits.h"
+#include "capriccio/core/picture_digest.h"
 #include "capriccio/document/document_geometry.h"
 #include "capriccio/io/epix_file.h"
 #include "capriccio/io/file_io.h"
@@ -85,7 +86,7 @@ struct EmbeddedCutouts {
     operation_json::CutoutCodec writer() {
         return {.write = [this](const model::Cutout& c) -> nlohmann::json {
                     const std::string entry =
-                        fmt::format("cutouts/{:016x}.exr", operation_json::picture_digest(c.image));
+                        fmt::format("cutouts/{:016x}.exr", picture_digest(c.image));
                     pictures.emplace(entry, c.image);
                     return {{"picture", entry}, {"source", c.source}};
                 },

@@ -1,6 +1,7 @@
 #include "operation_json.h"
 
 #include "capriccio/core/error.h"
+#include "capriccio/core/picture_digest.h"
 
 #include <cmath>
 #include <cstring>
@@ -285,21 +286,6 @@ RecipeStep depth_stroke_from_json(const json_codec::Reader& r, const nlohmann::j
 }
 
 } // namespace
-
-std::uint64_t picture_digest(const Plane<Rgba>& image) noexcept {
-    std::uint64_t h = 0xcbf29ce484222325ull; // FNV-1a
-    auto mix = [&h](const unsigned char* bytes, std::size_t n) {
-        for (std::size_t i = 0; i < n; ++i) {
-            h ^= bytes[i];
-            h *= 0x100000001b3ull;
-        }
-    };
-    const std::int64_t size[2] = {image.width(), image.height()};
-    mix(reinterpret_cast<const unsigned char*>(size), sizeof(size));
-    mix(reinterpret_cast<const unsigned char*>(image.pixels().data()),
-        image.pixels().size() * sizeof(Rgba));
-    return h;
-}
 
 nlohmann::json step_to_json(const RecipeStep& s, const CutoutCodec& cutouts) {
     const Operation& op = s.op;

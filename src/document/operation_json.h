@@ -21,10 +21,6 @@ struct CutoutCodec {
         read;
 };
 
-/// A stable 64-bit digest of a picture (size and pixel bits), so a replay can tell when a file
-/// it refers to is no longer the picture that was recorded.
-std::uint64_t picture_digest(const Plane<Rgba>& image) noexcept;
-
 nlohmann::json step_to_json(const RecipeStep& step, const CutoutCodec& cutouts);
 RecipeStep step_from_json(const json_codec::Reader& r, const nlohmann::json& j,
                           const std::string& where, const CutoutCodec& cutouts);

@@ -2,10 +2,10 @@
 // crash (kill -9) at any moment of a painting session or of a background save recovers exactly
 // the canvas that was on screen, and the saved document file is never left broken.
 #include "capriccio/core/error.h"
+#include "capriccio/core/picture_digest.h"
 #include "capriccio/document/document_file.h"
 #include "capriccio/document/document_journal.h"
 #include "capriccio/model/cutout_art.h"
-#include "document/operation_json.h"
 #include "model_test_support.h"
 #include "test_support.h"
 
@@ -215,11 +215,9 @@ TEST(DocumentJournal, KillNineAtFiftyRandomMomentsLosesNothing) {
             continue;
         }
         const RecoveredDocument r = recover_journal(journal_path(file));
-        const std::string got =
-            fmt::format("{:016x}", operation_json::picture_digest(r.document->canvas()));
+        const std::string got = fmt::format("{:016x}", picture_digest(r.document->canvas()));
         if (last_done_digest.empty()) // nothing journalled yet: the file as it was on screen
-            last_done_digest =
-                fmt::format("{:016x}", operation_json::picture_digest(saved->canvas()));
+            last_done_digest = fmt::format("{:016x}", picture_digest(saved->canvas()));
         EXPECT_TRUE(got == last_done_digest || got == next_digest)
             << "trial " << trial << ": recovered " << got << ", on screen " << last_done_digest
             << " (or " << next_digest << " if journalled)";
