@@ -199,12 +199,8 @@ std::unique_ptr<Document> open_document(const std::filesystem::path& path,
     if (!zip.contains("document.json"))
         throw FormatError(file, "not a Capriccio document (no document.json)");
     const json_codec::Reader r{file, nullptr};
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(zip.read_text("document.json", kMaxJsonBytes));
-    } catch (const nlohmann::json::parse_error& e) {
-        throw FormatError(file, fmt::format("document.json is not valid JSON (byte {})", e.byte));
-    }
+    const nlohmann::json j = json_codec::parse_json(zip.read_text("document.json", kMaxJsonBytes),
+                                                    file, "document.json");
     if (!j.is_object() || !j.contains("capriccio_document"))
         r.fail("document.json", "no \"capriccio_document\" version");
     const double version = r.number(j, "capriccio_document", "", 1, 1, 1e6);

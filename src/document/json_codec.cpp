@@ -310,4 +310,16 @@ effects::EffectParams params_from_json(const Reader& r, const std::string& effec
     return params;
 }
 
+nlohmann::json parse_json(const std::string& text, const std::string& source,
+                          const std::string& part) {
+    const std::string what = part.empty() ? "not valid JSON" : part + " is not valid JSON";
+    try {
+        return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        throw FormatError(source, fmt::format("{} (byte {})", what, e.byte));
+    } catch (const nlohmann::json::exception& e) { // a number beyond a double (out_of_range 406)
+        throw FormatError(source, fmt::format("{} ({})", what, e.what()));
+    }
+}
+
 } // namespace capriccio::json_codec

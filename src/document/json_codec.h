@@ -20,6 +20,12 @@
 namespace capriccio::json_codec {
 
 /// Where in a file a value is, for messages, and the warnings gathered so far.
+/// Parses the JSON of `source` (its part `part`, e.g. "document.json", or the whole file when
+/// empty). A syntax error, or a number beyond a double, is a one-line FormatError, never an
+/// escaping nlohmann exception.
+nlohmann::json parse_json(const std::string& text, const std::string& source,
+                          const std::string& part = "");
+
 struct Reader {
     std::string file;
     std::vector<std::string>* warnings = nullptr;

@@ -45,14 +45,7 @@ std::string palette_json(const Palette& palette) {
 PaletteRead parse_palette(const std::string& text, const std::string& source) {
     PaletteRead out;
     const json_codec::Reader r{source, &out.warnings};
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw FormatError(source, fmt::format("not valid JSON (byte {})", e.byte));
-    } catch (const nlohmann::json::exception& e) { // a number beyond a double (out_of_range 406)
-        throw FormatError(source, fmt::format("not valid JSON ({})", e.what()));
-    }
+    const nlohmann::json j = json_codec::parse_json(text, source);
     if (!j.is_object() || !j.contains("capriccio_palette"))
         r.fail("", "not a Capriccio palette (no \"capriccio_palette\" version)");
     const double version = r.number(j, "capriccio_palette", "", 1, 1, 1e6);

@@ -266,14 +266,7 @@ std::string recipe_json(const Recipe& recipe, const std::filesystem::path& folde
 Recipe parse_recipe(const std::string& text, const std::string& source,
                     std::vector<std::string>* warnings, const std::filesystem::path& folder) {
     const json_codec::Reader r{source, warnings};
-    nlohmann::json j;
-    try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-        throw FormatError(source, fmt::format("not valid JSON (byte {})", e.byte));
-    } catch (const nlohmann::json::exception& e) { // a number beyond a double (out_of_range 406)
-        throw FormatError(source, fmt::format("not valid JSON ({})", e.what()));
-    }
+    const nlohmann::json j = json_codec::parse_json(text, source);
     if (!j.is_object() || !j.contains("capriccio_recipe"))
         r.fail("", "not a Capriccio recipe (no \"capriccio_recipe\" version)");
     const double version = r.number(j, "capriccio_recipe", "", 1, 1, 1e6);

@@ -200,6 +200,7 @@ TEST(DocumentFile, BrokenHostileAndTruncatedFilesGiveOneLine) {
         {with_json("\"size\": [", "\"size\": [7, "), "size"},
         {with_json("\"history\"", "\"histories\""), "history"},
         {with_json("{", "["), "not valid JSON"},
+        {with_json("\"applied\": 4", "\"applied\": 1e999"), "not valid JSON"}, // beyond a double
     };
     for (const auto& [f, expected] : hostile) {
         std::string m;
