@@ -130,7 +130,8 @@ def install_addon(out):
         os.symlink(os.environ.pop("CAPRICCIO"), capriccio)
     app = os.path.join(tools, "capriccio-app")
     with open(app, "w") as f:
-        f.write('#!/bin/sh\nprintf "%s\\n" "$@" > "$0.opened"\n')
+        # Written whole then renamed: the app is started detached, so the test waits for it.
+        f.write('#!/bin/sh\nprintf "%s\\n" "$@" > "$0.part" && mv "$0.part" "$0.opened"\n')
     os.chmod(app, 0o755)
     prefs = bpy.context.preferences.addons["capriccio_epix"].preferences
     prefs.capriccio_path = capriccio

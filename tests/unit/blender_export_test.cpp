@@ -9,6 +9,7 @@
 #include "io/exr_reader.h"
 #include "test_support.h"
 
+#include <chrono>
 #include <cstdlib>
 #include <fcntl.h>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <sys/file.h>
+#include <thread>
 
 using namespace capriccio;
 namespace fs = std::filesystem;
@@ -309,7 +311,11 @@ TEST(BlenderExport, OperatorWritesOneEpixLikeTheBatchSidecarAndLeavesTheSceneAsI
     EXPECT_EQ(file_text(x.dir / "operator.exr"), "the user's own file\n");
     EXPECT_FALSE(fs::exists(x.dir / "operator.camera.json"));
     // "Open in Capriccio" started the capriccio-app beside capriccio on the file it wrote.
-    std::ifstream opened(x.dir / "bin/capriccio-app.opened");
+    // The app is started detached (it outlives Blender), so its note may come a moment later.
+    const fs::path note = x.dir / "bin/capriccio-app.opened";
+    for (int tries = 0; tries < 300 && !fs::exists(note); ++tries)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::ifstream opened(note);
     std::string opened_path;
     std::getline(opened, opened_path);
     EXPECT_EQ(fs::path(opened_path), x.dir / "operator.epix.exr");
