@@ -8,7 +8,6 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(CAPRICCIO_WERROR "Treat warnings as errors (CI)" OFF)
 option(CAPRICCIO_TESTS "Build the test suite" ON)
-option(CAPRICCIO_BENCHMARKS "Build the benchmarks" OFF)
 option(CAPRICCIO_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer build (preset asan)" OFF)
 option(CAPRICCIO_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; preset fuzz)" OFF)
 

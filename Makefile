@@ -5,7 +5,7 @@ PRESET ?= $(if $(CI),ci,default)
 BUILD_DIR := $(if $(filter ci,$(PRESET)),build-ci,$(if $(filter debug,$(PRESET)),build-debug,build))
 SAMPLE := $(BUILD_DIR)/samples/city.epix.exr
 
-.PHONY: deps configure build run test test-asan fuzz fuzz-smoke gallery format clean
+.PHONY: deps configure build run test test-asan fuzz fuzz-smoke gallery bench format clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -54,6 +54,10 @@ fuzz-smoke:
 gallery: build
 	bash scripts/make-gallery.sh $(BUILD_DIR)
 	bash scripts/make-walkthrough.sh $(BUILD_DIR)
+
+# The benchmark suite beside its peers; writes docs/performance.md and its plot (scripts/bench.sh).
+bench: build
+	bash scripts/bench.sh $(BUILD_DIR)
 
 format:
 	clang-format -i $$(find include src tests -name '*.cpp' -o -name '*.h')

@@ -92,4 +92,13 @@ if(CAPRICCIO_TESTS)
     # Parallel xvfb-run -a calls can pick the same display number: run them one at a time.
     set_tests_properties(gui.app gui.script_smoke PROPERTIES
         LABELS gui RESOURCE_LOCK xvfb TIMEOUT 300)
+
+    # The frame time while painting, in a real window (`make bench` runs it under xvfb-run).
+    if(NOT CAPRICCIO_SANITIZE)
+        find_package(benchmark CONFIG REQUIRED)
+        add_executable(capriccio_app_bench
+                       ${PROJECT_SOURCE_DIR}/tests/benchmarks/app/app_frame_bench.cpp)
+        target_link_libraries(capriccio_app_bench PRIVATE capriccio_app_lib capriccio_options
+                                                          benchmark::benchmark_main)
+    endif()
 endif()

@@ -10,6 +10,7 @@ packages=(
     libglfw3-dev libimgui-dev libstb-dev libgl-dev
     xvfb xauth libgl1-mesa-dri xdotool
     libassimp-dev libusb-1.0-0-dev blender clang libclang-rt-14-dev
+    python3 gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,6 +1,7 @@
 // Documents: appending one operation to the journal (written, and written + fdatasync), the
 // snapshot a background save copies on the painting thread, saving and opening a 3840 × 2160
 // document, and OpenImageIO reading the same pixels (the input EPix inside it) in the same run.
+#include "bench_support.h"
 #include "capriccio/document/document.h"
 #include "capriccio/document/document_file.h"
 #include "capriccio/document/document_journal.h"
@@ -12,21 +13,10 @@
 
 #include <OpenImageIO/imageio.h>
 #include <benchmark/benchmark.h>
-#include <unistd.h>
 
 using namespace capriccio;
 
 namespace {
-
-std::filesystem::path bench_dir() {
-    static const std::filesystem::path dir = [] {
-        auto d = std::filesystem::temp_directory_path() /
-                 ("capriccio-bench-document-" + std::to_string(::getpid()));
-        std::filesystem::create_directories(d);
-        return d;
-    }();
-    return dir;
-}
 
 Operation stroke(int i) {
     Operation op;
@@ -59,7 +49,7 @@ Document& document_4k() {
 
 std::filesystem::path saved_4k() {
     static const std::filesystem::path file = [] {
-        const auto f = bench_dir() / "city4k.capriccio";
+        const auto f = bench::scratch_dir() / "city4k.capriccio";
         save_document(document_4k(), f);
         return f;
     }();
@@ -68,7 +58,7 @@ std::filesystem::path saved_4k() {
 
 void BM_JournalAppend(benchmark::State& state) {
     const bool sync = state.range(0) != 0;
-    DocumentJournal journal(bench_dir() / "bench.capriccio.journal",
+    DocumentJournal journal(bench::scratch_dir() / "bench.capriccio.journal",
                             {.document = {}, .generation = {}, .input = "x.epix.exr"}, sync);
     const Operation op = stroke(1);
     for (auto _ : state)
@@ -88,7 +78,7 @@ BENCHMARK(BM_SnapshotDocument4K)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_SaveDocument4K(benchmark::State& state) {
     const DocumentSnapshot s = snapshot_document(document_4k());
-    const auto f = bench_dir() / "save4k.capriccio";
+    const auto f = bench::scratch_dir() / "save4k.capriccio";
     for (auto _ : state)
         save_document(s, f);
 }
@@ -104,7 +94,7 @@ BENCHMARK(BM_OpenDocument4K)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 /// The peer: OpenImageIO reading all channels of the same input EPix, extracted from the file.
 void BM_OiioReadSamePixels4K(benchmark::State& state) {
-    const auto exr = bench_dir() / "input4k.exr";
+    const auto exr = bench::scratch_dir() / "input4k.exr";
     io::ZipReader(saved_4k()).extract("input.epix.exr", exr, std::uint64_t(4) << 30);
     for (auto _ : state) {
         auto in = OIIO::ImageInput::open(exr.string());

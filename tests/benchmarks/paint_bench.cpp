@@ -1,5 +1,6 @@
-// Painting engine speed: one locked ink dab, a 1000-dab stroke on a 4K document, a locked fill
-// against a copy of the canvas in the same run, and undo of the stroke.
+// Painting engine speed at the targets' sizes: a 1000-dab stroke on a 4K document, a locked fill
+// against a copy of the canvas in the same run, and undo of the stroke (dabs by radius, mode and
+// locks: dab_bench.cpp).
 #include "capriccio/document/document.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/samples/sample_scenes.h"
@@ -47,29 +48,6 @@ std::vector<StrokeSample> circle_stroke(float cx, float cy, float radius, int tu
     }
     return s;
 }
-
-void BM_DabInkPlaneMaterialLock_r32(benchmark::State& state) {
-    const EPix& e = city_4k();
-    Plane<Rgba> canvas = e.colour;
-    Plane<float> alpha(e.width(), e.height(), 0.0f);
-    LockSources sources = LockSources::from(e);
-    sources.plane = &plane_ids();
-    sources.material_coverage = nullptr;
-    const FlatColour colour({0.8f, 0.3f, 0.2f, 1});
-    CanvasSurface surface(e, sources, canvas, alpha, colour,
-                          {.mode = PaintMode::Ink, .locks = {.material = true, .plane = true}},
-                          nullptr);
-    const float x = 1920.5f, y = 1500.5f;
-    surface.begin_stroke(x, y);
-    const Dab dab{.x = x, .y = y, .radius = 32, .opacity = 0.6f, .flow = 0.3f, .hardness = 0.3f};
-    for (auto _ : state) {
-        surface.draw_dab(dab);
-        benchmark::ClobberMemory();
-    }
-    state.counters["dabs/s"] =
-        benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
-}
-BENCHMARK(BM_DabInkPlaneMaterialLock_r32);
 
 Operation stroke_1000() {
     Operation op;

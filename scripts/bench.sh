@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# `make bench`: runs the benchmark suite (the core's and the app's frame time, each under
+# xvfb-run so that the renderer and the window have a display) and writes docs/performance.md with
+# its plot. BENCH_FILTER narrows the core suite (a Google Benchmark regex); BENCH_MIN_TIME is the
+# least seconds each row runs.
+set -euo pipefail
+build=${1:-build}
+out=$build/bench
+mkdir -p "$out" docs/performance
+xvfb=(xvfb-run -a -s "-screen 0 1600x1000x24" env LIBGL_ALWAYS_SOFTWARE=1)
+"${xvfb[@]}" "$build/tests/benchmarks/capriccio_bench" \
+    --benchmark_filter="${BENCH_FILTER:-.}" --benchmark_min_time="${BENCH_MIN_TIME:-0.2}" \
+    --benchmark_out="$out/core.json" --benchmark_out_format=json
+"${xvfb[@]}" "$build/capriccio_app_bench" \
+    --benchmark_out="$out/app.json" --benchmark_out_format=json
+python3 scripts/bench-report.py docs/performance.md docs/performance/scaling.png \
+    "$out/core.json" "$out/app.json"

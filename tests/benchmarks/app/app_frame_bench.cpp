@@ -1,0 +1,109 @@
+// The application's frame time while painting: a real window (under xvfb-run with Mesa's
+// software OpenGL in `make bench`), a 1920 × 1080 or 3840 × 2160 document fitted to it, and a
+// long stroke fed one cursor sample per frame through the same GLFW callbacks as a mouse. Each
+// iteration is one frame (input, painting the new dabs, upload, UI, draw). Idle frames are the
+// comparison: what drawing the window costs with nothing painted.
+#include "app.h"
+#include "capriccio/core/error.h"
+#include "capriccio/io/epix_file.h"
+#include "capriccio/samples/sample_scenes.h"
+#include "glfw_callbacks.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <vector>
+
+#include <GLFW/glfw3.h>
+#include <benchmark/benchmark.h>
+#include <unistd.h>
+
+using namespace capriccio;
+using namespace capriccio::app;
+
+namespace {
+
+/// The app on the `city` sample at `width × height`, saved to a scratch file and opened.
+std::unique_ptr<App> open_app(benchmark::State& state, int width, int height) {
+    const auto file = std::filesystem::temp_directory_path() /
+                      ("capriccio-app-bench-" + std::to_string(::getpid()) + "-" +
+                       std::to_string(width) + ".epix.exr");
+    save_epix(render_sample_scene("city", {.width = width, .height = height}), file);
+    std::unique_ptr<App> app;
+    try {
+        app = std::make_unique<App>(AppOptions{.file = file, .vsync = false});
+    } catch (const Error& e) {
+        state.SkipWithError((std::string("no window (run under xvfb-run): ") + e.what()).c_str());
+        return nullptr;
+    }
+    // Opening and deriving the geometry of 4K take seconds on a loaded machine.
+    const bool opened = app->run_until_idle(100000) && app->document();
+    std::filesystem::remove(file);
+    if (!opened) {
+        state.SkipWithError("the document did not open");
+        return nullptr;
+    }
+    return app;
+}
+
+/// Times each frame; counters: the median and 95th percentile frame, in milliseconds.
+template <class Step>
+void time_frames(benchmark::State& state, App& app, Step&& step) {
+    std::vector<double> ms;
+    int i = 0;
+    for (auto _ : state) {
+        step(i++);
+        const auto t0 = std::chrono::steady_clock::now();
+        app.frame();
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        state.SetIterationTime(s);
+        ms.push_back(s * 1e3);
+    }
+    std::sort(ms.begin(), ms.end());
+    state.counters["median_ms"] = ms[ms.size() / 2];
+    state.counters["p95_ms"] = ms[ms.size() * 95 / 100];
+}
+
+void BM_AppFramePainting(benchmark::State& state) {
+    auto app = open_app(state, int(state.range(0)), int(state.range(1)));
+    if (!app)
+        return;
+    GLFWwindow* window = app->window_handle();
+    app->ui().brush.brush.radius = 24;
+    // Back and forth across the middle of the canvas, 4 screen pixels a frame.
+    const double x0 = 420, x1 = 1180, y = 420;
+    on_cursor_pos(window, x0, y);
+    app->frame();
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    time_frames(state, *app, [&](int i) {
+        const double t = std::fmod(i * 4.0, 2 * (x1 - x0));
+        on_cursor_pos(window, t < x1 - x0 ? x0 + t : x1 - (t - (x1 - x0)),
+                      y + 30 * std::sin(i * 0.05));
+    });
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    app->frame();
+    state.SetLabel("one cursor sample per frame, brush radius 24 screen px");
+}
+BENCHMARK(BM_AppFramePainting)
+    ->Args({1920, 1080})
+    ->Args({3840, 2160})
+    ->Iterations(300)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+void BM_AppFrameIdle(benchmark::State& state) {
+    auto app = open_app(state, int(state.range(0)), int(state.range(1)));
+    if (!app)
+        return;
+    time_frames(state, *app, [](int) {});
+}
+BENCHMARK(BM_AppFrameIdle)
+    ->Args({3840, 2160})
+    ->Iterations(100)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+} // namespace
