@@ -69,70 +69,64 @@ std::optional<ExrChannel> ExrReader::find(std::string_view name, bool ignore_cas
     return std::nullopt;
 }
 
-namespace {
-
-/// Reads channels [begin, end) of `part` as `type` into a buffer of the data window.
-template <class T>
-std::vector<T> read_range(OIIO::ImageInput& in, const OIIO::ImageSpec& s, int part, int begin,
-                          int end, OIIO::TypeDesc type, const std::string& path) {
-    std::vector<T> data(std::size_t(s.width) * std::size_t(s.height) * std::size_t(end - begin));
-    if (!in.read_image(part, 0, begin, end, type, data.data()))
-        throw FormatError(path,
-                          "cannot read pixels, the file may be truncated (" + in.geterror() + ")");
-    return data;
-}
-
-/// Copies channel `c` of an interleaved data-window buffer onto a display-window plane.
-template <class T>
-void place(const std::vector<T>& data, int nchannels, int c, const OIIO::ImageSpec& s,
-           Plane<T>& out) {
-    for (int y = 0; y < s.height; ++y) {
-        const int dy = s.y - s.full_y + y;
-        if (dy < 0 || dy >= out.height())
-            continue;
-        for (int x = 0; x < s.width; ++x) {
-            const int dx = s.x - s.full_x + x;
-            if (dx < 0 || dx >= out.width())
-                continue;
-            out.at(dx, dy) = data[(std::size_t(y) * std::size_t(s.width) + std::size_t(x)) *
-                                      std::size_t(nchannels) +
-                                  std::size_t(c)];
+const std::byte* ExrReader::decoded(int part) {
+    if (m_decoded.size() < m_specs.size())
+        m_decoded.resize(m_specs.size());
+    std::unique_ptr<std::byte[]>& data = m_decoded[std::size_t(part)];
+    if (!data) {
+        const OIIO::ImageSpec& s = spec(part);
+        // Uninitialised: the decoder writes every byte, and zeroing hundreds of MB costs.
+        data.reset(new std::byte[s.image_bytes(true)]);
+        if (!m_input->read_image(part, 0, 0, s.nchannels, OIIO::TypeDesc::UNKNOWN, data.get())) {
+            data.reset();
+            throw FormatError(m_path.string(), "cannot read pixels, the file may be truncated (" +
+                                                   m_input->geterror() + ")");
         }
     }
+    return data.get();
 }
 
-} // namespace
+void ExrReader::convert_channel(const ExrChannel& c, OIIO::TypeDesc type, void* plane,
+                                std::size_t element_bytes) {
+    const OIIO::ImageSpec& s = spec(c.part);
+    const std::byte* data = decoded(c.part);
+    std::size_t offset = 0;
+    for (int i = 0; i < c.index; ++i)
+        offset += s.channelformat(i).size();
+    const auto pixel = OIIO::stride_t(s.pixel_bytes(true));
+    // The data window where it overlaps the display window (the plane).
+    const int left = s.x - s.full_x, top = s.y - s.full_y;
+    const int x0 = std::max(0, left), y0 = std::max(0, top);
+    const int x1 = std::min(m_width, left + s.width), y1 = std::min(m_height, top + s.height);
+    if (x1 <= x0 || y1 <= y0)
+        return;
+    const std::byte* src = data +
+                           (std::size_t(y0 - top) * std::size_t(s.width) + std::size_t(x0 - left)) *
+                               std::size_t(pixel) +
+                           offset;
+    auto* dst = static_cast<std::byte*>(plane) +
+                (std::size_t(y0) * std::size_t(m_width) + std::size_t(x0)) * element_bytes;
+    const auto element = OIIO::stride_t(element_bytes);
+    if (!OIIO::convert_image(1, x1 - x0, y1 - y0, 1, src, s.channelformat(c.index), pixel,
+                             pixel * s.width, OIIO::AutoStride, dst, type, element,
+                             element * m_width, OIIO::AutoStride))
+        throw FormatError(m_path.string(), "cannot convert channel " + c.name);
+}
 
 std::vector<Plane<float>> ExrReader::read_floats(const std::vector<ExrChannel>& channels,
                                                  float fill) {
     std::vector<Plane<float>> out;
-    if (channels.empty())
-        return out;
-    const int part = channels.front().part;
-    for (const ExrChannel& c : channels)
-        if (c.part != part)
-            throw FormatError(m_path.string(), "internal: channels from different parts");
-    const OIIO::ImageSpec& s = spec(part);
-    if (m_float_cache.size() < m_specs.size())
-        m_float_cache.resize(m_specs.size());
-    std::vector<float>& data = m_float_cache[std::size_t(part)];
-    if (data.empty())
-        data = read_range<float>(*m_input, s, part, 0, s.nchannels, OIIO::TypeDesc::FLOAT,
-                                 m_path.string());
     for (const ExrChannel& c : channels) {
         Plane<float> plane(m_width, m_height, fill);
-        place(data, s.nchannels, c.index, s, plane);
+        convert_channel(c, OIIO::TypeDesc::FLOAT, plane.data(), sizeof(float));
         out.push_back(std::move(plane));
     }
     return out;
 }
 
 Plane<std::uint32_t> ExrReader::read_uint(const ExrChannel& c) {
-    const OIIO::ImageSpec& s = spec(c.part);
-    const auto data = read_range<std::uint32_t>(*m_input, s, c.part, c.index, c.index + 1,
-                                                OIIO::TypeDesc::UINT32, m_path.string());
     Plane<std::uint32_t> plane(m_width, m_height, 0u);
-    place(data, 1, 0, s, plane);
+    convert_channel(c, OIIO::TypeDesc::UINT32, plane.data(), sizeof(std::uint32_t));
     return plane;
 }
 

@@ -44,7 +44,7 @@ public:
     /// without regard to case.
     std::optional<ExrChannel> find(std::string_view name, bool ignore_case = false) const;
 
-    /// Reads float channels of one part (the part is decoded once and kept), placed on the display
+    /// Reads float channels (each part is decoded once and kept), placed on the display
     /// window; pixels outside the part's data window get `fill`. Throws FormatError on truncated
     /// data.
     std::vector<Plane<float>> read_floats(const std::vector<ExrChannel>& channels, float fill);
@@ -69,10 +69,14 @@ private:
     std::vector<ExrChannel> m_channels;
     int m_width = 0;
     int m_height = 0;
-    // Every channel of a part decoded once as float: OpenEXR decompresses whole scanline
-    // blocks whatever channels are asked for, so reading channel by channel would decode the
-    // file once per channel.
-    std::vector<std::vector<float>> m_float_cache;
+    // Every channel of a part decoded once, in its own type: OpenEXR decompresses whole
+    // scanline blocks whatever channels are asked for, so reading channel by channel would
+    // decode the file once per channel. Channels are converted from it on request.
+    std::vector<std::unique_ptr<std::byte[]>> m_decoded;
+    const std::byte* decoded(int part);
+    /// Converts channel `c` to `type` onto a display-window plane of `element_bytes` elements.
+    void convert_channel(const ExrChannel& c, OIIO::TypeDesc type, void* plane,
+                         std::size_t element_bytes);
 };
 
 /// True when the first bytes of `path` are the OpenEXR magic number.
