@@ -62,10 +62,12 @@ App::~App() {
     m_fill_job.wait();
     m_open_job.wait();
     m_geometry_job.wait();
+    m_save_job.wait();
+    close_autosave();
 }
 
 void App::run() {
-    while (!should_close())
+    while (!should_close() || !may_close())
         frame();
 }
 
@@ -106,7 +108,7 @@ void App::run_frame(bool capture) {
     const UiCapture capture_state{.mouse = popup_open() || ImGui::IsAnyItemActive(),
                                   .keyboard = ImGui::GetIO().WantTextInput};
     for (const InputEvent& e : m_input.take())
-        if (!model_tool_event(e, capture_state))
+        if (!file_event(e, capture_state) && !model_tool_event(e, capture_state))
             m_tools.handle(e, capture_state);
     for (const Command& c : m_tools.take_commands())
         execute(c);
@@ -129,6 +131,7 @@ void App::run_frame(bool capture) {
     draw_brush_cursor();
     for (const Command& c : commands)
         execute(c);
+    file_frame();
 
     if (auto message = m_painter.take_error())
         set_status(*message, true);
@@ -159,6 +162,8 @@ void App::run_frame(bool capture) {
 }
 
 void App::execute(const Command& command) {
+    if (hold_for_unsaved(command))
+        return;
     switch (command.kind) {
     case CommandKind::Undo:
         m_painter.undo();
@@ -226,6 +231,15 @@ void App::execute(const Command& command) {
     case CommandKind::HistoryGoTo:
         execute_model_command(command);
         break;
+    case CommandKind::Save:
+    case CommandKind::ShowSaveAsDialog:
+    case CommandKind::SaveAs:
+    case CommandKind::ShowExportDialog:
+    case CommandKind::Export:
+    case CommandKind::AnswerUnsaved:
+    case CommandKind::AnswerRecovery:
+        execute_file_command(command);
+        break;
     }
 }
 
@@ -259,7 +273,6 @@ void App::poll_jobs() {
             m_geometry = std::make_shared<const Geometry>(std::move(derived->geometry));
             attach_geometry(*m_document, m_geometry);
             m_inspection_shown.reset();
-            m_window.set_title("Capriccio - " + m_source.label());
             if (!m_status_is_error)
                 set_status("Opened " + m_source.label(), false);
         }
@@ -335,18 +348,21 @@ void App::install(OpenedDocument opened) {
     m_source = std::move(opened.source);
     m_painter.set_document(m_document.get());
     m_geometry.reset();
-    m_geometry_wanted = true;
+    // A document file comes with its geometry, as its history modelled it.
+    m_geometry_wanted = !m_document->geometry();
     m_inspection_shown.reset();
     if (needs_geometry(m_ui.view_mode))
         m_ui.view_mode = ViewMode::Colour;
     m_view.set_image_size(w, h);
-    // The title says when the document is fully ready (scripts driving the window wait for it).
-    m_window.set_title("Capriccio - " + m_source.label() + " - deriving geometry");
-    std::string message = "Opened " + m_source.label() + "; deriving geometry...";
+    // The title says when the document is fully ready (scripts driving the window wait for it):
+    // file_frame() sets it.
+    std::string message =
+        "Opened " + m_source.label() + (m_geometry_wanted ? "; deriving geometry..." : "");
     if (!opened.warnings.empty())
         message += " (" + opened.warnings.front() +
                    (opened.warnings.size() > 1 ? " and more warnings)" : ")");
     set_status(std::move(message), false);
+    start_autosave(opened);
 }
 
 void App::set_status(std::string message, bool error) {
@@ -391,7 +407,9 @@ void App::update_inspection() {
 PanelContext App::panel_context() const {
     return {.document = m_fill_job.running() ? nullptr : m_document.get(),
             .geometry = m_document ? m_document->geometry() : nullptr,
-            .document_label = m_source.label(),
+            .document_label = document_title(),
+            .dirty = m_dirty,
+            .saving = m_save_job.running(),
             .opening = m_open_job.running(),
             .deriving = m_geometry_job.running() || m_geometry_wanted,
             .zoom = m_view.zoom(),

@@ -1,10 +1,12 @@
 #pragma once
 /// The Capriccio desktop application: one window with the canvas view and its panels.
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "autosave.h"
 #include "background_job.h"
 #include "canvas_texture.h"
 #include "canvas_view.h"
@@ -60,7 +62,8 @@ public:
     void execute(const Command& command);
     bool should_close() const noexcept { return m_window.should_close(); }
     bool busy() const noexcept {
-        return m_open_job.running() || m_geometry_job.running() || m_fill_job.running();
+        return m_open_job.running() || m_geometry_job.running() || m_fill_job.running() ||
+               m_save_job.running();
     }
     /// A fill is running on its worker thread (the document must not be read meanwhile).
     bool filling() const noexcept { return m_fill_job.running(); }
@@ -81,6 +84,16 @@ public:
     const std::string& pixel_text() const noexcept { return m_pixel_text; }
     const std::string& status() const noexcept { return m_status; }
     bool status_is_error() const noexcept { return m_status_is_error; }
+
+    /// The document has changes that are not in its file (the title shows " *").
+    bool dirty() const noexcept { return m_dirty; }
+    /// The document's own file (.capriccio), where Save writes; empty until it has one.
+    const std::filesystem::path& save_path() const noexcept { return m_save_path; }
+    /// The autosave journal being written beside the document's file, or empty.
+    std::filesystem::path journal() const { return m_autosave.path(); }
+    bool saving() const noexcept { return m_save_job.running(); }
+    /// The window's title: "Capriccio - NAME", " *" with unsaved changes.
+    const std::string& title() const noexcept { return m_title; }
 
     /// Reads the palette the toolbox lists; a missing or broken one leaves the toolbox without
     /// presets and says why.
@@ -115,6 +128,34 @@ private:
     void cancel_fill();
     void poll_fill();
     void draw_fill_progress();
+    // Save, export, autosave and recovery (document_files.cpp).
+    /// File shortcuts (Ctrl+S, Ctrl+Shift+S, Ctrl+Shift+E); keys while a file question is
+    /// asked. True when taken.
+    bool file_event(const InputEvent& e, const UiCapture& capture);
+    /// Asks Save / Discard / Cancel before `command` (quit, open) loses unsaved changes; true
+    /// when it was held back to ask.
+    bool hold_for_unsaved(const Command& command);
+    /// The window was asked to close: true when it may (else the question is asked).
+    bool may_close();
+    void execute_file_command(const Command& command);
+    /// Once a frame: finished saves, the journal, the title, the save's progress, the dialogs.
+    void file_frame();
+    /// A document was installed: its journal (or the recovery question), its saved state.
+    void start_autosave(OpenedDocument& opened);
+    void begin_journal();
+    void sync_journal();
+    void start_save(const std::filesystem::path& path);
+    void poll_save();
+    void draw_save_progress();
+    void export_to(const std::filesystem::path& path);
+    void answer_unsaved(const std::string& answer);
+    void answer_recovery(bool recover);
+    /// The app closes: the journal goes when nothing is unsaved, else stays to be recovered.
+    void close_autosave() noexcept;
+    /// The document's name for the title and the toolbox, " *" when it has unsaved changes.
+    std::string document_title() const;
+    void show_file_error(const std::string& title, const std::string& message,
+                         const std::string& note);
     void run_frame(bool capture);
     PanelContext panel_context() const;
 
@@ -160,6 +201,25 @@ private:
     std::uint64_t m_fill_seed = 0;
     bool m_fill_cancelled = false;
     double m_fill_started = 0;
+
+    Autosave m_autosave;
+    std::filesystem::path m_save_path;
+    HistoryLine m_saved;            ///< the history as the document's file (or input) has it
+    std::string m_saved_generation; ///< the file's generation (a journal's base)
+    bool m_dirty = false;           ///< the applied history differs from m_saved
+    std::uint64_t m_synced_revision = ~std::uint64_t(0);
+    std::optional<Command> m_after_unsaved; ///< held back for the answer (and the save)
+    bool m_unsaved_answered = false;        ///< the held command goes ahead without asking
+    bool m_close_confirmed = false;         ///< quitting: unsaved changes may go
+    std::optional<Command> m_deferred;      ///< a save or export asked for mid-stroke
+    BackgroundJob<std::string> m_save_job;  ///< the new file's generation
+    std::shared_ptr<Document> m_saving_document;
+    std::filesystem::path m_saving_to;
+    HistoryLine m_saving_line;
+    JournalMark m_saving_mark;
+    double m_save_started = 0;
+    std::shared_ptr<Document> m_recovered; ///< the journal's work, while the question is asked
+    std::string m_title;
 };
 
 } // namespace capriccio::app

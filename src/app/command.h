@@ -30,6 +30,14 @@ enum class CommandKind {
     CancelCutout,     ///< Esc: drops the preview
     HistoryGoTo,      ///< undoes or redoes until `argument` operations are applied
     Quit,             ///< Ctrl+Q
+    // Files (document_files.cpp).
+    Save,             ///< Ctrl+S: to the document's own file; the first time, asks where
+    ShowSaveAsDialog, ///< Ctrl+Shift+S
+    SaveAs,           ///< saves to `argument` (a path); the document is that file from then on
+    ShowExportDialog, ///< Ctrl+Shift+E
+    Export,           ///< writes `argument` in the format its extension names
+    AnswerUnsaved,    ///< the unsaved-changes question: `argument` "save", "discard" or "cancel"
+    AnswerRecovery,   ///< the recovery question: `argument` "recover" or "discard"
 };
 
 struct Command {

@@ -1,5 +1,8 @@
 #include "document_source.h"
 
+#include "capriccio/core/error.h"
+#include "capriccio/document/document_file.h"
+#include "capriccio/document/document_journal.h"
 #include "capriccio/io/load.h"
 #include "capriccio/samples/sample_scenes.h"
 
@@ -13,15 +16,35 @@ std::string DocumentSource::label() const {
 
 OpenedDocument open_document(const DocumentSource& source) {
     OpenedDocument opened{.source = source};
-    EPix epix;
     if (source.path.empty()) {
-        epix = render_sample_scene(source.sample, {.width = kSampleWidth, .height = kSampleHeight});
+        opened.document = std::make_shared<Document>(
+            render_sample_scene(source.sample, {.width = kSampleWidth, .height = kSampleHeight}));
+        return opened;
+    }
+    if (is_document_file(source.path)) {
+        DocumentFileInfo info;
+        opened.document = ::capriccio::open_document(source.path, {}, &info);
+        opened.document_file = true;
+        opened.generation = info.generation;
     } else {
         LoadResult r = load(source.path);
-        epix = std::move(r.epix);
+        opened.document = std::make_shared<Document>(std::move(r.epix));
         opened.warnings = std::move(r.report.warnings);
     }
-    opened.document = std::make_shared<Document>(std::move(epix));
+    const std::filesystem::path journal = journal_path(source.path);
+    std::error_code ec;
+    if (std::filesystem::exists(journal, ec)) {
+        try {
+            RecoveredDocument r = recover_journal(journal);
+            if (r.events > 0) {
+                opened.recovered = std::move(r.document);
+                opened.recovered_events = r.events;
+                opened.recovered_damaged = r.damaged_tail;
+            }
+        } catch (const Error& e) {
+            opened.recovery_error = e.what();
+        }
+    }
     return opened;
 }
 

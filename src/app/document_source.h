@@ -1,5 +1,6 @@
 #pragma once
 /// Where a document comes from, and how it is made on a worker thread.
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -25,9 +26,20 @@ struct OpenedDocument {
     std::shared_ptr<Document> document{};
     DocumentSource source{};
     std::vector<std::string> warnings{}; ///< what the loader reported (defaults used, NaN depth)
+    /// A document file (.capriccio): its generation, which its autosave journal begins from.
+    bool document_file = false;
+    std::string generation{};
+    /// The work an autosave journal beside the file holds beyond the file (a session that did
+    /// not close cleanly): the document it recovers, with the events replayed. Null when there
+    /// is no journal or it holds nothing new.
+    std::shared_ptr<Document> recovered{};
+    std::uint64_t recovered_events = 0;
+    bool recovered_damaged = false; ///< the journal's last line was cut short (and is lost)
+    std::string recovery_error{};   ///< why a journal beside the file could not be read
 };
 
-/// Loads or renders `source` into a new Document. Throws capriccio::Error (FileError,
+/// Loads or renders `source` into a new Document (a .capriccio document with its history), and
+/// reads the autosave journal beside a file. Throws capriccio::Error (FileError,
 /// FormatError, LimitError, ParameterError) with one line. Thread-safe.
 OpenedDocument open_document(const DocumentSource& source);
 

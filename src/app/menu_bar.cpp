@@ -24,6 +24,11 @@ void draw_menu_bar(UiState& ui, const PanelContext& context, std::vector<Command
             ImGui::EndMenu();
         }
         ImGui::Separator();
+        const bool can_save = context.document && !context.saving;
+        item("Save", "Ctrl+S", CommandKind::Save, can_save);
+        item("Save As...", "Ctrl+Shift+S", CommandKind::ShowSaveAsDialog, can_save);
+        item("Export...", "Ctrl+Shift+E", CommandKind::ShowExportDialog, context.document);
+        ImGui::Separator();
         item("Quit", "Ctrl+Q", CommandKind::Quit);
         ImGui::EndMenu();
     }

@@ -33,6 +33,8 @@ void effect_section(UiState& ui, std::vector<Command>& commands);
 void draw_info_bar(const ScreenRect& area, const PanelContext& context);
 /// The Open popup and the error popup.
 void draw_popups(UiState& ui, const PanelContext& context, std::vector<Command>& commands);
+/// File > Save As and Export, the unsaved-changes and the recovery questions (file_popups.cpp).
+void draw_file_popups(UiState& ui, const PanelContext& context, std::vector<Command>& commands);
 /// True while a popup (menu or modal) is open: the canvas then leaves the mouse alone.
 bool popup_open() noexcept;
 

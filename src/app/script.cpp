@@ -153,14 +153,15 @@ ScriptStep parse_line(const std::vector<std::string>& w) {
              .chord = parse_key_chord(w[1])};
         if (s.chord.key == 0)
             throw ParameterError("'" + w[1] + "' names no key");
-    } else if (op == "drop" || op == "screenshot" || op == "click") {
+    } else if (op == "drop" || op == "screenshot" || op == "click" || op == "type") {
         need(1, w.size());
         std::string path = w[1]; // the rest of the line: paths and labels may hold spaces
         for (std::size_t i = 2; i < w.size(); ++i)
             path += " " + w[i];
         s = {.op = op == "drop"         ? ScriptOp::Drop
                    : op == "screenshot" ? ScriptOp::Screenshot
-                                        : ScriptOp::Click,
+                   : op == "click"      ? ScriptOp::Click
+                                        : ScriptOp::Type,
              .text = path};
     } else if (op == "view") {
         need(1, 1);

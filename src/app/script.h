@@ -15,6 +15,8 @@
 ///   keydown CHORD / keyup CHORD
 ///   drop PATH                 a file dropped on the window (opens it); PATH is the rest of
 ///                             the line
+///   type TEXT                 characters typed (into the text field that has the focus);
+///                             TEXT is the rest of the line
 ///   view NAME                 the inspection view: colour, depth, materials, normals, ...
 ///   screenshot PATH           the framebuffer as a PNG
 ///   click LABEL               a left click on the toolbox control drawn under LABEL (see
@@ -44,7 +46,8 @@ enum class ScriptOp {
     Drop,
     View,
     Screenshot,
-    Click
+    Click,
+    Type
 };
 
 /// A key and its modifiers (kMod* bits), as "ctrl+shift+z" names them.
@@ -60,7 +63,7 @@ struct ScriptStep {
     std::vector<double> numbers{}; ///< Frames: N; Move: X Y; Drag: X0 Y0 X1 Y1 STEPS; Scroll: DY DX
     int button = 0;                ///< Press, Release, Drag: GLFW mouse button
     KeyChord chord{};              ///< Key, KeyDown, KeyUp; modifiers for the mouse commands
-    std::string text{};            ///< Drop, Screenshot: the path; Click: the label
+    std::string text{};            ///< Drop, Screenshot: the path; Click: the label; Type
     ViewMode view = ViewMode::Colour;
     bool operator==(const ScriptStep&) const = default;
 };

@@ -7,9 +7,35 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 namespace capriccio::app {
 namespace {
+
+/// The code points of UTF-8 `text` (what a keyboard's character callback reports one by one).
+std::vector<unsigned> utf8_codepoints(const std::string& text) {
+    std::vector<unsigned> out;
+    for (std::size_t i = 0; i < text.size();) {
+        const auto byte = [&](std::size_t k) {
+            return unsigned(static_cast<unsigned char>(text[k]));
+        };
+        const unsigned b = byte(i);
+        if (b >= 0x80 && b < 0xC0)
+            throw ParameterError("type: the text is not UTF-8");
+        const std::size_t n = b < 0x80 ? 1 : (b >> 5) == 0x6 ? 2 : (b >> 4) == 0xE ? 3 : 4;
+        if (i + n > text.size())
+            throw ParameterError("type: the text is not UTF-8");
+        unsigned c = n == 1 ? b : b & (0x7Fu >> n);
+        for (std::size_t k = 1; k < n; ++k) {
+            if ((byte(i + k) >> 6) != 0x2)
+                throw ParameterError("type: the text is not UTF-8");
+            c = (c << 6) | (byte(i + k) & 0x3F);
+        }
+        out.push_back(c);
+        i += n;
+    }
+    return out;
+}
 
 /// The modifier keys of `mods`, in the order a hand presses them.
 std::vector<int> modifier_keys(int mods) {
@@ -102,6 +128,10 @@ void run_step(App& app, const ScriptStep& s) {
         on_drop(w, 1, paths);
         break;
     }
+    case ScriptOp::Type:
+        for (const unsigned codepoint : utf8_codepoints(s.text))
+            on_char(w, codepoint);
+        break;
     case ScriptOp::View:
         app.ui().view_mode = s.view;
         break;

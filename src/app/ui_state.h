@@ -22,6 +22,17 @@ struct UiState {
     std::string open_path{};        ///< the Open popup's text field
     std::string error_popup{};      ///< a message waiting to be shown in the error popup
     bool error_popup_shown = false; ///< the error popup was drawn in the last frame
+    std::string error_title = "Could not open"; ///< the error popup's title
+    std::string error_note{}; ///< its second line (default: the current document is unchanged)
+    // The file dialogs and questions (file_popups.cpp).
+    bool show_save_dialog = false;   ///< opens File > Save As on the next frame
+    std::string save_path{};         ///< its text field
+    bool show_export_dialog = false; ///< opens File > Export on the next frame
+    std::string export_path{};       ///< its text field
+    int export_bits = 8;             ///< PNG and TIFF: 8 or 16 bits per channel
+    std::string unsaved_question{};  ///< non-empty: asks Save / Discard / Cancel with this text
+    std::string recovery_question{}; ///< non-empty: asks Recover / Discard with this text
+    bool file_popup_open = false;    ///< one of these was open in the last frame
     /// Where some toolbox controls were drawn in the last frame, by label ("100%", "Fit",
     /// "Brush (B)", "Eraser (E)", "Fill (F)", "Undo", "Redo", "effect:NAME"): for tests that
     /// click them.
@@ -37,9 +48,11 @@ struct UiState {
 struct PanelContext {
     const Document* document = nullptr;
     const Geometry* geometry = nullptr;
-    std::string document_label{};
-    bool opening = false;  ///< a document is loading
-    bool deriving = false; ///< the geometry is being derived
+    std::string document_label{}; ///< the document's name, with " *" when it has unsaved changes
+    bool dirty = false;           ///< it has changes not saved
+    bool saving = false;          ///< a save is being written
+    bool opening = false;         ///< a document is loading
+    bool deriving = false;        ///< the geometry is being derived
     double zoom = 1;
     double frame_ms = 0;
     std::string pixel_text{}; ///< the pixel under the cursor, or empty

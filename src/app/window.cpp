@@ -59,6 +59,10 @@ void Window::request_close() noexcept {
     glfwSetWindowShouldClose(m_window, GLFW_TRUE);
 }
 
+void Window::cancel_close() noexcept {
+    glfwSetWindowShouldClose(m_window, GLFW_FALSE);
+}
+
 void Window::set_title(const std::string& title) {
     glfwSetWindowTitle(m_window, title.c_str());
 }

@@ -25,6 +25,8 @@ public:
     glm::ivec2 framebuffer_size() const noexcept;
     bool should_close() const noexcept;
     void request_close() noexcept;
+    /// Takes back a close the window manager (or request_close) asked for.
+    void cancel_close() noexcept;
     void set_title(const std::string& title);
     void swap_buffers() noexcept;
 

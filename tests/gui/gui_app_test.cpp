@@ -5,7 +5,9 @@
 #include "brush_cursor.h"
 #include "capriccio/core/colour.h"
 #include "capriccio/core/error.h"
+#include "capriccio/document/document_file.h"
 #include "capriccio/document/document_geometry.h"
+#include "capriccio/document/document_journal.h"
 #include "capriccio/io/epix_file.h"
 #include "capriccio/model/document_view.h"
 #include "capriccio/samples/sample_scenes.h"
@@ -26,6 +28,10 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <thread>
+
+#include <csignal>
+#include <sys/types.h>
 
 namespace capriccio::app {
 namespace {
@@ -121,7 +127,7 @@ protected:
         window = app->window_handle();
         if (!app->document() || !app->document_source().path.empty() ||
             app->document_source().sample != "city") {
-            app->execute({.kind = CommandKind::OpenSample, .argument = "city"});
+            open_letting_changes_go({.kind = CommandKind::OpenSample, .argument = "city"});
             ASSERT_TRUE(app->run_until_idle());
         }
         ASSERT_TRUE(app->run_until_idle()); // the geometry too
@@ -133,6 +139,13 @@ protected:
             << "a previous test left paint behind";
     }
 
+    /// Carries out `open`, answering "Don't save" if the app asks about unsaved changes (tests
+    /// leave theirs behind).
+    void open_letting_changes_go(const Command& open) {
+        app->execute(open);
+        if (!app->ui().unsaved_question.empty())
+            app->execute({.kind = CommandKind::AnswerUnsaved, .argument = "discard"});
+    }
     /// Over the toolbox, so that the brush outline is not in the pictures.
     void park_cursor() { move({60, 760}); }
     void move(glm::dvec2 p) {
@@ -667,7 +680,7 @@ protected:
         click(app->ui().widgets.at(label).centre());
     }
     void open_sample(const std::string& name) {
-        app->execute({.kind = CommandKind::OpenSample, .argument = name});
+        open_letting_changes_go({.kind = CommandKind::OpenSample, .argument = name});
         ASSERT_TRUE(app->run_until_idle());
         ASSERT_TRUE(app->run_until_idle());
         ASSERT_TRUE(app->document() && app->document()->geometry());
@@ -1170,6 +1183,296 @@ TEST_F(ModelToolTest, ExtendingThePlaneUnderTheFirstPixelCarriesItsMaterialAndDe
     EXPECT_TRUE(model_bytes(d) == model_bytes(expected));
     key(GLFW_KEY_Z, kModCtrl);
     EXPECT_TRUE(model_bytes(d) == before);
+}
+
+// ---- Files: save, save as, export, unsaved changes, autosave and recovery --------------------
+
+class FileTest : public AppTest {
+protected:
+    void SetUp() override {
+        AppTest::SetUp();
+        dir = scratch() / "files";
+        std::filesystem::remove_all(dir);
+        std::filesystem::create_directories(dir);
+    }
+    /// Characters typed, as the keyboard's character callback reports them.
+    void type(const std::string& text) {
+        for (const char c : text)
+            on_char(window, static_cast<unsigned char>(c));
+        app->frame();
+    }
+    /// Ctrl+S (or Ctrl+Shift+S) into the Save As dialog, `path` typed over the suggestion, Enter.
+    void save_through_dialog(const std::filesystem::path& path, int mods = kModCtrl) {
+        key(GLFW_KEY_S, mods);
+        app->frame();
+        ASSERT_TRUE(app->ui().file_popup_open) << "no Save As dialog";
+        type(path.string());
+        key(GLFW_KEY_ENTER, 0);
+        ASSERT_TRUE(app->run_until_idle());
+    }
+    void paint_stroke(glm::dvec2 from = {650, 300}, glm::dvec2 to = {900, 420}) {
+        app->ui().brush.colour = {1, 0, 0};
+        app->ui().brush.brush.radius = 6;
+        key(GLFW_KEY_B, 0);
+        drag(GLFW_MOUSE_BUTTON_LEFT, from, to, 20);
+        app->frame(); // the journal and the title follow the finished stroke
+    }
+    std::string title() const { return app->title(); }
+    std::filesystem::path dir;
+};
+
+TEST_F(FileTest, CtrlSAsksWhereTheFirstTimeThenSavesAndTheReopenedDocumentIsTheSame) {
+    key(GLFW_KEY_1, kModCtrl);
+    EXPECT_FALSE(app->dirty());
+    paint_stroke();
+    EXPECT_TRUE(app->dirty());
+    EXPECT_NE(title().find("city (built-in sample) *"), std::string::npos) << title();
+    const std::filesystem::path file = dir / "city.capriccio";
+    save_through_dialog(file);
+    EXPECT_FALSE(app->status_is_error()) << app->status();
+    ASSERT_TRUE(std::filesystem::exists(file));
+    EXPECT_FALSE(app->dirty());
+    EXPECT_EQ(app->save_path(), file);
+    EXPECT_EQ(title(), "Capriccio - city.capriccio") << "the document's name, no mark";
+    EXPECT_EQ(app->journal(), journal_path(file)) << "autosave goes on beside the new file";
+    const Plane<Rgba> painted = app->document()->canvas();
+
+    // A second Ctrl+S writes straight to the file.
+    paint_stroke({650, 450}, {800, 450});
+    EXPECT_TRUE(app->dirty());
+    key(GLFW_KEY_S, kModCtrl);
+    app->frame();
+    EXPECT_FALSE(app->ui().file_popup_open) << "the document has a file: no dialog";
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_FALSE(app->dirty());
+    const Plane<Rgba> twice = app->document()->canvas();
+
+    // Opened again through File > Open (the same command), the canvas and the history are back.
+    open_letting_changes_go({.kind = CommandKind::OpenSample, .argument = "boxes"});
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_FALSE(std::filesystem::exists(journal_path(file))) << "a clean close keeps no journal";
+    app->ui().show_open_dialog = true;
+    app->frame();
+    app->frame();
+    type(file.string());
+    key(GLFW_KEY_ENTER, 0);
+    ASSERT_TRUE(app->run_until_idle());
+    ASSERT_EQ(app->document_source().path, file) << app->status();
+    EXPECT_TRUE(app->ui().recovery_question.empty()) << "nothing unsaved: nothing to recover";
+    EXPECT_EQ(difference(app->document()->canvas(), twice), "");
+    EXPECT_EQ(app->document()->operations().size(), 2u);
+    EXPECT_FALSE(app->dirty());
+    key(GLFW_KEY_1, kModCtrl);
+    expect_framebuffer_shows_canvas(shot(), 13);
+    // Undo survives the save: one step back is the first save's canvas, two the input.
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(difference(app->document()->canvas(), painted), "");
+    EXPECT_TRUE(app->dirty());
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(app->document()->canvas(), app->document()->input().colour);
+}
+
+TEST_F(FileTest, AFailingSaveSaysWhyAndLeavesTheDocumentDirtyAndTheFileAsItWas) {
+    paint_stroke();
+    const Plane<Rgba> canvas = app->document()->canvas();
+    // A folder that does not exist (the tests run as root, for whom no folder is read-only).
+    save_through_dialog(dir / "no such folder" / "city.capriccio");
+    EXPECT_TRUE(app->status_is_error());
+    EXPECT_NE(app->status().find("no such folder"), std::string::npos) << app->status();
+    EXPECT_EQ(app->ui().error_popup, app->status());
+    EXPECT_EQ(app->ui().error_title, "Could not save");
+    app->frame();
+    EXPECT_TRUE(app->ui().error_popup_shown);
+    EXPECT_TRUE(app->dirty());
+    EXPECT_TRUE(app->save_path().empty());
+    EXPECT_EQ(app->document()->canvas(), canvas);
+    key(GLFW_KEY_ENTER, 0);
+    app->frame();
+    EXPECT_FALSE(app->ui().error_popup_shown);
+
+    // Saved once, then a save that cannot replace the file (a folder stands in its way of the
+    // temporary's rename): the old file is still whole and opens.
+    const std::filesystem::path file = dir / "city.capriccio";
+    save_through_dialog(file);
+    ASSERT_FALSE(app->dirty()) << app->status();
+    const auto bytes = std::filesystem::file_size(file);
+    paint_stroke({650, 450}, {800, 450});
+    const std::filesystem::path blocked = dir / "blocked.capriccio";
+    std::filesystem::create_directories(blocked / "occupied");
+    save_through_dialog(blocked, kModCtrl | kModShift);
+    EXPECT_TRUE(app->status_is_error()) << app->status();
+    EXPECT_TRUE(app->dirty());
+    EXPECT_EQ(app->save_path(), file) << "the document is still its old file";
+    EXPECT_EQ(std::filesystem::file_size(file), bytes);
+    EXPECT_TRUE(std::filesystem::is_directory(blocked / "occupied"));
+    key(GLFW_KEY_ESCAPE, 0);
+    key(GLFW_KEY_Z, kModCtrl);
+    key(GLFW_KEY_Z, kModCtrl);
+}
+
+TEST_F(FileTest, QuitAndOpenWithUnsavedChangesAskSaveDiscardOrCancel) {
+    paint_stroke();
+    const Document* painted = app->document();
+    // Quit: Esc cancels, the window stays open with its changes.
+    key(GLFW_KEY_Q, kModCtrl);
+    app->frame();
+    EXPECT_FALSE(app->ui().unsaved_question.empty());
+    EXPECT_FALSE(app->should_close());
+    key(GLFW_KEY_ESCAPE, 0);
+    app->frame();
+    EXPECT_TRUE(app->ui().unsaved_question.empty());
+    EXPECT_FALSE(app->should_close());
+    EXPECT_TRUE(app->dirty());
+    // Open (a dropped file): "Save" asks where, saves, then opens the file.
+    const auto boxes = dir / "boxes.epix.exr";
+    save_epix(render_sample_scene("boxes", {.width = 320, .height = 200}), boxes);
+    const std::string path = boxes.string();
+    const char* paths[] = {path.c_str()};
+    on_drop(window, 1, paths);
+    app->frame();
+    EXPECT_EQ(app->document(), painted) << "nothing opens before the answer";
+    ASSERT_FALSE(app->ui().unsaved_question.empty());
+    ASSERT_TRUE(app->ui().widgets.count("Save changes"));
+    const glm::dvec2 save = app->ui().widgets.at("Save changes").centre();
+    move(save);
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    app->frame();
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    app->frame();
+    app->frame();
+    ASSERT_TRUE(app->ui().file_popup_open) << "a sample has no file yet: Save As";
+    app->frame(); // the path field takes the keyboard focus
+    const auto saved = dir / "city.capriccio";
+    type(saved.string());
+    key(GLFW_KEY_ENTER, 0);
+    ASSERT_TRUE(app->run_until_idle());
+    ASSERT_TRUE(std::filesystem::exists(saved)) << app->status() << " / " << app->ui().save_path;
+    EXPECT_EQ(app->document_source().path, boxes) << app->status();
+    EXPECT_EQ(::capriccio::open_document(saved)->operations().size(), 1u);
+    // Quit again with changes: N lets them go and the window closes.
+    paint_stroke({650, 400}, {800, 420});
+    ASSERT_TRUE(app->dirty());
+    key(GLFW_KEY_Q, kModCtrl);
+    app->frame();
+    EXPECT_FALSE(app->should_close());
+    key(GLFW_KEY_N, 0);
+    app->frame();
+    EXPECT_TRUE(app->should_close());
+    EXPECT_EQ(app->ui().brush.tool, Tool::Brush) << "N answered the question, not picked a tool";
+    glfwSetWindowShouldClose(window, GLFW_FALSE);
+    key(GLFW_KEY_Z, kModCtrl);
+}
+
+TEST_F(FileTest, ExportWritesTheFormatItsExtensionNames) {
+    key(GLFW_KEY_1, kModCtrl);
+    paint_stroke();
+    key(GLFW_KEY_E, kModCtrl | kModShift);
+    app->frame();
+    ASSERT_TRUE(app->ui().file_popup_open);
+    EXPECT_NE(app->ui().export_path.find(".png"), std::string::npos) << app->ui().export_path;
+    const auto png = dir / "city.png";
+    type(png.string());
+    key(GLFW_KEY_ENTER, 0);
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_FALSE(app->status_is_error()) << app->status();
+    const Png read = read_png(png);
+    ASSERT_EQ(read.width, 960);
+    ASSERT_EQ(read.height, 600);
+    const glm::dvec2 q = glm::floor(app->view().screen_to_image({775, 360}));
+    EXPECT_TRUE(near(read.at(int(q.x), int(q.y)), {255, 0, 0}));
+    EXPECT_TRUE(near(read.at(5, 590), srgb8(app->document()->canvas().at(5, 590))));
+    EXPECT_TRUE(app->dirty()) << "an export is not a save";
+    // An extension no format has: the message, no file.
+    app->execute({.kind = CommandKind::Export, .argument = (dir / "city.xyz").string()});
+    app->frame();
+    EXPECT_EQ(app->ui().error_title, "Could not export");
+    EXPECT_NE(app->status().find("xyz"), std::string::npos) << app->status();
+    EXPECT_FALSE(std::filesystem::exists(dir / "city.xyz"));
+    key(GLFW_KEY_ESCAPE, 0);
+    key(GLFW_KEY_Z, kModCtrl);
+}
+
+TEST_F(FileTest, AKilledSessionIsRecoveredAsItWasOnScreenOrDiscarded) {
+    // Another capriccio-app paints on a picture file and is killed (-9) while it runs on.
+    const auto picture = dir / "city.epix.exr";
+    save_epix(render_sample_scene("city", {.width = 960, .height = 600}), picture);
+    const auto script = dir / "paint.script";
+    const auto painted_png = dir / "painted.png";
+    const auto pid_file = dir / "pid";
+    {
+        std::ofstream out(script);
+        out << "wait\nkey ctrl+1\ndrag left 700 300 900 360 12\nmove 60 760\nframes 2\n"
+            << "screenshot " << painted_png.string() << "\nframes 1000000000\n";
+    }
+    const std::string command = "\"" + std::string(CAPRICCIO_APP) + "\" \"" + picture.string() +
+                                "\" --script \"" + script.string() +
+                                "\" > /dev/null 2>&1 & echo $! > \"" + pid_file.string() + "\"";
+    ASSERT_EQ(std::system(command.c_str()), 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!std::filesystem::exists(painted_png) && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500)); // the PNG written whole
+    int pid = 0;
+    std::ifstream(pid_file) >> pid;
+    ASSERT_GT(pid, 0);
+    ASSERT_EQ(::kill(pid, SIGKILL), 0);
+    ASSERT_TRUE(std::filesystem::exists(painted_png)) << "the other app never painted";
+    ASSERT_TRUE(std::filesystem::exists(journal_path(picture)));
+
+    // Opened again: the question, and Recover gives the canvas that was on screen.
+    app->execute({.kind = CommandKind::Open, .argument = picture.string()});
+    ASSERT_TRUE(app->run_until_idle());
+    ASSERT_FALSE(app->ui().recovery_question.empty()) << app->status();
+    EXPECT_NE(app->ui().recovery_question.find("1 change"), std::string::npos)
+        << app->ui().recovery_question;
+    EXPECT_EQ(app->document()->canvas(), app->document()->input().colour) << "until the answer";
+    ASSERT_TRUE(app->ui().widgets.count("Recover"));
+    const glm::dvec2 recover = app->ui().widgets.at("Recover").centre();
+    move(recover);
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_PRESS, 0);
+    app->frame();
+    on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    app->frame();
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_TRUE(app->ui().recovery_question.empty());
+    EXPECT_TRUE(app->dirty()) << "recovered work is not saved yet";
+    ASSERT_EQ(app->document()->operations().size(), 1u);
+    key(GLFW_KEY_1, kModCtrl);
+    const Screenshot s = shot();
+    const Png before = read_png(painted_png);
+    ASSERT_EQ(before.width, s.width);
+    ASSERT_EQ(before.height, s.height);
+    const ScreenRect r = app->view().image_rect();
+    int mismatches = 0, checked = 0;
+    for (int y = int(r.y) + 1; y < int(r.y + r.height) - 1; y += 3)
+        for (int x = int(r.x) + 1; x < int(r.x + r.width) - 1; x += 3) {
+            mismatches += !near(pixel(s, x, y), before.at(x, y));
+            ++checked;
+        }
+    EXPECT_GT(checked, 10000);
+    EXPECT_EQ(mismatches, 0) << "of " << checked << " pixels";
+    const BrushState brush;
+    EXPECT_TRUE(
+        near(pixel(s, 800, 330), srgb8({brush.colour.r, brush.colour.g, brush.colour.b, 1})));
+    // The new journal holds the recovered work at once: another crash would lose nothing.
+    const RecoveredDocument again = recover_journal(journal_path(picture));
+    EXPECT_EQ(again.document->canvas(), app->document()->canvas());
+
+    // Discard: the picture as it was, and the journal starts empty.
+    const auto copy = dir / "journal.copy";
+    std::filesystem::copy_file(journal_path(picture), copy);
+    open_letting_changes_go({.kind = CommandKind::OpenSample, .argument = "city"});
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_FALSE(std::filesystem::exists(journal_path(picture))) << "its changes were let go";
+    std::filesystem::copy_file(copy, journal_path(picture));
+    app->execute({.kind = CommandKind::Open, .argument = picture.string()});
+    ASSERT_TRUE(app->run_until_idle());
+    ASSERT_FALSE(app->ui().recovery_question.empty());
+    app->execute({.kind = CommandKind::AnswerRecovery, .argument = "discard"});
+    app->frame();
+    EXPECT_EQ(app->document()->canvas(), app->document()->input().colour);
+    EXPECT_FALSE(app->dirty());
+    EXPECT_EQ(recover_journal(journal_path(picture)).events, 0u);
 }
 
 } // namespace

@@ -76,5 +76,13 @@ TEST(Script, ClickNamesAToolboxControlByTheRestOfTheLine) {
     EXPECT_THROW(parse_script("click\n", "s"), ParameterError);
 }
 
+TEST(Script, TypeTakesTheRestOfTheLineAsText) {
+    const auto steps = parse_script("type /tmp/my work/city.capriccio\n", "t");
+    ASSERT_EQ(steps.size(), 1u);
+    EXPECT_EQ(steps[0].op, ScriptOp::Type);
+    EXPECT_EQ(steps[0].text, "/tmp/my work/city.capriccio");
+    EXPECT_THROW(parse_script("type\n", "s"), ParameterError);
+}
+
 } // namespace
 } // namespace capriccio::app

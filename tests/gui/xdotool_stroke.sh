@@ -2,7 +2,7 @@
 # Real X events against the real window, for the GUI tests: starts capriccio-app on the built-in
 # sample, clicks the toolbox's 100% button at (X, Y), drags a stroke from (700, 300) to (900, 360)
 # in window coordinates, presses Ctrl+Z when UNDO is 1, parks the pointer over the toolbox and
-# quits with Ctrl+Q; the app writes what the window showed to OUT.
+# quits with Ctrl+Q (N: without saving the stroke); the app writes what the window showed to OUT.
 # Usage: xdotool_stroke.sh APP OUT UNDO X Y   (needs an X display: run under xvfb-run)
 set -euo pipefail
 app=$1 out=$2 undo=$3 bx=$4 by=$5
@@ -36,6 +36,11 @@ fi
 xdotool mousemove --window "$wid" 60 700
 sleep 0.3
 xdotool key ctrl+q
+if [ "$undo" != 1 ]; then
+    # The painted sample has unsaved changes: "Don't save (N)".
+    sleep 0.3
+    xdotool key n
+fi
 timeout 60 tail --pid="$pid" -f /dev/null
 trap - EXIT
 wait "$pid"

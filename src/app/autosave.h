@@ -1,0 +1,67 @@
+#pragma once
+/// The app's side of autosave: keeps the journal beside the document (document_journal.h) level
+/// with the document's history. The painter changes the history in its own ways (a stroke in
+/// progress is undone and applied again each frame, a history click undoes several steps at
+/// once), so the journal is not told of each call: between frames, once nothing is in progress,
+/// the history is compared with the one the journal describes and the difference is appended.
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "capriccio/document/document.h"
+#include "capriccio/document/document_journal.h"
+
+namespace capriccio::app {
+
+/// A history as a line of operations with a cursor: the applied ones, then the undone ones in
+/// redo order.
+struct HistoryLine {
+    std::vector<Operation> operations;
+    std::size_t applied = 0;
+    bool operator==(const HistoryLine&) const = default;
+    /// Both have the same operations applied (the canvas is the same; redo steps may differ).
+    bool same_applied(const HistoryLine& other) const;
+};
+
+HistoryLine history_line(const Document& document);
+
+/// The journal events (`apply` / `undo` / `redo`) that take a document at `from` to `to`.
+struct JournalEvent {
+    enum class Kind { Apply, Undo, Redo } kind = Kind::Apply;
+    std::size_t operation = 0; ///< Apply: the index in `to.operations`
+    bool operator==(const JournalEvent&) const = default;
+};
+std::vector<JournalEvent> journal_events(const HistoryLine& from, const HistoryLine& to);
+
+class Autosave {
+public:
+    /// Starts a journal at `path` about `base`, for a document whose history is `state` (the
+    /// base's). A journal this one had is removed once the new one is written. Throws FileError.
+    void start(const std::filesystem::path& path, JournalBase base, HistoryLine state);
+    /// Appends what changed since the last call for the document's history to be `now`
+    /// (history_line). Throws FileError (autosave then stops; the document is untouched).
+    void sync(const HistoryLine& now);
+    /// After a save of the snapshot taken at `mark` (whose history was `state`) finished as
+    /// `document` with `generation`: the journal goes on from that file, beside it.
+    void saved(const std::filesystem::path& document, const std::string& generation,
+               const JournalMark& mark, HistoryLine state);
+    /// Removes the journal (its work is saved or thrown away).
+    void discard();
+    /// Closes the journal and leaves it on disk (for the next start to recover).
+    void close() noexcept;
+
+    bool active() const noexcept { return m_journal != nullptr; }
+    JournalMark mark() const { return m_journal ? m_journal->mark() : JournalMark{}; }
+    /// The journal's file, or empty.
+    std::filesystem::path path() const {
+        return m_journal ? m_journal->path() : std::filesystem::path{};
+    }
+
+private:
+    std::unique_ptr<DocumentJournal> m_journal;
+    HistoryLine m_known; ///< the history the journal's events lead to
+};
+
+} // namespace capriccio::app
