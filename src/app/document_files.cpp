@@ -104,13 +104,14 @@ bool App::may_close() {
 }
 
 void App::execute_file_command(const Command& command) {
-    const bool busy_document = m_painter.stroking() || m_fill_job.running();
+    // Mid-stroke, mid-fill or mid-save, a save or export waits for the end (file_frame).
+    const bool busy_document = m_painter.stroking() || m_fill_job.running() || m_save_job.running();
     switch (command.kind) {
     case CommandKind::Save:
-        if (m_save_path.empty())
-            execute({.kind = CommandKind::ShowSaveAsDialog});
-        else if (busy_document)
+        if (busy_document)
             m_deferred = command;
+        else if (m_save_path.empty())
+            execute({.kind = CommandKind::ShowSaveAsDialog});
         else
             start_save(m_save_path);
         break;
@@ -125,12 +126,24 @@ void App::execute_file_command(const Command& command) {
         m_ui.show_save_dialog = true;
         break;
     }
-    case CommandKind::SaveAs:
-        if (busy_document)
-            m_deferred = command;
-        else
-            start_save(command.argument);
+    case CommandKind::SaveAs: {
+        std::filesystem::path path = command.argument;
+        if (!path.has_extension())
+            path += ".capriccio";
+        if (path.extension() != ".capriccio") {
+            // Never a document written over a picture: the input, say, that the journal needs.
+            show_file_error("Could not save",
+                            "a document is saved as NAME.capriccio, not " +
+                                path.filename().string() + "; File > Export writes pictures",
+                            "Nothing was written; the document keeps its changes.");
+            m_after_unsaved.reset();
+        } else if (busy_document) {
+            m_deferred = Command{.kind = CommandKind::SaveAs, .argument = path.string()};
+        } else {
+            start_save(path);
+        }
         break;
+    }
     case CommandKind::ShowExportDialog: {
         if (!m_document)
             break;
@@ -143,7 +156,7 @@ void App::execute_file_command(const Command& command) {
         break;
     }
     case CommandKind::Export:
-        if (busy_document)
+        if (m_painter.stroking() || m_fill_job.running())
             m_deferred = command;
         else
             export_to(command.argument);
@@ -161,7 +174,7 @@ void App::execute_file_command(const Command& command) {
 
 void App::file_frame() {
     poll_save();
-    if (m_deferred && !m_painter.stroking() && !m_fill_job.running())
+    if (m_deferred && !m_painter.stroking() && !m_fill_job.running() && !m_save_job.running())
         execute(*std::exchange(m_deferred, std::nullopt));
     sync_journal();
     const std::string title =
@@ -254,10 +267,8 @@ void App::sync_journal() {
 void App::start_save(const std::filesystem::path& path) {
     if (!m_document)
         return;
-    if (m_save_job.running()) {
-        set_status("Still saving " + m_saving_to.filename().string() +
-                       "; try again when it is done",
-                   true);
+    if (m_save_job.running()) { // execute_file_command waits; this is for safety
+        m_deferred = Command{.kind = CommandKind::SaveAs, .argument = path.string()};
         return;
     }
     // The journal first, so that the snapshot's mark covers every change it holds.

@@ -1272,6 +1272,34 @@ TEST_F(FileTest, CtrlSAsksWhereTheFirstTimeThenSavesAndTheReopenedDocumentIsTheS
     EXPECT_EQ(app->document()->canvas(), app->document()->input().colour);
 }
 
+TEST_F(FileTest, PaintingGoesOnDuringASaveAndNothingIsLost) {
+    paint_stroke();
+    const Plane<Rgba> at_save = app->document()->canvas();
+    const std::filesystem::path file = dir / "city.capriccio";
+    app->execute({.kind = CommandKind::SaveAs, .argument = file.string()});
+    EXPECT_TRUE(app->saving());
+    // The save copied the document; this stroke lands while it is written (or just after).
+    paint_stroke({650, 450}, {800, 450});
+    EXPECT_EQ(app->document()->operations().size(), 2u) << "painting did not wait";
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_FALSE(app->status_is_error()) << app->status();
+    EXPECT_TRUE(app->dirty()) << "the second stroke is not in the file";
+    EXPECT_NE(app->title().find(" *"), std::string::npos) << app->title();
+    // The file has what was there when Save was chosen; the journal beside it the rest.
+    EXPECT_EQ(difference(::capriccio::open_document(file)->canvas(), at_save), "");
+    const RecoveredDocument r = recover_journal(journal_path(file));
+    EXPECT_EQ(r.events, 1u);
+    EXPECT_EQ(difference(r.document->canvas(), app->document()->canvas()), "");
+    // Save As refuses to write a document over a picture.
+    app->execute({.kind = CommandKind::SaveAs, .argument = (dir / "city.png").string()});
+    app->frame();
+    EXPECT_EQ(app->ui().error_title, "Could not save");
+    EXPECT_FALSE(std::filesystem::exists(dir / "city.png"));
+    key(GLFW_KEY_ESCAPE, 0);
+    key(GLFW_KEY_Z, kModCtrl);
+    key(GLFW_KEY_Z, kModCtrl);
+}
+
 TEST_F(FileTest, AFailingSaveSaysWhyAndLeavesTheDocumentDirtyAndTheFileAsItWas) {
     paint_stroke();
     const Plane<Rgba> canvas = app->document()->canvas();
