@@ -28,21 +28,38 @@ std::vector<JournalEvent> journal_events(const HistoryLine& from, const HistoryL
                                         to.operations.begin(), to.operations.end())
                               .first;
     const std::size_t common = std::size_t(mismatch - from.operations.begin());
+    // Within the common part, steps are undone and redone; past it, `to`'s own applied
+    // operations are applied. Its undone ones are not written: the canvas does not need them
+    // (a cancelled fill is not replayed on recovery), and a later redo is an apply then.
+    const std::size_t meet = std::min(common, to.applied);
     std::size_t cursor = from.applied;
-    // Steps within the common part are undone and redone; past it, `to` has operations of its
-    // own, which are applied from the end of the common part (dropping `from`'s redo steps).
-    const std::size_t meet = to.operations.size() > common ? common : to.applied;
     for (; cursor > meet; --cursor)
         events.push_back({.kind = Kind::Undo});
     for (; cursor < meet; ++cursor)
         events.push_back({.kind = Kind::Redo});
-    if (to.operations.size() > common) {
-        for (std::size_t i = common; i < to.operations.size(); ++i)
-            events.push_back({.kind = Kind::Apply, .operation = i});
-        for (std::size_t i = to.applied; i < to.operations.size(); ++i)
-            events.push_back({.kind = Kind::Undo});
-    }
+    for (; cursor < to.applied; ++cursor)
+        events.push_back({.kind = Kind::Apply, .operation = cursor});
     return events;
+}
+
+HistoryLine after_events(HistoryLine from, const HistoryLine& to,
+                         const std::vector<JournalEvent>& events) {
+    for (const JournalEvent& e : events) {
+        switch (e.kind) {
+        case JournalEvent::Kind::Undo:
+            --from.applied;
+            break;
+        case JournalEvent::Kind::Redo:
+            ++from.applied;
+            break;
+        case JournalEvent::Kind::Apply:
+            from.operations.resize(from.applied);
+            from.operations.push_back(to.operations[e.operation]);
+            ++from.applied;
+            break;
+        }
+    }
+    return from;
 }
 
 void Autosave::start(const std::filesystem::path& path, JournalBase base, HistoryLine state) {
@@ -58,8 +75,9 @@ void Autosave::sync(const HistoryLine& now) {
         return;
     if (now == m_known)
         return;
+    const std::vector<JournalEvent> events = journal_events(m_known, now);
     try {
-        for (const JournalEvent& e : journal_events(m_known, now)) {
+        for (const JournalEvent& e : events) {
             switch (e.kind) {
             case JournalEvent::Kind::Apply:
                 m_journal->append_apply(now.operations[e.operation]);
@@ -78,13 +96,7 @@ void Autosave::sync(const HistoryLine& now) {
         close();
         throw;
     }
-    // When `now` is a prefix of what the journal knows (redo steps dropped), the journal keeps
-    // its longer line: the canvas is the same and the next comparison starts from it.
-    if (now.operations.size() >= m_known.operations.size() ||
-        !std::equal(now.operations.begin(), now.operations.end(), m_known.operations.begin()))
-        m_known = now;
-    else
-        m_known.applied = now.applied;
+    m_known = after_events(std::move(m_known), now, events);
 }
 
 void Autosave::saved(const std::filesystem::path& document, const std::string& generation,

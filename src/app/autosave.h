@@ -27,13 +27,18 @@ struct HistoryLine {
 
 HistoryLine history_line(const Document& document);
 
-/// The journal events (`apply` / `undo` / `redo`) that take a document at `from` to `to`.
+/// A journal event: `apply` (an operation), `undo` or `redo`.
 struct JournalEvent {
     enum class Kind { Apply, Undo, Redo } kind = Kind::Apply;
     std::size_t operation = 0; ///< Apply: the index in `to.operations`
     bool operator==(const JournalEvent&) const = default;
 };
+/// The events that take a document at `from` to the same applied operations as `to` (the same
+/// canvas). `to`'s undone operations are not written unless they are `from`'s too.
 std::vector<JournalEvent> journal_events(const HistoryLine& from, const HistoryLine& to);
+/// The history a document at `from` has after `events` (of journal_events(from, to)).
+HistoryLine after_events(HistoryLine from, const HistoryLine& to,
+                         const std::vector<JournalEvent>& events);
 
 class Autosave {
 public:

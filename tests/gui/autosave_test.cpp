@@ -24,23 +24,20 @@ Operation stroke(float x, float r = 4) {
     return op;
 }
 
-/// What a journal replaying `events` on `from` ends at.
+/// What a journal replaying `events` on `from` ends at, checking each event can be replayed.
 HistoryLine replay(HistoryLine from, const HistoryLine& to,
                    const std::vector<JournalEvent>& events) {
+    HistoryLine h = from;
     for (const JournalEvent& e : events) {
         if (e.kind == Kind::Undo) {
-            EXPECT_GT(from.applied, 0u);
-            --from.applied;
+            EXPECT_GT(h.applied, 0u);
         } else if (e.kind == Kind::Redo) {
-            EXPECT_LT(from.applied, from.operations.size());
-            ++from.applied;
-        } else {
-            from.operations.resize(from.applied);
-            from.operations.push_back(to.operations[e.operation]);
-            ++from.applied;
+            EXPECT_LT(h.applied, h.operations.size());
         }
+        h = after_events(h, to, {e});
     }
-    return from;
+    EXPECT_EQ(h, after_events(from, to, events));
+    return h;
 }
 
 TEST(AutosaveEvents, NothingChangedWritesNothing) {
@@ -58,12 +55,18 @@ TEST(AutosaveEvents, UndoRedoAndANewStrokeAreTheirOwnEvents) {
     const HistoryLine branched{.operations = {stroke(1), stroke(3)}, .applied = 2};
     EXPECT_EQ(journal_events(undone, branched),
               (std::vector<JournalEvent>{{.kind = Kind::Apply, .operation = 1}}));
+    // A fill applied then taken back (cancelled) in between: nothing to write, no fill to
+    // replay on recovery.
+    HistoryLine cancelled = undone;
+    cancelled.operations[1] = stroke(9);
+    EXPECT_TRUE(journal_events(undone, cancelled).empty());
 }
 
 TEST(AutosaveEvents, AnyTwoHistoriesMeetAfterTheEvents) {
     // Random histories sharing prefixes: the events always take the journal to the same
-    // applied operations (the canvas), and to the same whole line unless that is a prefix.
+    // applied operations (the canvas), whatever came before.
     std::mt19937 random(7);
+    HistoryLine known; // what the journal knows, trial after trial
     for (int trial = 0; trial < 500; ++trial) {
         auto line = [&] {
             HistoryLine h;
@@ -76,10 +79,8 @@ TEST(AutosaveEvents, AnyTwoHistoriesMeetAfterTheEvents) {
         const HistoryLine from = line(), to = line();
         const HistoryLine reached = replay(from, to, journal_events(from, to));
         EXPECT_TRUE(reached.same_applied(to)) << "trial " << trial;
-        if (to.operations.size() >= from.operations.size() ||
-            !std::equal(to.operations.begin(), to.operations.end(), from.operations.begin())) {
-            EXPECT_EQ(reached, to) << "trial " << trial;
-        }
+        known = replay(known, to, journal_events(known, to));
+        EXPECT_TRUE(known.same_applied(to)) << "trial " << trial << ", chained";
     }
 }
 
