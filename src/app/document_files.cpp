@@ -202,6 +202,7 @@ void App::start_autosave(OpenedDocument& opened) {
     m_autosave.discard();
     m_recovered.reset();
     m_ui.recovery_question.clear();
+    m_ui.export_path.clear(); // suggested afresh from this document's name
     m_save_path = opened.document_file ? absolute_path(m_source.path) : std::filesystem::path{};
     m_saved = history_line(*m_document);
     m_saved_generation = opened.generation;

@@ -3,6 +3,9 @@
 // an autosave journal holds after a crash.
 #include "panels.h"
 
+#include <filesystem>
+#include <system_error>
+
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
@@ -14,6 +17,14 @@ bool key_pressed(ImGuiKey key) {
 }
 
 enum class DialogAnswer { None, Chosen, Cancelled };
+
+/// Under the path field: a file of that name is there and the button replaces it.
+void replace_warning(const std::string& path) {
+    std::error_code ec;
+    if (!path.empty() && std::filesystem::is_regular_file(path, ec))
+        ImGui::TextColored(ImVec4(1.0f, 0.8f, 0.4f, 1.0f), "%s exists: it will be replaced",
+                           std::filesystem::path(path).filename().c_str());
+}
 
 /// A modal with one path field, `label` and Cancel (Esc); `extra` draws options under the field.
 template <class Extra>
@@ -66,7 +77,7 @@ void draw_file_popups(UiState& ui, const PanelContext& /*context*/,
 
     const DialogAnswer save = path_dialog(
         "Save as", "A Capriccio document (.capriccio): the picture, its model and its history",
-        ui.save_path, "Save", [] {});
+        ui.save_path, "Save", [&] { replace_warning(ui.save_path); });
     if (save == DialogAnswer::Chosen)
         commands.push_back({.kind = CommandKind::SaveAs, .argument = ui.save_path});
     // Cancelling also drops a quit or an open that was waiting for the save.
@@ -78,6 +89,7 @@ void draw_file_popups(UiState& ui, const PanelContext& /*context*/,
         "The format follows the extension: .png .tif .jpg .exr (with depth and materials) or\n"
         ".ora (layers for Krita, GIMP and MyPaint)",
         ui.export_path, "Export", [&] {
+            replace_warning(ui.export_path);
             ImGui::RadioButton("8 bit", &ui.export_bits, 8);
             ImGui::SameLine();
             ImGui::RadioButton("16 bit (PNG, TIFF)", &ui.export_bits, 16);
