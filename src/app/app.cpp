@@ -67,7 +67,7 @@ App::~App() {
 }
 
 void App::run() {
-    while (!should_close() || !may_close())
+    while (!should_close())
         frame();
 }
 

@@ -135,7 +135,8 @@ private:
     /// Asks Save / Discard / Cancel before `command` (quit, open) loses unsaved changes; true
     /// when it was held back to ask.
     bool hold_for_unsaved(const Command& command);
-    /// The window was asked to close: true when it may (else the question is asked).
+    /// The window was asked to close: true when it may (else the close is taken back and the
+    /// question asked).
     bool may_close();
     void execute_file_command(const Command& command);
     /// Once a frame: finished saves, the journal, the title, the save's progress, the dialogs.

@@ -173,6 +173,12 @@ void App::execute_file_command(const Command& command) {
 }
 
 void App::file_frame() {
+    // The window manager's close button (or Alt+F4) with unsaved changes: asked first.
+    // A quit that was let go lasts only while the window closes (a test may take it back).
+    if (m_window.should_close())
+        may_close();
+    else
+        m_close_confirmed = false;
     poll_save();
     if (m_deferred && !m_painter.stroking() && !m_fill_job.running() && !m_save_job.running())
         execute(*std::exchange(m_deferred, std::nullopt));

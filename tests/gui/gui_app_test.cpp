@@ -1391,6 +1391,26 @@ TEST_F(FileTest, QuitAndOpenWithUnsavedChangesAskSaveDiscardOrCancel) {
     key(GLFW_KEY_Z, kModCtrl);
 }
 
+TEST_F(FileTest, TheWindowsCloseButtonAsksToo) {
+    paint_stroke();
+    // What the window manager's close button does.
+    glfwSetWindowShouldClose(window, GLFW_TRUE);
+    app->frame();
+    EXPECT_FALSE(app->should_close()) << "the close is taken back";
+    EXPECT_FALSE(app->ui().unsaved_question.empty());
+    EXPECT_NE(app->ui().unsaved_question.find("quitting"), std::string::npos);
+    key(GLFW_KEY_ESCAPE, 0);
+    EXPECT_FALSE(app->should_close());
+    EXPECT_TRUE(app->dirty());
+    key(GLFW_KEY_Z, kModCtrl);
+    // Without changes it closes at once.
+    glfwSetWindowShouldClose(window, GLFW_TRUE);
+    app->frame();
+    EXPECT_TRUE(app->should_close());
+    EXPECT_TRUE(app->ui().unsaved_question.empty());
+    glfwSetWindowShouldClose(window, GLFW_FALSE);
+}
+
 TEST_F(FileTest, ExportWritesTheFormatItsExtensionNames) {
     key(GLFW_KEY_1, kModCtrl);
     paint_stroke();
