@@ -20,18 +20,6 @@
 namespace capriccio::app {
 namespace {
 
-/// "a/b/city.epix.exr" -> "a/b/city": the name without the extensions a picture carries.
-std::filesystem::path without_extensions(std::filesystem::path p) {
-    for (int i = 0; i < 2 && p.has_extension(); ++i) {
-        const std::string ext = p.extension().string();
-        if (ext != ".exr" && ext != ".epix" && ext != ".capriccio" && ext != ".png" &&
-            ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
-            break;
-        p.replace_extension();
-    }
-    return p;
-}
-
 std::filesystem::path absolute_path(const std::filesystem::path& p) {
     std::error_code ec;
     const std::filesystem::path a = std::filesystem::absolute(p, ec);
@@ -122,7 +110,7 @@ void App::execute_file_command(const Command& command) {
                                                 : m_source.path.empty()
                                                     ? absolute_path(m_source.sample)
                                                     : absolute_path(m_source.path);
-        m_ui.save_path = without_extensions(suggested).string() + ".capriccio";
+        m_ui.save_path = without_picture_extensions(suggested).string() + ".capriccio";
         m_ui.show_save_dialog = true;
         break;
     }
@@ -151,7 +139,7 @@ void App::execute_file_command(const Command& command) {
                                            : m_source.path.empty() ? absolute_path(m_source.sample)
                                                                    : absolute_path(m_source.path);
         if (m_ui.export_path.empty())
-            m_ui.export_path = without_extensions(base).string() + ".png";
+            m_ui.export_path = without_picture_extensions(base).string() + ".png";
         m_ui.show_export_dialog = true;
         break;
     }

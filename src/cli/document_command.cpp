@@ -178,16 +178,29 @@ void add_recover_command(CLI::App& app) {
     auto args = std::make_shared<Args>();
     CLI::App* c = app.add_subcommand(
         "recover", "Restore the unsaved work of a document from the journal beside it");
-    c->add_option("document", args->file, "The document (.capriccio)")->required();
-    c->add_option("-o,--output", args->output, "Where to save it (default: the document)");
+    c->add_option("document", args->file,
+                  "The document (.capriccio), or the picture the app journalled before its first "
+                  "save")
+        ->required();
+    c->add_option("-o,--output", args->output,
+                  "Where to save it (default: the document; for a picture, NAME.capriccio "
+                  "beside it, never over it)");
     c->callback([args] {
         const auto journal = journal_path(args->file);
         if (!std::filesystem::exists(journal))
             throw FileError(journal.string(), "no journal: there is nothing to recover");
         RecoveredDocument r = recover_journal(journal);
-        const std::string out = args->output.empty() ? args->file : args->output;
+        const bool picture = !is_document_file(args->file);
+        const std::string default_out =
+            picture ? without_picture_extensions(args->file).string() + ".capriccio" : args->file;
+        const std::string out = args->output.empty() ? default_out : args->output;
+        if (picture && std::filesystem::exists(out) && std::filesystem::exists(args->file) &&
+            std::filesystem::equivalent(out, args->file))
+            throw ParameterError("recover: " + out +
+                                 " is the picture; a document is not "
+                                 "written over it (give -o NAME.capriccio)");
         save_document(*r.document, out);
-        if (out == args->file)
+        if (out == default_out)
             std::filesystem::remove(journal);
         fmt::print("recovered {} change(s) into {}{}\n", r.events, out,
                    r.damaged_tail ? " (the last, cut short by the crash, is lost)" : "");

@@ -181,6 +181,17 @@ std::string save_document(const DocumentSnapshot& s, const std::filesystem::path
     return generation;
 }
 
+std::filesystem::path without_picture_extensions(std::filesystem::path path) {
+    for (int i = 0; i < 2 && path.has_extension(); ++i) {
+        const std::string ext = path.extension().string();
+        if (ext != ".exr" && ext != ".epix" && ext != ".capriccio" && ext != ".png" &&
+            ext != ".tif" && ext != ".tiff" && ext != ".jpg" && ext != ".jpeg")
+            break;
+        path.replace_extension();
+    }
+    return path;
+}
+
 bool is_document_file(const std::filesystem::path& path) {
     try {
         const io::ZipReader zip(path);

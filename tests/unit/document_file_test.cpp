@@ -262,3 +262,33 @@ TEST(DocumentFile, TheCommandLineStartsUndoesExportsAndRecoversDocuments) {
     EXPECT_FALSE(std::filesystem::exists(journal_path(dir / "d.capriccio")));
     EXPECT_TRUE(open_document(dir / "d.capriccio")->canvas() == expected.document->canvas());
 }
+
+// The app journals a picture opened and painted but never saved ("in.epix.exr.journal"): the
+// CLI recovers it into a document beside the picture, never over the picture.
+TEST(DocumentFile, RecoveringAPicturesJournalWritesADocumentBesideIt) {
+    using test::quoted;
+    using test::run_cli;
+    const auto dir = test::scratch_dir("document-cli-picture");
+    const auto picture = dir / "in.epix.exr";
+    ASSERT_EQ(run_cli("sample boxes --size 96,64 -o " + quoted(picture.string())).exit_code, 0);
+    const std::string before = read_bytes(picture);
+    Operation fill;
+    fill.kind = OperationKind::Fill;
+    fill.colour.flat = {0.2f, 0.4f, 0.9f, 1};
+    {
+        DocumentJournal journal(journal_path(picture), {.input = picture});
+        journal.append_apply(fill);
+    }
+    const auto expected = recover_journal(journal_path(picture));
+    auto r = run_cli("recover " + quoted(picture.string()) + " -o " + quoted(picture.string()));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.out.find("is the picture"), std::string::npos) << r.out;
+    r = run_cli("recover " + quoted(picture.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_NE(r.out.find("into " + (dir / "in.capriccio").string()), std::string::npos) << r.out;
+    EXPECT_EQ(read_bytes(picture), before) << "the picture is never written";
+    EXPECT_FALSE(std::filesystem::exists(journal_path(picture)));
+    const auto doc = open_document(dir / "in.capriccio");
+    EXPECT_TRUE(doc->canvas() == expected.document->canvas());
+    EXPECT_EQ(doc->operations().size(), 1u);
+}

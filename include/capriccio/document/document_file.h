@@ -69,4 +69,8 @@ std::unique_ptr<Document> open_document(const std::filesystem::path& path,
 /// True when `path` is a zip archive whose first entry is the Capriccio mimetype.
 bool is_document_file(const std::filesystem::path& path);
 
+/// "a/b/city.epix.exr" -> "a/b/city": the name without the extensions a picture or a document
+/// carries (.exr .epix .capriccio .png .tif .tiff .jpg .jpeg), to name what is made from it.
+std::filesystem::path without_picture_extensions(std::filesystem::path path);
+
 } // namespace capriccio
