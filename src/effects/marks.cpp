@@ -120,9 +120,26 @@ void rasterize_mark(const Mark& mark, const MarkStyle& style, const Plane<std::u
         keep = clip->at(mark_pixel_x(mark, clip->width()), mark_pixel_y(mark, clip->height()));
     // The grain's lattice is about a stroke width long, so breaks look like the paper's tooth.
     const float grain_period = std::max(1.5f, style.width);
+    // Only pixels whose centre lies within half the width plus half a pixel of the path can be
+    // covered: each row visits the span of the segments' boxes widened by that much (and a
+    // pixel more, for rounding), instead of the whole square the mark could turn in.
+    const float near_path = 0.5f * style.width + 0.5f + 1.0f;
     for (int y = ya; y < yb; ++y) {
+        const float cy = float(y) + 0.5f;
+        float lo = 1e30f, hi = -1e30f;
+        for (int i = 0; i < segments; ++i) {
+            const glm::vec2 a = points[std::size_t(i)], b = points[std::size_t(i + 1)];
+            if (cy < std::min(a.y, b.y) - near_path || cy > std::max(a.y, b.y) + near_path)
+                continue;
+            lo = std::min(lo, std::min(a.x, b.x) - near_path);
+            hi = std::max(hi, std::max(a.x, b.x) + near_path);
+        }
+        if (!(lo <= hi))
+            continue;
+        const int row_xa = std::max(xa, int(std::floor(lo - 0.5f)));
+        const int row_xb = std::min(xb, int(std::ceil(hi - 0.5f)) + 1);
         const std::uint32_t* ids = clip ? clip->row(y).data() : nullptr;
-        for (int x = xa; x < xb; ++x) {
+        for (int x = row_xa; x < row_xb; ++x) {
             if (ids && ids[x] != keep)
                 continue;
             const glm::vec2 p{float(x) + 0.5f, float(y) + 0.5f};
