@@ -15,6 +15,7 @@
 #include "capriccio/core/error.h"
 #include "capriccio/io/load.h"
 #include "texture_builtins.h"
+#include "texture_span.h"
 
 namespace capriccio::effects {
 namespace {
@@ -263,6 +264,105 @@ Rgba Texture::sample_colour(float u, float v, float minor, float au, float av) c
         sum = sum + sample_colour(u + au * t, v + av * t, a.footprint);
     }
     return sum * step;
+}
+
+namespace {
+
+inline float float_of_bits(std::int32_t bits) noexcept {
+    return std::bit_cast<float>(bits);
+}
+
+/// floor(x) as an integer, by comparisons of bits that vectorise (a float comparison may trap
+/// and so keeps GCC from vectorising the loop); the same values as floor_int.
+inline std::int32_t floor_bits(float x) noexcept {
+    const std::int32_t i = std::int32_t(x);
+    return i - std::int32_t(std::bit_cast<std::int32_t>(float(i) - x) > 0);
+}
+
+} // namespace
+
+void sample_grey_span(const Texture& t, int n, const float* u, const float* v, const float* minor,
+                      const float* au, const float* av, float* out) noexcept {
+    constexpr int kMaxSamples = kSpanPixels * Texture::kMaxAnisotropy;
+    const int levels = t.levels(), width = t.width(), height = t.height();
+    // Stage 1, per pixel: its samples along the major axis, with their level and blend.
+    float su[kMaxSamples], sv[kMaxSamples], towards[kMaxSamples];
+    std::int32_t level[kMaxSamples];
+    int count[kSpanPixels];
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+        if (minor[i] < 0.0f) {
+            count[i] = 0;
+            continue;
+        }
+        const Anisotropy a = anisotropy(minor[i], au[i], av[i]);
+        const float lod = level_of_detail(a.footprint, levels);
+        const int l0 = int(lod);
+        const float frac = lod - float(l0);
+        count[i] = a.samples;
+        if (a.samples == 1) {
+            su[m] = reduce(u[i], width), sv[m] = reduce(v[i], height);
+            level[m] = l0, towards[m] = frac, ++m;
+            continue;
+        }
+        const float step = 1.0f / float(a.samples);
+        for (int s = 0; s < a.samples; ++s, ++m) {
+            const float k = (float(s) + 0.5f) * step - 0.5f;
+            su[m] = reduce(u[i] + au[i] * k, width), sv[m] = reduce(v[i] + av[i] * k, height);
+            level[m] = l0, towards[m] = frac;
+        }
+    }
+    // Stage 2, per sample (vectorised): the bilinear cells and weights in both levels.
+    std::int32_t x0[kMaxSamples], y0[kMaxSamples], x1[kMaxSamples], y1[kMaxSamples];
+    float tx0[kMaxSamples], ty0[kMaxSamples], tx1[kMaxSamples], ty1[kMaxSamples];
+    for (int j = 0; j < m; ++j) {
+        const float k0 = float_of_bits((127 - level[j]) << 23); // level_scale
+        const float k1 = float_of_bits((126 - level[j]) << 23);
+        const float fu0 = su[j] * k0 - 0.5f, fv0 = sv[j] * k0 - 0.5f;
+        const float fu1 = su[j] * k1 - 0.5f, fv1 = sv[j] * k1 - 0.5f;
+        x0[j] = floor_bits(fu0), y0[j] = floor_bits(fv0);
+        x1[j] = floor_bits(fu1), y1[j] = floor_bits(fv1);
+        tx0[j] = fu0 - float(x0[j]), ty0[j] = fv0 - float(y0[j]);
+        tx1[j] = fu1 - float(x1[j]), ty1[j] = fv1 - float(y1[j]);
+    }
+    // Stage 3, per sample: the taps, wrapped. The coarser level is always read (the top level
+    // again at the top, where the blend is 0): a + (b − a)·0 is a, so no branch is needed.
+    constexpr int kLevels = 32;
+    const float* data[kLevels];
+    int mask_x[kLevels], mask_y[kLevels];
+    for (int l = 0; l < levels && l < kLevels; ++l) {
+        const Plane<float>& p = t.grey_level(l);
+        data[l] = p.data(), mask_x[l] = p.width() - 1, mask_y[l] = p.height() - 1;
+    }
+    auto bilinear_at = [&](int l, std::int32_t xi, std::int32_t yi, float tx, float ty) {
+        const int mx = mask_x[l], my = mask_y[l], stride = mx + 1;
+        const float* ra = data[l] + std::ptrdiff_t(yi & my) * stride;
+        const float* rb = data[l] + std::ptrdiff_t((yi + 1) & my) * stride;
+        const int xa = xi & mx, xb = (xi + 1) & mx;
+        const float top = ra[xa] + (ra[xb] - ra[xa]) * tx;
+        const float bottom = rb[xa] + (rb[xb] - rb[xa]) * tx;
+        return top + (bottom - top) * ty;
+    };
+    float value[kMaxSamples];
+    for (int j = 0; j < m; ++j) {
+        const int l0 = level[j], l1 = std::min(l0 + 1, levels - 1);
+        const float a = bilinear_at(l0, x0[j], y0[j], tx0[j], ty0[j]);
+        const float b = bilinear_at(l1, x1[j], y1[j], tx1[j], ty1[j]);
+        value[j] = a + (b - a) * towards[j];
+    }
+    // Stage 4, per pixel: the mean of its samples, summed in order.
+    for (int i = 0, j = 0; i < n; ++i) {
+        const int c = count[i];
+        if (c == 1) {
+            out[i] = value[j++];
+        } else if (c > 1) {
+            const float step = 1.0f / float(c);
+            float sum = 0.0f;
+            for (int s = 0; s < c; ++s)
+                sum += value[j++];
+            out[i] = sum * step;
+        }
+    }
 }
 
 const std::vector<std::string>& builtin_texture_names() {

@@ -4,6 +4,7 @@
 #include "capriccio/effects/texture.h"
 #include "effect_support.h"
 #include "texture_mapping.h"
+#include "texture_span.h"
 
 #include <fmt/format.h>
 
@@ -19,6 +20,7 @@ enum class Tint {
 
 /// Pixels mapped at a time: the mapping's buffers live on the stack.
 constexpr int kChunk = TextureMapper::kMaxRow;
+static_assert(kChunk <= kSpanPixels);
 
 class TextureEffect final : public paint::ColourSource {
 public:
@@ -42,13 +44,14 @@ public:
 
 private:
     void grey_span(int n, const TextureMapper::Footprints& f, Rgba* o) const noexcept {
-        const Texture& t = *m_texture;
+        float grey[kChunk];
+        sample_grey_span(*m_texture, n, f.u, f.v, f.minor, f.au, f.av, grey);
         for (int i = 0; i < n; ++i) {
             if (f.minor[i] < 0.0f) {
                 o[i] = {m_colour.r, m_colour.g, m_colour.b, 0.0f};
                 continue;
             }
-            float g = t.sample_grey(f.u[i], f.v[i], f.minor[i], f.au[i], f.av[i]);
+            float g = grey[i];
             g = m_invert ? 1.0f - g : g;
             switch (m_tint) {
             case Tint::Multiply:

@@ -4,6 +4,7 @@
 #include "capriccio/effects/texture.h"
 #include "effect_support.h"
 #include "texture_mapping.h"
+#include "texture_span.h"
 #include "tone.h"
 
 #include <array>
@@ -13,6 +14,7 @@ namespace capriccio::effects {
 namespace {
 
 constexpr int kChunk = TextureMapper::kMaxRow;
+static_assert(kChunk <= kSpanPixels);
 
 /// The logistic function 1 / (1 + e^-x), tabulated on [-kSigmoidRange, kSigmoidRange] and
 /// interpolated (an exp per pixel costs more than the rest of the effect), 0 or 1 beyond.
@@ -60,13 +62,12 @@ public:
         for (int c0 = x0; c0 < x1; c0 += kChunk) {
             const int c1 = std::min(x1, c0 + kChunk), n = c1 - c0;
             m_mapper.map_row(y, c0, c1, f);
+            float screens[kChunk];
+            sample_grey_span(*m_screen, n, f.u, f.v, f.minor, f.au, f.av, screens);
             for (int i = 0; i < n; ++i) {
                 // Ink where the darkness exceeds the screen (0 is the core of a line).
                 const float darkness = 1.0f - tone[c0 + i] + m_bias;
-                const float screen =
-                    f.minor[i] < 0.0f
-                        ? 2.0f
-                        : m_screen->sample_grey(f.u[i], f.v[i], f.minor[i], f.au[i], f.av[i]);
+                const float screen = f.minor[i] < 0.0f ? 2.0f : screens[i];
                 const float d = darkness - screen;
                 ink[i] = m_softness > 0.0f ? m_sigmoid(d * m_inverse_softness)
                                            : (d > 0.0f ? 1.0f : 0.0f);
