@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "capriccio/core/parallel_for.h"
@@ -169,6 +171,30 @@ inline Rgba mix(const Rgba& a, const Rgba& b, float t) noexcept {
             a.a + (b.a - a.a) * t};
 }
 
+/// The largest sigma, NaNs ignored, as std::max over the plane gives it (0 when none is
+/// positive): an integer maximum of the bits, which vectorises (positive floats order as their
+/// bits, and every negative one's bits are negative).
+float largest_sigma(const Plane<float>& sigma) noexcept {
+    const float* s = sigma.data();
+    std::int32_t largest = 0;
+    for (std::size_t i = 0; i < sigma.size(); ++i) {
+        std::int32_t bits;
+        std::memcpy(&bits, s + i, sizeof(bits));
+        bits = bits > 0x7f800000 ? 0 : bits; // NaN (positive bits): ignored
+        largest = std::max(largest, bits);
+    }
+    float out;
+    std::memcpy(&out, &largest, sizeof(out));
+    return out;
+}
+
+/// For x ≥ 1 and finite: std::ilogb(x), from the exponent bits.
+inline int exponent_of(float x) noexcept {
+    std::int32_t bits;
+    std::memcpy(&bits, &x, sizeof(bits));
+    return (bits >> 23) - 127;
+}
+
 } // namespace
 
 void gaussian_blur(Plane<Rgba>& image, double sigma, int threads) {
@@ -182,9 +208,7 @@ void gaussian_blur(Plane<Rgba>& image, double sigma, int threads) {
 void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
                    int threads) {
     const int w = image.width(), h = image.height();
-    float largest = 0;
-    for (float s : sigma.pixels())
-        largest = std::max(largest, s);
+    const float largest = largest_sigma(sigma);
     if (out.width() != w || out.height() != h)
         out = Plane<Rgba>(w, h);
     if (!(largest > 0.0f)) {
@@ -257,7 +281,7 @@ void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rg
                         o[x] = at_level(top, x);
                     } else {
                         // Level lo has sigma ≤ s < the sigma of lo + 1.
-                        const int lo = sx < 1.0f ? 0 : std::min(top - 1, 1 + std::ilogb(sx));
+                        const int lo = sx < 1.0f ? 0 : std::min(top - 1, 1 + exponent_of(sx));
                         const float s0 = level_sigma[std::size_t(lo)];
                         const float s1 = level_sigma[std::size_t(lo + 1)];
                         const float t = std::clamp((sx - s0) / (s1 - s0), 0.0f, 1.0f);
