@@ -39,10 +39,11 @@ Plane<float> depth_sigma(const Plane<float>& depth, const std::string& kind, dou
     Plane<float> s(depth.width(), depth.height());
     const auto* d = depth.data();
     auto* o = s.data();
+    const bool distance = kind == "distance"; // compared once, not per pixel
     for (std::size_t i = 0; i < depth.size(); ++i) {
         const double z = std::isfinite(d[i]) && d[i] > 0 ? double(d[i]) : INFINITY;
         double t;
-        if (kind == "distance")
+        if (distance)
             t = std::isinf(z) ? 1.0 : std::clamp((z - start) / length, 0.0, 1.0);
         else // focus: the circle of confusion of a thin lens, sigma at infinity
             t = std::isinf(z) ? 1.0 : std::abs(z - focus) / z;

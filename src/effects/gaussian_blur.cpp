@@ -131,10 +131,12 @@ void blur_columns(Plane<Rgba>& image, const ExtendedBox& k, int threads) {
         threads, 1);
 }
 
-/// Half the size: the mean of each 2 × 2 block (the last row or column repeated when odd).
-Plane<Rgba> half_size(const Plane<Rgba>& src, int threads) {
+/// Half the size into `dst`: the mean of each 2 × 2 block (the last row or column repeated
+/// when odd). `dst`'s memory is reused when it has the size already.
+void half_size(const Plane<Rgba>& src, Plane<Rgba>& dst, int threads) {
     const int w = (src.width() + 1) / 2, h = (src.height() + 1) / 2;
-    Plane<Rgba> dst(w, h);
+    if (dst.width() != w || dst.height() != h)
+        dst = Plane<Rgba>(w, h);
     parallel_for(
         0, h,
         [&](int y0, int y1) {
@@ -152,7 +154,6 @@ Plane<Rgba> half_size(const Plane<Rgba>& src, int threads) {
             }
         },
         threads, 8);
-    return dst;
 }
 
 /// Where full-resolution pixel i samples a level `scale` times smaller of n pixels.
@@ -207,6 +208,12 @@ void gaussian_blur(Plane<Rgba>& image, double sigma, int threads) {
 
 void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
                    int threads) {
+    VariableBlurLevels levels;
+    variable_blur(image, sigma, out, levels, threads);
+}
+
+void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
+                   VariableBlurLevels& levels, int threads) {
     const int w = image.width(), h = image.height();
     const float largest = largest_sigma(sigma);
     if (out.width() != w || out.height() != h)
@@ -222,24 +229,29 @@ void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rg
     const ExtendedBox k1 = extended_box(1.0); // blurred from the image straight into `out`
     blur_rows(image, out, k1, threads);
     blur_columns(out, k1, threads);
-    std::vector<Plane<Rgba>> coarse; // levels 2, 3, ...
+    std::vector<Plane<Rgba>>& coarse = levels.coarse; // levels 2, 3, ...
+    std::size_t used = 0;
     std::vector<float> level_sigma{0.0f, 1.0f};
     double stored_variance = 1.0;
     for (int k = 2; level_sigma.back() < largest; ++k) {
         const int scale = 1 << (k - 1);
         const double target_sigma = std::ldexp(1.0, k - 1);
-        Plane<Rgba> level = half_size(coarse.empty() ? out : coarse.back(), threads);
+        if (coarse.size() <= used)
+            coarse.emplace_back();
+        Plane<Rgba>& level = coarse[used];
+        half_size(used == 0 ? out : coarse[used - 1], level, threads);
         stored_variance += double(scale) * scale / 16.0; // the 2 × 2 mean
         const double wanted = target_sigma * target_sigma - double(scale) * scale / 6.0;
         const double extra = std::max(0.0, wanted - stored_variance);
         gaussian_blur(level, std::sqrt(extra) / scale, threads);
         stored_variance = std::max(wanted, stored_variance);
         const bool last = level.width() == 1 && level.height() == 1;
-        coarse.push_back(std::move(level));
+        ++used;
         level_sigma.push_back(float(target_sigma));
         if (last)
             break;
     }
+    coarse.resize(used);
     const int top = int(level_sigma.size()) - 1;
     std::vector<std::vector<Tap>> columns(coarse.size());
     for (std::size_t c = 0; c < coarse.size(); ++c)

@@ -6,6 +6,8 @@
 #include "capriccio/core/colour.h"
 #include "capriccio/core/plane.h"
 
+#include <vector>
+
 namespace capriccio::effects {
 
 /// Blurs `image` in place by a Gaussian of standard deviation `sigma` pixels (≤ 0: unchanged),
@@ -19,5 +21,15 @@ Plane<Rgba> variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, i
 /// The same into `out`, whose memory is reused when it has the image's size.
 void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
                    int threads = 1);
+
+/// The coarse levels of a variable blur, kept between calls so that blurring images of one
+/// size again allocates nothing (at 3840 × 2160 they are 44 MB, and fresh memory costs page
+/// faults and zeroing on every call).
+struct VariableBlurLevels {
+    std::vector<Plane<Rgba>> coarse;
+};
+/// The same, with the coarse levels in `levels` (reused when they have the sizes).
+void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
+                   VariableBlurLevels& levels, int threads = 1);
 
 } // namespace capriccio::effects

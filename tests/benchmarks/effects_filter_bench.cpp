@@ -67,9 +67,11 @@ void BM_OursDepthBlur(benchmark::State& state) {
             std::isfinite(z) ? 8.0f * std::clamp((z - 20.0f) / 100.0f, 0.0f, 1.0f) : 8.0f;
     }
     const int threads = int(state.range(0));
-    Plane<Rgba> out(image.width(), image.height()); // reused, as the uniform blur works in place
+    // The output and the coarse levels are reused, as the uniform blur works in place.
+    Plane<Rgba> out(image.width(), image.height());
+    effects::VariableBlurLevels levels;
     for (auto _ : state) {
-        effects::variable_blur(image, sigma, out, threads);
+        effects::variable_blur(image, sigma, out, levels, threads);
         benchmark::DoNotOptimize(out.data());
     }
     state.SetLabel(threads == 1 ? "1 thread" : "every core");
