@@ -4,7 +4,9 @@
 #include "texture_mapping.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include <glm/geometric.hpp>
 
@@ -219,6 +221,41 @@ inline void evaluate(const TextureMapper::Projective& h, float px, float py,
     f.minor[i] = major > 0.0f ? std::fabs(ux * vy - uy * vx) / major : 0.0f;
 }
 
+/// The bits of a float, and a float of bits: selects written as integer operations, which GCC
+/// vectorises (it will not if-convert a float comparison that may trap).
+inline std::int32_t bits_of(float v) noexcept {
+    return std::bit_cast<std::int32_t>(v);
+}
+inline float select_bits(std::int32_t mask, float a, float b) noexcept {
+    return std::bit_cast<float>((bits_of(a) & mask) | (bits_of(b) & ~mask));
+}
+
+/// evaluate() for footprints [i0, i0 + n) of pixels x0 + i0, ... on one plane, in a loop that
+/// vectorises: the same operations in the same order, so the same values.
+inline void evaluate_run(const TextureMapper::Projective& h, int x0, float py,
+                         TextureMapper::Footprints& f, int i0, int n) noexcept {
+    const float hw0 = h.hw[0], hw1 = h.hw[1], hw2 = h.hw[2];
+    const float hu0 = h.hu[0], hu1 = h.hu[1], hu2 = h.hu[2];
+    const float hv0 = h.hv[0], hv1 = h.hv[1], hv2 = h.hv[2];
+    for (int i = i0; i < i0 + n; ++i) {
+        const float px = float(x0 + i) + 0.5f;
+        const float w = hw0 * px + hw1 * py + hw2;
+        const float inv = 1.0f / w;
+        const float u = (hu0 * px + hu1 * py + hu2) * inv;
+        const float v = (hv0 * px + hv1 * py + hv2) * inv;
+        const float ux = (hu0 - u * hw0) * inv, uy = (hu1 - u * hw1) * inv;
+        const float vx = (hv0 - v * hw0) * inv, vy = (hv1 - v * hw1) * inv;
+        const float lx = ux * ux + vx * vx, ly = uy * uy + vy * vy;
+        // Both are sums of squares: as non-negative floats they order as their bits.
+        const std::int32_t along_x = -std::int32_t(bits_of(lx) >= bits_of(ly));
+        const float major = std::sqrt(select_bits(along_x, lx, ly));
+        f.u[i] = u, f.v[i] = v;
+        f.au[i] = select_bits(along_x, ux, uy), f.av[i] = select_bits(along_x, vx, vy);
+        const float minor = std::fabs(ux * vy - uy * vx) / major;
+        f.minor[i] = select_bits(-std::int32_t(bits_of(major) > 0), minor, 0.0f);
+    }
+}
+
 inline void no_surface(TextureMapper::Footprints& f, int i) noexcept {
     f.u[i] = f.v[i] = f.au[i] = f.av[i] = 0.0f, f.minor[i] = -1.0f;
 }
@@ -228,20 +265,29 @@ inline void no_surface(TextureMapper::Footprints& f, int i) noexcept {
 void TextureMapper::map_row(int y, int x0, int x1, Footprints& f) const noexcept {
     const float py = float(y) + 0.5f;
     if (m_settings.mapping == TextureMapping::Paper) {
-        for (int x = x0; x < x1; ++x)
-            evaluate(m_planes[0], float(x) + 0.5f, py, f, x - x0);
+        evaluate_run(m_planes[0], x0, py, f, 0, x1 - x0);
         return;
     }
     const float* depth = m_depth->row(y).data();
     const std::uint32_t* ids = m_geometry->plane_id.row(y).data();
+    auto on_plane = [&](int x) {
+        const float d = depth[x];
+        const std::uint32_t id = ids[x];
+        return d > 0.0f && d < INFINITY && id != 0 && id < m_planes.size();
+    };
     for (int x = x0; x < x1; ++x) {
         const int i = x - x0;
         const float d = depth[x];
         const std::uint32_t id = ids[x];
-        if (!(d > 0.0f && d < INFINITY)) {
+        if (on_plane(x)) {
+            // The run of pixels on this plane, mapped at once.
+            int end = x + 1;
+            while (end < x1 && ids[end] == id && on_plane(end))
+                ++end;
+            evaluate_run(m_planes[id], x0, py, f, i, end - x);
+            x = end - 1;
+        } else if (!(d > 0.0f && d < INFINITY)) {
             no_surface(f, i);
-        } else if (id != 0 && id < m_planes.size()) {
-            evaluate(m_planes[id], float(x) + 0.5f, py, f, i);
         } else {
             // A curved surface: the plane tangent at this pixel.
             const glm::dvec3 n = m_geometry->normal.at(x, y);
