@@ -4,6 +4,7 @@
 #pragma once
 
 #include "capriccio/core/epix.h"
+#include "capriccio/effects/effect.h"
 #include "capriccio/samples/sample_scenes.h"
 
 #include <chrono>
@@ -57,6 +58,18 @@ inline const std::filesystem::path& scratch_dir() {
         return d;
     }();
     return dir;
+}
+
+/// The context an effect is made in to paint over the picture itself, in black.
+inline effects::EffectContext picture_context(const EPix& e, const Geometry* geometry,
+                                              int threads) {
+    return {.input = e,
+            .canvas = e.colour,
+            .depth = e.depth,
+            .material = e.material,
+            .geometry = geometry,
+            .colour = {0, 0, 0},
+            .threads = threads};
 }
 
 /// Pixels per second of the whole image, in millions.

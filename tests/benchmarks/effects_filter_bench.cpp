@@ -2,6 +2,7 @@
 // Gaussian blur at sigma 2 and 8 (ours: three extended boxes, cost independent of sigma), the
 // depth-dependent blur, and the z-buffer edges against OpenCV's Sobel dx + dy on the depth.
 // OpenCV's peers are built only when OpenCV is found (CAPRICCIO_HAVE_OPENCV).
+#include "bench_support.h"
 #include "capriccio/effects/effect.h"
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/samples/sample_scenes.h"
@@ -82,13 +83,7 @@ void BM_OursEdgesEffect(benchmark::State& state) {
     const EPix& e = city_4k();
     const Geometry& g = city_4k_geometry();
     const int threads = int(state.range(0));
-    const effects::EffectContext context{.input = e,
-                                         .canvas = e.colour,
-                                         .depth = e.depth,
-                                         .material = e.material,
-                                         .geometry = &g,
-                                         .colour = {0, 0, 0},
-                                         .threads = threads};
+    const effects::EffectContext context = bench::picture_context(e, &g, threads);
     for (auto _ : state)
         benchmark::DoNotOptimize(effects::make_effect("edges", context, {}));
     state.SetLabel(threads == 1 ? "1 thread" : "every core");

@@ -132,13 +132,7 @@ BENCHMARK(BM_Scale_GaussianBlurSigma8)
 void edges_against(benchmark::State& state, bool canny) {
     const EPix& e = bench::city(state);
     const Geometry g = derive_geometry(e);
-    const effects::EffectContext context{.input = e,
-                                         .canvas = e.colour,
-                                         .depth = e.depth,
-                                         .material = e.material,
-                                         .geometry = &g,
-                                         .colour = {0, 0, 0},
-                                         .threads = 0};
+    const effects::EffectContext context = bench::picture_context(e, &g, 0);
     Peer peer{.copy_bytes = canvas_bytes(e)};
 #if CAPRICCIO_HAVE_OPENCV
     const cv::Mat depth = finite_depth(e);
