@@ -11,19 +11,21 @@ namespace {
 
 constexpr int kFillTile = 64; // fills work in the history's 64 × 64 tiles
 
-/// Updates the stroke alpha and turns it into the paint's effect (see CanvasSurface).
-/// `mask` in, `effect` out; branch-free.
-void stroke_alpha_row(float* alpha, const float* coverage, const float* mask, float opacity,
+/// Updates the effect each pixel has received and gives what this dab or fill adds (see
+/// CanvasSurface). `mask` in, `effect` out; branch-free.
+void stroke_alpha_row(float* received, const float* coverage, const float* mask, float opacity,
                       float flow, float* effect, int n) noexcept {
     for (int i = 0; i < n; ++i) {
-        const float a = alpha[i];
-        const float grown = std::min(a + flow * coverage[i] * (1.0f - a), opacity);
-        const float a2 = std::max(a, grown);
-        const float e = mask[i] * a, e2 = mask[i] * a2;
+        // With a = e/m the stroke alpha this is m·a' for a' = max(a, min(a + f·c·(1 − a), o)),
+        // without the division. Where the lock holds the pixel back (m = 0) nothing is received,
+        // so a later operation under the accumulation lock with another lock may still paint it.
+        const float e = received[i], m = mask[i];
+        const float grown = std::min(e + flow * coverage[i] * (m - e), m * opacity);
+        const float e2 = std::max(e, grown);
         const float rest = 1.0f - e;
         // Unconditional division: GCC will not speculate a guarded one, and e2 − e ≤ rest.
         effect[i] = std::min((e2 - e) / std::max(rest, 1e-7f), 1.0f);
-        alpha[i] = a2;
+        received[i] = e2;
     }
 }
 

@@ -236,6 +236,70 @@ TEST(PaintLock, AccumulationLockCapsOverlappingStrokes) {
     EXPECT_FLOAT_EQ(free.canvas().at(60, 75).r, e.colour.at(60, 75).r * 0.5f + 0.5f);
 }
 
+// The accumulation lock caps what each pixel received, not what the strokes were: a pixel an
+// earlier accumulating fill's material lock held back received nothing, so a later accumulating
+// fill with no other lock paints it (it once painted only outside the tiles the earlier fill had
+// touched, leaving a rectangle of tiles bare).
+TEST(PaintLock, AccumulationCountsOnlyWhatTheOtherLocksLetThrough) {
+    const EPix e = render_sample_scene("boxes", {.width = 320, .height = 200});
+    Document doc(e);
+    const int bx = 100, by = 100; // on the left box
+    const std::uint32_t box = e.material.at(bx, by);
+    Operation first = fill_op(bx, by, {.material = true, .accumulation = true}, {0, 1, 0, 1});
+    first.fill_opacity = 0.5f;
+    doc.apply(first);
+    const Plane<Rgba> after_first = doc.canvas();
+    Operation second = fill_op(5, 5, {.accumulation = true}, {0, 0, 1, 1});
+    second.fill_opacity = 0.5f;
+    doc.apply(second);
+    std::size_t box_pixels = 0, others = 0;
+    for (int y = 0; y < e.height(); ++y)
+        for (int x = 0; x < e.width(); ++x) {
+            // The sample has Cryptomatte coverage: the box's anti-aliased rim got part of the
+            // first fill and may take the rest of the 50 % from the second.
+            const float matte = e.material_coverage ? e.material_coverage->coverage_of(box, x, y)
+                                                    : float(e.material.at(x, y) == box);
+            if (matte > 0 && matte < 1)
+                continue;
+            const Rgba u = e.colour.at(x, y), was = after_first.at(x, y), c = doc.canvas().at(x, y);
+            if (matte == 1) {
+                ++box_pixels;
+                ASSERT_EQ(std::memcmp(&c, &was, sizeof(Rgba)), 0)
+                    << x << "," << y << ": the box had its 50 % already";
+            } else {
+                ++others;
+                ASSERT_NEAR(c.b, u.b * 0.5f + 0.5f, 1e-5f) << x << "," << y;
+                ASSERT_NEAR(c.r, u.r * 0.5f, 1e-5f) << x << "," << y;
+                ASSERT_NEAR(doc.accumulation().at(x, y), 0.5f, 1e-6f) << x << "," << y;
+            }
+        }
+    EXPECT_GT(box_pixels, 1000u);
+    EXPECT_GT(others, 40000u);
+    for (float v : doc.accumulation().pixels())
+        ASSERT_LE(v, 0.5f + 1e-6f) << "no pixel received more than 50 %";
+
+    // Strokes too: a stroke held back by a plane lock leaves its other pixels free.
+    const EPix b = render_sample_scene("boxes", {.width = 240, .height = 150});
+    Document strokes(b);
+    strokes.set_plane_ids(*b.object);
+    const Brush brush{.radius = 12, .hardness = 1, .opacity = 0.5f};
+    const std::vector<StrokeSample> across{{.x = 20, .y = 100.5f}, {.x = 220, .y = 100.5f}};
+    strokes.apply(stroke_op(across, brush, {.plane = true, .accumulation = true}, {1, 1, 1, 1}));
+    const Plane<Rgba> once = strokes.canvas();
+    strokes.apply(stroke_op(across, brush, {.accumulation = true}, {1, 1, 1, 1}));
+    const std::uint32_t plane = (*b.object).at(20, 100);
+    std::size_t painted = 0;
+    for (int y = 92; y < 110; ++y)
+        for (int x = 30; x < 210; ++x) {
+            if ((*b.object).at(x, y) == plane)
+                continue;
+            EXPECT_NEAR(strokes.canvas().at(x, y).g, b.colour.at(x, y).g * 0.5f + 0.5f, 1e-5f)
+                << x << "," << y;
+            painted += !(strokes.canvas().at(x, y) == once.at(x, y));
+        }
+    EXPECT_GT(painted, 500u);
+}
+
 TEST(PaintLock, ColourDepthAndBackgroundLocks) {
     const EPix e = render_sample_scene("boxes", {.width = 240, .height = 150});
     int sky_x = -1, sky_y = -1, sx = -1, sy = -1;

@@ -20,12 +20,13 @@ struct PaintSettings {
 
 /// A Surface over a canvas the size of `input`.
 ///
-/// Each pixel keeps a stroke alpha a (in `stroke_alpha`, zero before a stroke). A dab of coverage
-/// c raises it to a' = max(a, min(a + flow·c·(1 − a), opacity)); with lock mask m the effect goes
-/// from e = m·a to e' = m·a', and the canvas moves towards the mode's target by
-/// t = (e' − e)/(1 − e). So a stroke never changes a pixel by more than its opacity however its
-/// dabs overlap, and when `stroke_alpha` is kept across strokes (the accumulation lock) neither
-/// do several strokes.
+/// Each pixel keeps the effect e it has received (in `stroke_alpha`, zero before a stroke): with
+/// lock mask m it is m·a for a stroke alpha a, which a dab of coverage c raises to
+/// a' = max(a, min(a + flow·c·(1 − a), opacity)), so e' = max(e, min(e + flow·c·(m − e),
+/// m·opacity)); the canvas moves towards the mode's target by t = (e' − e)/(1 − e). So a stroke
+/// never changes a pixel by more than its opacity however its dabs overlap, and when
+/// `stroke_alpha` is kept across strokes (the accumulation lock) neither do several strokes,
+/// whatever their other locks: a pixel a lock held back has received nothing.
 class CanvasSurface final : public Surface {
 public:
     /// Every reference must outlive the surface. `observer` may be null.
