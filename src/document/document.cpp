@@ -45,12 +45,83 @@ private:
 
 } // namespace
 
+namespace {
+
+/// Marks the tiles written since the last take, for a live stroke to report, and passes every
+/// write on to the undo recorder.
+class TileMarks final : public paint::WriteObserver {
+public:
+    TileMarks(TileRecorder& recorder, int width, int height)
+        : m_recorder(recorder), m_width(width), m_height(height),
+          m_tiles_x((width + kTileSize - 1) / kTileSize),
+          m_marked(std::size_t(m_tiles_x) * std::size_t((height + kTileSize - 1) / kTileSize)) {}
+    void before_write(const Rect& rect) override {
+        m_recorder.before_write(rect);
+        const Rect r = rect.intersected(Rect::of_size(m_width, m_height));
+        if (r.empty())
+            return;
+        for (int ty = r.y0 / kTileSize; ty <= (r.y1 - 1) / kTileSize; ++ty)
+            for (int tx = r.x0 / kTileSize; tx <= (r.x1 - 1) / kTileSize; ++tx) {
+                const int index = ty * m_tiles_x + tx;
+                if (!m_marked[std::size_t(index)]) {
+                    m_marked[std::size_t(index)] = 1;
+                    m_list.push_back(index);
+                }
+            }
+    }
+    /// The tiles written since the last call, as rectangles clipped to the image.
+    std::vector<Rect> take() {
+        std::vector<Rect> rects;
+        rects.reserve(m_list.size());
+        for (int index : m_list) {
+            rects.push_back(m_recorder.tile_rect(index));
+            m_marked[std::size_t(index)] = 0;
+        }
+        m_list.clear();
+        return rects;
+    }
+
+private:
+    TileRecorder& m_recorder;
+    int m_width, m_height, m_tiles_x;
+    std::vector<std::uint8_t> m_marked;
+    std::vector<int> m_list;
+};
+
+} // namespace
+
+struct Document::Painting {
+    Painting(Document& d, const Operation& operation, std::unique_ptr<paint::ColourSource> c,
+             const std::vector<int>& plane_ids, bool live_stroke)
+        : colour(std::move(c)), accumulate(operation.paint.locks.accumulation),
+          recorder(d.planes_of(plane_ids), plane_ids, &d.m_tile_pool),
+          marks(recorder, d.m_canvas.width(), d.m_canvas.height()),
+          surface(d.m_input, d.lock_sources(), d.m_canvas,
+                  accumulate ? d.m_accumulation : d.m_scratch, *colour, operation.paint,
+                  // Fills record from several threads at once: they go to the recorder itself.
+                  live_stroke ? static_cast<paint::WriteObserver*>(&marks) : &recorder),
+          dabber(operation.brush, operation.seed) {}
+
+    std::unique_ptr<paint::ColourSource> colour;
+    bool accumulate;
+    TileRecorder recorder;
+    TileMarks marks;
+    paint::CanvasSurface surface;
+    paint::StrokeDabber dabber;
+    bool started = false; ///< the surface has begun the stroke (captured its locks)
+    std::vector<paint::Dab> dabs;
+};
+
 Document::Document(EPix input, DocumentSettings settings)
     : m_input(std::move(input)), m_settings(settings), m_canvas(m_input.colour),
       m_depth(m_input.depth), m_material(m_input.material),
       m_accumulation(m_input.width(), m_input.height(), 0.0f),
       m_scratch(m_input.width(), m_input.height(), 0.0f), m_materials(m_input.materials),
       m_normal(m_input.normal) {}
+
+Document::~Document() = default;
+Document::Document(Document&&) noexcept = default;
+Document& Document::operator=(Document&&) noexcept = default;
 
 void Document::set_plane_ids(std::optional<Plane<std::uint32_t>> ids) {
     check_ids(ids, m_input, "plane");
@@ -151,6 +222,16 @@ void Document::run(const Operation& op, Entry& entry) {
     }
 
     // Stroke or Fill.
+    const std::unique_ptr<Painting> painting = start_painting(op, false);
+    if (op.kind == OperationKind::Stroke)
+        paint_samples(*painting, op.samples);
+    else
+        painting->surface.fill(pixel_of(op.fill_x), pixel_of(op.fill_y), op.fill_opacity,
+                               m_settings.threads);
+    finish_painting(*painting, entry);
+}
+
+std::unique_ptr<paint::ColourSource> Document::colour_of(const Operation& op) {
     std::unique_ptr<paint::ColourSource> colour;
     switch (op.colour.kind) {
     case ColourKind::Flat:
@@ -176,34 +257,51 @@ void Document::run(const Operation& op, Entry& entry) {
                                      {.strength = op.colour.grain_strength,
                                       .scale = op.colour.grain_scale,
                                       .contrast = op.colour.grain_contrast});
-    const paint::ColourSource& source = *colour;
-    const bool accumulate = op.paint.locks.accumulation;
+    return colour;
+}
+
+std::unique_ptr<Document::Painting> Document::start_painting(const Operation& op, bool live) {
+    std::unique_ptr<paint::ColourSource> colour = colour_of(op);
     std::vector<int> ids{int(DocumentPlane::Canvas)};
-    if (accumulate)
+    if (op.paint.locks.accumulation)
         ids.push_back(int(DocumentPlane::Accumulation));
-    TileRecorder recorder(planes_of(ids), ids, &m_tile_pool);
-    const paint::LockSources sources = lock_sources();
     // Capture the locks before recording anything, so a missing source leaves no trace.
-    (void)paint::capture_lock(op.paint.locks, sources,
+    (void)paint::capture_lock(op.paint.locks, lock_sources(),
                               pixel_of(op.kind == OperationKind::Fill ? op.fill_x
                                        : op.samples.empty()           ? 0.0f
                                                                       : op.samples.front().x),
                               pixel_of(op.kind == OperationKind::Fill ? op.fill_y
                                        : op.samples.empty()           ? 0.0f
                                                                       : op.samples.front().y));
-    Plane<float>& alpha = accumulate ? m_accumulation : m_scratch;
-    paint::CanvasSurface surface(m_input, sources, m_canvas, alpha, source, op.paint, &recorder);
-    if (op.kind == OperationKind::Stroke)
-        paint::paint_stroke(surface, op.brush, op.samples, op.seed);
-    else
-        surface.fill(pixel_of(op.fill_x), pixel_of(op.fill_y), op.fill_opacity, m_settings.threads);
-    if (!accumulate) // keep the scratch alpha zero between operations
-        for (int index : recorder.touched_tiles()) {
-            const Rect t = recorder.tile_rect(index);
+    return std::make_unique<Painting>(*this, op, std::move(colour), ids, live);
+}
+
+void Document::paint_samples(Painting& p, std::span<const paint::StrokeSample> samples) {
+    if (samples.empty())
+        return;
+    // As paint::paint_stroke does, a sample at a time: the dabs are those of the whole stroke.
+    if (!p.started) {
+        p.surface.begin_stroke(samples.front().x, samples.front().y);
+        p.started = true;
+    }
+    for (const paint::StrokeSample& s : samples) {
+        p.dabs.clear();
+        p.dabber.add(s, p.surface, p.dabs);
+        for (const paint::Dab& dab : p.dabs)
+            p.surface.draw_dab(dab);
+    }
+}
+
+void Document::finish_painting(Painting& p, Entry& entry) {
+    if (p.started)
+        p.surface.end_stroke();
+    if (!p.accumulate) // keep the scratch alpha zero between operations
+        for (int index : p.recorder.touched_tiles()) {
+            const Rect t = p.recorder.tile_rect(index);
             for (int y = t.y0; y < t.y1; ++y)
                 std::fill_n(m_scratch.row(y).data() + t.x0, t.width(), 0.0f);
         }
-    entry.tiles = recorder.take();
+    entry.tiles = p.recorder.take();
     entry.bytes = entry.tiles.bytes();
     m_tile_pool_bytes = 0;
     for (const std::vector<std::byte>& d : m_tile_pool)
@@ -232,27 +330,121 @@ std::shared_ptr<const paint::ColourSource> Document::effect_source(const Operati
 }
 
 void Document::apply(const Operation& op) {
-    // The redo steps go; their tile buffers are kept (up to a bound) for the next operations,
-    // which then neither allocate nor fault in fresh pages.
-    constexpr std::size_t kPoolBytes = std::size_t(256) << 20;
-    const std::size_t pool_cap = std::min(kPoolBytes, m_settings.memory_budget);
-    for (std::size_t i = m_cursor; i < m_entries.size(); ++i) {
-        m_history_bytes -= i >= m_floor ? m_entries[i].bytes : 0;
-        for (std::vector<std::byte>& d : m_entries[i].tiles.data)
-            if (m_tile_pool_bytes + d.capacity() <= pool_cap) {
-                m_tile_pool_bytes += d.capacity();
-                m_tile_pool.push_back(std::move(d));
-            }
-    }
-    m_entries.erase(m_entries.begin() + std::ptrdiff_t(m_cursor), m_entries.end());
+    if (m_pending)
+        commit();
+    discard_redo();
     Entry entry;
     entry.op = op;
     entry.serial = m_next_serial++;
     run(op, entry);
+    push_entry(std::move(entry));
+}
+
+void Document::discard_redo() {
+    // The redo steps go; their tile buffers are kept (up to a bound) for the next operations,
+    // which then neither allocate nor fault in fresh pages.
+    for (std::size_t i = m_cursor; i < m_entries.size(); ++i) {
+        m_history_bytes -= i >= m_floor ? m_entries[i].bytes : 0;
+        recycle(m_entries[i].tiles);
+    }
+    m_entries.erase(m_entries.begin() + std::ptrdiff_t(m_cursor), m_entries.end());
+}
+
+void Document::recycle(TileSnapshot& tiles) {
+    constexpr std::size_t kPoolBytes = std::size_t(256) << 20;
+    const std::size_t pool_cap = std::min(kPoolBytes, m_settings.memory_budget);
+    for (std::vector<std::byte>& d : tiles.data)
+        if (m_tile_pool_bytes + d.capacity() <= pool_cap) {
+            m_tile_pool_bytes += d.capacity();
+            m_tile_pool.push_back(std::move(d));
+        }
+    tiles = {};
+}
+
+void Document::push_entry(Entry entry) {
     m_entries.push_back(std::move(entry));
     m_history_bytes += m_entries.back().bytes;
     ++m_cursor;
     drop_to_budget();
+}
+
+std::vector<Rect> Document::written_rects(const Entry& entry) const {
+    const int w = m_canvas.width(), h = m_canvas.height();
+    if (entry.model_other)
+        return {Rect::of_size(w, h)};
+    const auto& ids = entry.tiles.plane_ids;
+    if (std::find(ids.begin(), ids.end(), int(DocumentPlane::Canvas)) == ids.end())
+        return {};
+    const int tiles_x = (w + kTileSize - 1) / kTileSize;
+    std::vector<Rect> rects;
+    rects.reserve(entry.tiles.tiles.size());
+    for (int index : entry.tiles.tiles) {
+        const int tx = index % tiles_x, ty = index / tiles_x;
+        rects.push_back(
+            Rect{tx * kTileSize, ty * kTileSize, (tx + 1) * kTileSize, (ty + 1) * kTileSize}
+                .intersected(Rect::of_size(w, h)));
+    }
+    return rects;
+}
+
+std::vector<Rect> Document::begin(const Operation& op) {
+    if (m_pending)
+        commit();
+    auto pending = std::make_unique<Pending>();
+    pending->entry.op = op;
+    pending->entry.serial = m_next_serial++;
+    std::vector<Rect> written;
+    if (op.kind == OperationKind::Stroke) {
+        pending->live = start_painting(pending->entry.op, true);
+        paint_samples(*pending->live, op.samples);
+        written = pending->live->marks.take();
+    } else {
+        run(pending->entry.op, pending->entry);
+        written = written_rects(pending->entry);
+    }
+    m_pending = std::move(pending);
+    return written;
+}
+
+std::vector<Rect> Document::extend_stroke(std::span<const paint::StrokeSample> samples) {
+    if (!m_pending || !m_pending->live)
+        throw ParameterError("no stroke is under way to extend");
+    Painting& p = *m_pending->live;
+    std::vector<paint::StrokeSample>& all = m_pending->entry.op.samples;
+    all.insert(all.end(), samples.begin(), samples.end());
+    paint_samples(p, samples);
+    return p.marks.take();
+}
+
+void Document::commit() {
+    if (!m_pending)
+        return;
+    const std::unique_ptr<Pending> pending = std::move(m_pending);
+    if (pending->live) {
+        finish_painting(*pending->live, pending->entry);
+        pending->live.reset();
+    }
+    discard_redo();
+    push_entry(std::move(pending->entry));
+}
+
+std::vector<Rect> Document::cancel() {
+    if (!m_pending)
+        return {};
+    const std::unique_ptr<Pending> pending = std::move(m_pending);
+    Entry& entry = pending->entry;
+    if (pending->live) {
+        finish_painting(*pending->live, entry); // zeroes the scratch alpha it wrote
+        pending->live.reset();
+    }
+    std::vector<Rect> written = written_rects(entry);
+    swap_entry(entry); // as undo does: every byte as it was
+    recycle(entry.tiles);
+    return written;
+}
+
+const Operation* Document::pending() const noexcept {
+    return m_pending ? &m_pending->entry.op : nullptr;
 }
 
 void Document::drop_to_budget() {
@@ -293,6 +485,7 @@ void Document::swap_entry(Entry& entry) {
 }
 
 bool Document::undo() {
+    commit();
     if (!can_undo())
         return false;
     --m_cursor;
@@ -301,6 +494,7 @@ bool Document::undo() {
 }
 
 bool Document::redo() {
+    commit();
     if (!can_redo())
         return false;
     swap_entry(m_entries[m_cursor]);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace capriccio::paint {
 namespace {
@@ -44,39 +45,46 @@ Dab make_dab(const Brush& brush, const StrokeSample& s, int index, std::uint64_t
 
 } // namespace
 
+float StrokeDabber::radius_px(const StrokeSample& s, const Surface& surface) const {
+    // The dab's radius in pixels at a sample, for spacing; never below half a pixel so that a
+    // stroke over the background (or a tiny brush) still advances.
+    float r = m_brush.radius * std::max(0.0f, m_brush.pressure_to_size(s.pressure));
+    if (m_brush.space == BrushSpace::Perspective) {
+        const float ppu = surface.pixels_per_unit(s.x, s.y);
+        r = ppu > 0 ? r * ppu : 0.0f;
+    }
+    return std::max(r, 0.5f);
+}
+
+void StrokeDabber::add(const StrokeSample& b, const Surface& surface, std::vector<Dab>& out) {
+    const float spacing = std::max(m_brush.spacing, 0.01f);
+    if (!m_started) {
+        m_started = true;
+        m_last = b;
+        const float r = radius_px(b, surface);
+        out.push_back(make_dab(m_brush, b, m_count++, m_seed, r));
+        m_to_next = 2 * spacing * r;
+        return;
+    }
+    const StrokeSample a = std::exchange(m_last, b);
+    const float length = std::hypot(b.x - a.x, b.y - a.y);
+    float at = 0; // pixels along this segment already walked
+    while (length - at >= m_to_next) {
+        at += m_to_next;
+        const StrokeSample s = lerp(a, b, at / length);
+        const float r = radius_px(s, surface);
+        out.push_back(make_dab(m_brush, s, m_count++, m_seed, r));
+        m_to_next = 2 * spacing * r;
+    }
+    m_to_next -= length - at;
+}
+
 std::vector<Dab> stroke_to_dabs(const Brush& brush, const std::vector<StrokeSample>& samples,
                                 std::uint64_t seed, const Surface& surface) {
     std::vector<Dab> dabs;
-    if (samples.empty())
-        return dabs;
-    // The dab's radius in pixels at a sample, for spacing; never below half a pixel so that a
-    // stroke over the background (or a tiny brush) still advances.
-    auto radius_px = [&](const StrokeSample& s) {
-        float r = brush.radius * std::max(0.0f, brush.pressure_to_size(s.pressure));
-        if (brush.space == BrushSpace::Perspective) {
-            const float ppu = surface.pixels_per_unit(s.x, s.y);
-            r = ppu > 0 ? r * ppu : 0.0f;
-        }
-        return std::max(r, 0.5f);
-    };
-    const float spacing = std::max(brush.spacing, 0.01f);
-    dabs.push_back(make_dab(brush, samples.front(), 0, seed, radius_px(samples.front())));
-    // Distance still to travel, in pixels, before the next dab.
-    float to_next = 2 * spacing * radius_px(samples.front());
-    for (std::size_t i = 1; i < samples.size(); ++i) {
-        const StrokeSample& a = samples[i - 1];
-        const StrokeSample& b = samples[i];
-        const float length = std::hypot(b.x - a.x, b.y - a.y);
-        float at = 0; // pixels along this segment already walked
-        while (length - at >= to_next) {
-            at += to_next;
-            const StrokeSample s = lerp(a, b, at / length);
-            const float r = radius_px(s);
-            dabs.push_back(make_dab(brush, s, int(dabs.size()), seed, r));
-            to_next = 2 * spacing * r;
-        }
-        to_next -= length - at;
-    }
+    StrokeDabber dabber(brush, seed);
+    for (const StrokeSample& s : samples)
+        dabber.add(s, surface, dabs);
     return dabs;
 }
 

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +14,7 @@
 #include <glm/vec3.hpp>
 
 #include "capriccio/core/epix.h"
+#include "capriccio/core/rect.h"
 #include "capriccio/document/operation.h"
 #include "capriccio/document/tile_snapshot.h"
 #include "capriccio/paint/lock.h"
@@ -44,6 +46,9 @@ enum class DocumentPlane : int {
 class Document {
 public:
     explicit Document(EPix input, DocumentSettings settings = {});
+    ~Document();
+    Document(Document&&) noexcept;
+    Document& operator=(Document&&) noexcept;
 
     const EPix& input() const noexcept { return m_input; }
     const Plane<Rgba>& canvas() const noexcept { return m_canvas; }
@@ -74,17 +79,39 @@ public:
     paint::LockSources lock_sources() const noexcept;
 
     /// Applies `op`, records it, and drops the redo steps. Throws ParameterError (leaving the
-    /// document unchanged) for a missing checkpoint or a lock that lacks its source.
+    /// document unchanged) for a missing checkpoint or a lock that lacks its source. A pending
+    /// operation is committed first.
     void apply(const Operation& op);
-    bool can_undo() const noexcept { return m_cursor > m_floor; }
-    bool can_redo() const noexcept { return m_cursor < m_entries.size(); }
-    /// Undoes the last operation; false when there is none (or it was dropped by the budget).
+
+    /// A pending operation is on the canvas but not yet in the history: the app shows a stroke
+    /// as its samples arrive, and a fill that may still be cancelled. `begin` paints `op` (a
+    /// stroke: the samples it has so far) and keeps the before-images of the tiles it writes;
+    /// `extend_stroke` paints the dabs that more samples add to a pending stroke, and only those
+    /// (the spacing runs on from the last dab); `commit` records the operation as one step with
+    /// every sample, byte for byte what apply would have made of it, and drops the redo steps;
+    /// `cancel` restores every byte and leaves the undo and redo lists as they were. Both return
+    /// the canvas rectangles they wrote, one per 64 × 64 tile (the whole image for modelling
+    /// operations). `begin` throws as apply does, leaving nothing pending; it commits an earlier
+    /// pending operation first. The document must stay where it is while one is pending.
+    std::vector<Rect> begin(const Operation& op);
+    /// Throws ParameterError when no stroke is pending.
+    std::vector<Rect> extend_stroke(std::span<const paint::StrokeSample> samples);
+    void commit();
+    std::vector<Rect> cancel();
+    /// The pending operation, or null.
+    const Operation* pending() const noexcept;
+
+    bool can_undo() const noexcept { return m_cursor > m_floor || m_pending; }
+    bool can_redo() const noexcept { return !m_pending && m_cursor < m_entries.size(); }
+    /// Undoes the last operation; false when there is none (or it was dropped by the budget). A
+    /// pending operation is committed first (and so is the one undone).
     bool undo();
-    /// Redoes the last undone operation; false when there is none.
+    /// Redoes the last undone operation; false when there is none. A pending operation is
+    /// committed first (so there is none).
     bool redo();
 
     /// The operations that made the canvas from the input, in order (dropped undo data does not
-    /// drop them).
+    /// drop them; a pending operation is not among them).
     std::vector<Operation> operations() const;
     /// The undone operations redo() would apply again, the next one first.
     std::vector<Operation> undone_operations() const;
@@ -108,7 +135,20 @@ private:
         std::optional<std::pair<IdTable, std::shared_ptr<const Geometry>>> model_other;
         std::size_t bytes = 0;
     };
+    struct Painting; ///< a stroke or fill under way: its colour, surface and undo tiles
+    struct Pending {
+        Entry entry;
+        std::unique_ptr<Painting> live; ///< a stroke still growing; null once the entry is whole
+    };
     void run(const Operation& op, Entry& entry);
+    std::unique_ptr<paint::ColourSource> colour_of(const Operation& op);
+    std::unique_ptr<Painting> start_painting(const Operation& op, bool live);
+    void paint_samples(Painting& painting, std::span<const paint::StrokeSample> samples);
+    void finish_painting(Painting& painting, Entry& entry);
+    void discard_redo();
+    void push_entry(Entry entry);
+    void recycle(TileSnapshot& tiles);
+    std::vector<Rect> written_rects(const Entry& entry) const;
     void run_model(const Operation& op, Entry& entry); ///< document_model.cpp
     void adopt_geometry(std::shared_ptr<const Geometry> geometry);
     void swap_entry(Entry& entry);
@@ -127,8 +167,8 @@ private:
     std::optional<Plane<glm::vec3>> m_normal;
     std::optional<Plane<std::uint32_t>> m_plane_ids, m_orientation_ids;
     std::shared_ptr<const Geometry> m_geometry;
-    /// The last effect made, for the state of the document it was made on: a stroke in progress
-    /// is undone and applied again every frame, and must not remake a blur or a light each time.
+    /// The last effect made, for the state of the document it was made on: a stroke undone and
+    /// applied again on the same state must not remake a blur or a light each time.
     struct EffectCache {
         std::uint64_t state = ~std::uint64_t(0); ///< serial of the entry below the operation
         ColourSpec colour;
@@ -139,6 +179,7 @@ private:
     std::shared_ptr<const Geometry> m_input_geometry; ///< as set_geometry gave it, for replay
     std::map<std::string, Plane<Rgba>> m_checkpoints;
     std::deque<Entry> m_entries;
+    std::unique_ptr<Pending> m_pending;
     std::size_t m_cursor = 0; ///< entries [0, m_cursor) are applied
     std::size_t m_floor = 0;  ///< entries below this have no undo data left
     std::size_t m_history_bytes = 0;

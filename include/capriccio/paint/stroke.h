@@ -40,6 +40,29 @@ class Surface;
 std::vector<Dab> stroke_to_dabs(const Brush& brush, const std::vector<StrokeSample>& samples,
                                 std::uint64_t seed, const Surface& surface);
 
+/// Turns samples into dabs as they arrive: the dabs of a stroke, one sample at a time, exactly
+/// those stroke_to_dabs gives for all the samples at once (the spacing carries over from the
+/// last dab to the next sample). A live stroke feeds it from frame to frame.
+class StrokeDabber {
+public:
+    StrokeDabber(const Brush& brush, std::uint64_t seed) : m_brush(brush), m_seed(seed) {}
+    /// Appends to `out` the dabs that `sample` adds: the first sample gives the first dab, each
+    /// later one those of the segment from the previous sample.
+    void add(const StrokeSample& sample, const Surface& surface, std::vector<Dab>& out);
+    /// Dabs given so far.
+    int dab_count() const noexcept { return m_count; }
+
+private:
+    float radius_px(const StrokeSample& s, const Surface& surface) const;
+
+    Brush m_brush;
+    std::uint64_t m_seed = 0;
+    bool m_started = false;
+    StrokeSample m_last;
+    float m_to_next = 0; ///< pixels still to travel before the next dab
+    int m_count = 0;
+};
+
 /// Draws a whole stroke on `surface`: begin at the first sample, every dab, end.
 void paint_stroke(Surface& surface, const Brush& brush, const std::vector<StrokeSample>& samples,
                   std::uint64_t seed);
