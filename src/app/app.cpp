@@ -133,11 +133,15 @@ void App::run_frame(bool capture) {
     if (auto message = m_painter.take_error())
         set_status(*message, true);
     if (m_document && !m_fill_job.running()) {
-        const Rect changed = m_painter.take_changed();
+        // Only the tiles that changed are uploaded (a stroke's: those its new dabs wrote).
+        Rect changed;
+        for (const Rect& r : m_painter.take_changed_rects()) {
+            changed = changed.united(r);
+            m_canvas_texture.mark_dirty(r);
+        }
         // A modelling operation changes depth and materials too: inspection views are remade.
         if (!changed.empty() && !m_painter.stroking())
             m_inspection_shown.reset();
-        m_canvas_texture.mark_dirty(changed);
         m_canvas_texture.mark_dirty(update_cutout_preview(changed));
         m_canvas_texture.upload(m_cutout.active() ? m_cutout.preview() : m_document->canvas());
     }

@@ -12,6 +12,7 @@
 #include "cutout_tool.h"
 #include "document_painter.h"
 #include "document_source.h"
+#include "fill_task.h"
 #include "history_panel.h"
 #include "imgui_layer.h"
 #include "input_event.h"
@@ -154,11 +155,8 @@ private:
     Rect m_cutout_hidden; ///< where the preview was shown and the canvas must come back
     HistoryList m_history;
 
-    BackgroundJob<std::string> m_fill_job; ///< the refusal's message, or empty
-    std::shared_ptr<Document> m_fill_document;
-    Operation m_fill_op;
+    FillTask m_fill_job;
     std::uint64_t m_fill_seed = 0;
-    bool m_fill_cancelled = false;
     double m_fill_started = 0;
 };
 

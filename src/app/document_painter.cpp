@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <utility>
 
 namespace capriccio::app {
@@ -49,6 +50,9 @@ Rect stroke_tail_bounds(const Operation& op, std::size_t first, const Document& 
 
 void DocumentPainter::set_document(Document* document) {
     if (document != m_document) {
+        // A stroke in progress stays on the document it was painted on.
+        if (m_stroking && m_live && m_applied)
+            m_document->commit();
         m_stroking = m_applied = m_pending = false;
         m_samples.clear();
         m_document = document;
@@ -75,6 +79,7 @@ void DocumentPainter::begin_stroke(const paint::StrokeSample& first) {
     m_samples = {first};
     m_reported = 0;
     m_stroke_brush = m_brush;
+    m_live = m_brush.tool != Tool::DepthBrush;
     ++m_seed;
 }
 
@@ -89,8 +94,11 @@ void DocumentPainter::end_stroke() {
     if (!m_stroking)
         return;
     flush();
-    if (m_applied)
+    if (m_applied) {
+        if (m_live)
+            m_document->commit();
         ++m_revision;
+    }
     m_stroking = m_applied = m_pending = false;
     m_samples.clear();
 }
@@ -98,19 +106,42 @@ void DocumentPainter::end_stroke() {
 void DocumentPainter::cancel_stroke() {
     if (!m_stroking)
         return;
-    if (m_applied) {
+    if (m_applied && m_live) {
+        note_changed(m_document->cancel());
+    } else if (m_applied) {
         m_document->undo();
-        m_changed = m_changed.united(
-            operation_bounds(stroke_operation(m_stroke_brush, m_samples, m_seed),
-                             m_document->canvas().width(), m_document->canvas().height()));
+        note_changed(operation_bounds(stroke_operation(m_stroke_brush, m_samples, m_seed),
+                                      m_document->canvas().width(), m_document->canvas().height()));
     }
     m_stroking = m_applied = m_pending = false;
     m_samples.clear();
 }
 
 void DocumentPainter::flush() {
-    if (m_stroking && m_pending)
+    if (!m_stroking || !m_pending)
+        return;
+    if (m_live)
+        extend();
+    else
         reapply();
+}
+
+void DocumentPainter::extend() {
+    m_pending = false;
+    try {
+        if (!m_applied) {
+            note_changed(m_document->begin(stroke_operation(m_stroke_brush, m_samples, m_seed)));
+            m_applied = true;
+        } else {
+            note_changed(m_document->extend_stroke(std::span(m_samples).subspan(m_reported)));
+        }
+        m_reported = m_samples.size();
+    } catch (const Error& e) {
+        // Refused at its first pixel: the document is unchanged, and the stroke ends here.
+        m_error = e.what();
+        m_stroking = false;
+        m_samples.clear();
+    }
 }
 
 void DocumentPainter::reapply() {
@@ -124,7 +155,7 @@ void DocumentPainter::reapply() {
     if (m_applied)
         m_document->undo();
     m_applied = false;
-    m_changed = m_changed.united(bounds);
+    note_changed(bounds);
     try {
         m_document->apply(op);
         m_applied = true;
@@ -136,6 +167,18 @@ void DocumentPainter::reapply() {
     }
 }
 
+void DocumentPainter::note_changed(const Rect& rect) {
+    if (rect.empty())
+        return;
+    m_changed = m_changed.united(rect);
+    m_changed_rects.push_back(rect);
+}
+
+void DocumentPainter::note_changed(const std::vector<Rect>& rects) {
+    for (const Rect& r : rects)
+        note_changed(r);
+}
+
 bool DocumentPainter::undo() {
     if (!m_document || m_stroking || !m_document->can_undo())
         return false;
@@ -144,8 +187,8 @@ bool DocumentPainter::undo() {
         return false;
     ++m_revision;
     if (!ops.empty())
-        m_changed = m_changed.united(operation_bounds(ops.back(), m_document->canvas().width(),
-                                                      m_document->canvas().height()));
+        note_changed(operation_bounds(ops.back(), m_document->canvas().width(),
+                                      m_document->canvas().height()));
     return true;
 }
 
@@ -155,8 +198,8 @@ bool DocumentPainter::redo() {
     ++m_revision;
     const std::vector<Operation> ops = m_document->operations();
     if (!ops.empty())
-        m_changed = m_changed.united(operation_bounds(ops.back(), m_document->canvas().width(),
-                                                      m_document->canvas().height()));
+        note_changed(operation_bounds(ops.back(), m_document->canvas().width(),
+                                      m_document->canvas().height()));
     return true;
 }
 
@@ -166,7 +209,7 @@ void DocumentPainter::apply(const Operation& op) {
     try {
         m_document->apply(op);
         ++m_revision;
-        m_changed = m_changed.united(
+        note_changed(
             operation_bounds(op, m_document->canvas().width(), m_document->canvas().height()));
     } catch (const Error& e) {
         m_error = e.what();
@@ -174,7 +217,13 @@ void DocumentPainter::apply(const Operation& op) {
 }
 
 Rect DocumentPainter::take_changed() noexcept {
+    m_changed_rects.clear();
     return std::exchange(m_changed, Rect{});
+}
+
+std::vector<Rect> DocumentPainter::take_changed_rects() {
+    m_changed = {};
+    return std::exchange(m_changed_rects, {});
 }
 
 std::optional<paint::StrokeSample> DocumentPainter::take_pick() noexcept {

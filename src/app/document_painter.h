@@ -16,10 +16,12 @@ namespace capriccio::app {
 /// Paints strokes on the current document with the current brush, and undoes and redoes. With
 /// the Fill tool a press fills at once; with PickPoint it only records where it was.
 ///
-/// The Document applies whole operations, so a stroke in progress is shown by re-applying it
-/// with every sample so far, once per frame (`flush`): undo the partial stroke, apply the longer
-/// one. The history then holds one entry per finished stroke. Every change is reported as a
-/// rectangle of the canvas, so that only those tiles are uploaded.
+/// A stroke in progress is the document's pending operation: once per frame (`flush`) the samples
+/// received since the last frame extend it, which paints only their new dabs, so a frame costs
+/// the same at the end of a long stroke as at its start; ending the stroke commits it as one
+/// history entry. (The z-buffer brush's DepthStroke is re-applied whole each frame instead:
+/// undo the partial stroke, apply the longer one.) Every change is reported as rectangles of the
+/// canvas, so that only those tiles are uploaded.
 class DocumentPainter final : public StrokeSink {
 public:
     /// `brush` must outlive the painter; it is read when a stroke is applied.
@@ -44,8 +46,12 @@ public:
     /// Counts the changes of the document's history (a stroke ended, an operation applied, an
     /// undo, a redo, another document), so that the history panel re-reads it only then.
     std::uint64_t revision() const noexcept { return m_revision; }
-    /// The canvas rectangle changed since the last call (empty when none).
+    /// The canvas rectangle changed since the last call (empty when none): the union of
+    /// take_changed_rects. Either call clears both.
     Rect take_changed() noexcept;
+    /// The canvas rectangles changed since the last call (a stroke's: the tiles its new dabs
+    /// wrote).
+    std::vector<Rect> take_changed_rects();
     /// The image pixel of the last click with the PickPoint tool, once.
     std::optional<paint::StrokeSample> take_pick() noexcept;
     /// The message of an operation the document refused since the last call (a plane lock
@@ -54,20 +60,25 @@ public:
 
 private:
     void reapply();
+    void extend();
+    void note_changed(const Rect& rect);
+    void note_changed(const std::vector<Rect>& rects);
 
     const BrushState& m_brush;
     Document* m_document = nullptr;
     bool m_stroking = false;
+    bool m_live = false;    ///< the stroke is the document's pending operation (not a DepthStroke)
     bool m_applied = false; ///< the partial stroke is in the document
     bool m_pending = false; ///< samples arrived since it was applied
     std::vector<paint::StrokeSample> m_samples;
     BrushState m_stroke_brush; ///< the brush when the stroke began: it stays for the stroke
     std::uint64_t m_seed = 0;
     std::uint64_t m_revision = 0;
-    /// Samples whose dabs the last reapply already reported: the next one reports only the
-    /// pixels of newer dabs, so a long stroke does not re-upload its whole length every frame.
+    /// Samples the document has (live), or whose dabs the last reapply already reported (the
+    /// next one reports only the pixels of newer dabs).
     std::size_t m_reported = 0;
     Rect m_changed;
+    std::vector<Rect> m_changed_rects;
     std::optional<std::string> m_error;
     std::optional<paint::StrokeSample> m_pick;
 };

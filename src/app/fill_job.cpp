@@ -1,14 +1,13 @@
 // Fills run on a worker thread: a whole-image effect on a large document takes seconds, and the
 // window keeps drawing meanwhile, with a progress line and Cancel. While the fill runs nothing
 // else reads or writes the document (the painter is detached from it, the panels and the info
-// bar leave it alone).
+// bar leave it alone). The fill is the document's pending operation until it stops: a cancelled
+// one then leaves no trace (fill_task.h).
 #include "app.h"
-#include "capriccio/core/error.h"
 
 #include <GLFW/glfw3.h>
 
 #include <cmath>
-#include <utility>
 
 #include <fmt/format.h>
 #include <imgui.h>
@@ -18,57 +17,38 @@ namespace capriccio::app {
 void App::start_fill(glm::dvec2 image_point) {
     if (m_fill_job.running() || !m_document)
         return;
-    m_fill_op =
-        fill_operation(m_ui.brush, float(image_point.x), float(image_point.y), ++m_fill_seed);
-    m_fill_document = m_document;
-    m_fill_cancelled = false;
-    m_fill_started = glfwGetTime();
     m_painter.set_document(nullptr);
-    m_fill_job.start([document = m_fill_document, op = m_fill_op]() -> std::string {
-        try {
-            document->apply(op);
-        } catch (const Error& e) {
-            return e.what(); // the document is unchanged
-        }
-        return {};
-    });
-    set_status(fmt::format("Filling with {}...", m_fill_op.colour.effect), false);
+    m_fill_job.start(m_document, fill_operation(m_ui.brush, float(image_point.x),
+                                                float(image_point.y), ++m_fill_seed));
+    m_fill_started = glfwGetTime();
+    set_status(fmt::format("Filling with {}...", m_fill_job.operation().colour.effect), false);
 }
 
 void App::cancel_fill() {
-    if (m_fill_job.running() && !m_fill_cancelled) {
-        m_fill_cancelled = true;
+    if (m_fill_job.running() && !m_fill_job.cancelled()) {
+        m_fill_job.cancel();
         set_status("Cancelling the fill: it is taken back as soon as it stops", false);
     }
 }
 
 void App::poll_fill() {
-    if (!m_fill_job.ready())
-        return;
-    std::string failure;
-    try {
-        failure = m_fill_job.take();
-    } catch (const std::exception& e) {
-        failure = std::string("unexpected error: ") + e.what();
-    }
-    const std::shared_ptr<Document> document = std::exchange(m_fill_document, nullptr);
-    if (document != m_document) // another document was opened meanwhile
+    const std::optional<FillTask::Outcome> outcome = m_fill_job.poll();
+    if (!outcome || outcome->document != m_document) // another document was opened meanwhile
         return;
     m_painter.set_document(m_document.get());
-    if (!failure.empty()) {
-        set_status(failure, true);
+    if (!outcome->failure.empty()) {
+        set_status(outcome->failure, true);
         return;
     }
     const double seconds = glfwGetTime() - m_fill_started;
-    if (m_fill_cancelled) {
-        m_document->undo();
+    if (outcome->cancelled)
         set_status("Fill cancelled", false);
-    } else {
-        set_status(fmt::format("Filled with {} in {:.2f} s", m_fill_op.colour.effect, seconds),
+    else
+        set_status(fmt::format("Filled with {} in {:.2f} s", m_fill_job.operation().colour.effect,
+                               seconds),
                    false);
-    }
-    m_canvas_texture.mark_dirty(
-        operation_bounds(m_fill_op, m_document->canvas().width(), m_document->canvas().height()));
+    for (const Rect& r : outcome->changed)
+        m_canvas_texture.mark_dirty(r);
 }
 
 void App::draw_fill_progress() {
@@ -83,12 +63,12 @@ void App::draw_fill_progress() {
                                    ImGuiWindowFlags_AlwaysAutoResize |
                                    ImGuiWindowFlags_NoSavedSettings;
     if (ImGui::Begin("##fill progress", nullptr, flags)) {
-        ImGui::Text("%s %s: %.1f s", m_fill_cancelled ? "Cancelling" : "Filling with",
-                    m_fill_op.colour.effect.c_str(), t);
+        ImGui::Text("%s %s: %.1f s", m_fill_job.cancelled() ? "Cancelling" : "Filling with",
+                    m_fill_job.operation().colour.effect.c_str(), t);
         const float sweep = float(0.5 + 0.5 * std::sin(t * 3.0));
         ImGui::ProgressBar(sweep, ImVec2(240, 0), "");
         ImGui::SameLine();
-        ImGui::BeginDisabled(m_fill_cancelled);
+        ImGui::BeginDisabled(m_fill_job.cancelled());
         if (ImGui::Button("Cancel (Esc)"))
             cancel_fill();
         ImGui::EndDisabled();

@@ -3,6 +3,8 @@
 #include "capriccio/samples/sample_scenes.h"
 #include "document_painter.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 namespace capriccio::app {
@@ -44,12 +46,18 @@ TEST(DocumentPainter, FrameByFrameEqualsOneStroke) {
     EXPECT_EQ(live.operations().size(), 1u);
     EXPECT_NE(live.canvas(), live.input().colour);
 
-    const Rect changed = painter.take_changed();
-    EXPECT_TRUE(changed.contains(20, 30) && changed.contains(120, 60));
-    EXPECT_FALSE(changed.contains(5, 90));
+    // The tiles the dabs wrote: every changed pixel is in one, and the tile below the stroke's
+    // start, which no dab reaches, is not among them.
+    const std::vector<Rect> changed = painter.take_changed_rects();
+    auto reported = [&](int x, int y) {
+        return std::any_of(changed.begin(), changed.end(),
+                           [&](const Rect& r) { return r.contains(x, y); });
+    };
+    EXPECT_TRUE(reported(20, 30) && reported(120, 60));
+    EXPECT_FALSE(reported(5, 90));
     for (int y = 0; y < live.canvas().height(); ++y)
         for (int x = 0; x < live.canvas().width(); ++x) {
-            if (!changed.contains(x, y)) {
+            if (!reported(x, y)) {
                 ASSERT_EQ(live.canvas().at(x, y), live.input().colour.at(x, y)) << x << "," << y;
             }
         }
@@ -74,6 +82,75 @@ TEST(DocumentPainter, CancelTakesTheStrokeBack) {
     painter.cancel_stroke();
     EXPECT_EQ(d.canvas(), d.input().colour);
     EXPECT_FALSE(d.can_undo());
+}
+
+TEST(DocumentPainter, EachFrameOfALongStrokeReportsOnlyTheTilesOfItsNewDabs) {
+    BrushState brush;
+    brush.brush.radius = 4;
+    brush.brush.spacing = 0.2f;
+    Document d(render_sample_scene("boxes", {.width = 640, .height = 400, .threads = 1}));
+    DocumentPainter painter(brush);
+    painter.set_document(&d);
+    // Back and forth across the picture: a long stroke.
+    const auto samples = line(10, 30, 630, 370, 400);
+    painter.begin_stroke(samples[0]);
+    for (std::size_t i = 1; i < 300; ++i) {
+        painter.add_sample(samples[i]);
+        if (i % 4 == 0)
+            painter.flush();
+    }
+    painter.flush();
+    (void)painter.take_changed_rects();
+    const Plane<Rgba> before = d.canvas();
+    for (std::size_t i = 300; i < 304; ++i)
+        painter.add_sample(samples[i]);
+    painter.flush(); // one frame late in the stroke
+    const std::vector<Rect> rects = painter.take_changed_rects();
+    ASSERT_FALSE(rects.empty());
+    EXPECT_LE(rects.size(), 4u) << "a few tiles, not the stroke's length";
+    for (const Rect& r : rects) {
+        EXPECT_LE(r.width(), 64);
+        EXPECT_LE(r.height(), 64);
+        // Near the frame's samples (radius 4, 2 px of spacing carried over).
+        EXPECT_FALSE(r.intersected(Rect{.x0 = int(samples[299].x) - 8,
+                                        .y0 = int(samples[299].y) - 8,
+                                        .x1 = int(samples[303].x) + 9,
+                                        .y1 = int(samples[303].y) + 9})
+                         .empty());
+    }
+    for (int y = 0; y < 400; ++y)
+        for (int x = 0; x < 640; ++x)
+            if (!(before.at(x, y) == d.canvas().at(x, y))) {
+                ASSERT_TRUE(std::any_of(rects.begin(), rects.end(),
+                                        [&](const Rect& r) { return r.contains(x, y); }))
+                    << x << "," << y;
+            }
+    for (std::size_t i = 304; i < samples.size(); ++i)
+        painter.add_sample(samples[i]);
+    painter.end_stroke();
+    ASSERT_EQ(d.operations().size(), 1u);
+    Document once(d.input());
+    once.apply(stroke_operation(brush, samples, 1));
+    EXPECT_EQ(d.canvas(), once.canvas());
+}
+
+TEST(DocumentPainter, ACancelledStrokeKeepsTheRedoSteps) {
+    BrushState brush;
+    Document d = small_document();
+    DocumentPainter painter(brush);
+    painter.set_document(&d);
+    d.apply(stroke_operation(brush, line(10, 80, 150, 80, 4), 9));
+    ASSERT_TRUE(painter.undo());
+    const auto samples = line(10, 10, 60, 60, 5);
+    painter.begin_stroke(samples[0]);
+    painter.add_sample(samples[1]);
+    painter.flush();
+    (void)painter.take_changed();
+    painter.cancel_stroke();
+    EXPECT_EQ(d.canvas(), d.input().colour);
+    EXPECT_FALSE(d.can_undo());
+    EXPECT_TRUE(d.can_redo());
+    EXPECT_FALSE(painter.take_changed_rects().empty()) << "the restored tiles are uploaded";
 }
 
 TEST(DocumentPainter, ARefusedStrokeLeavesAMessageAndNoTrace) {

@@ -1026,8 +1026,8 @@ TEST_F(ModelToolTest, StrokesInProgressUploadOnlyTheirNewDabsAndTheFrameTimeIsMe
     std::sort(sent.begin() + steps / 2, sent.end());
     const std::uint64_t late = sent[std::size_t(steps * 3 / 4)];
     EXPECT_LE(late, 6u * 64u * 64u) << "pixels uploaded by a late frame of the stroke";
-    // The first and last 20 frames apart: the stroke is re-applied whole every frame, so its
-    // later frames cost more.
+    // The first and last 20 frames apart: each frame paints only its new dabs, so the later
+    // frames of a long stroke should cost what the first ones do.
     auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
@@ -1065,6 +1065,7 @@ TEST_F(ModelToolTest, AFillRunsBesideTheWindowWithProgressAndEscCancelsIt) {
     EXPECT_EQ(app->status(), "Fill cancelled");
     EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
     EXPECT_FALSE(d.can_undo());
+    EXPECT_FALSE(d.can_redo()) << "a cancelled fill is no redo step";
     expect_framebuffer_shows_canvas(shot(), 13);
     // Without Esc it lands, and the window shows it.
     click(street);
