@@ -1049,6 +1049,7 @@ TEST_F(ModelToolTest, AFillRunsBesideTheWindowWithProgressAndEscCancelsIt) {
     key(GLFW_KEY_F, 0);
     app->ui().brush.colour = {1, 0, 1};
     const Document& d = *app->document();
+    const std::vector<Operation> redo_before = d.undone_operations();
     const glm::dvec2 street = screen_of(480, 560);
     // The click and Esc in the same frame: the fill starts, and is cancelled before it ends.
     move(street);
@@ -1065,7 +1066,7 @@ TEST_F(ModelToolTest, AFillRunsBesideTheWindowWithProgressAndEscCancelsIt) {
     EXPECT_EQ(app->status(), "Fill cancelled");
     EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
     EXPECT_FALSE(d.can_undo());
-    EXPECT_FALSE(d.can_redo()) << "a cancelled fill is no redo step";
+    EXPECT_EQ(d.undone_operations(), redo_before) << "a cancelled fill is no redo step";
     expect_framebuffer_shows_canvas(shot(), 13);
     // Without Esc it lands, and the window shows it.
     click(street);
