@@ -1039,8 +1039,8 @@ TEST_F(ModelToolTest, StrokesInProgressUploadOnlyTheirNewDabsAndTheFrameTimeIsMe
     std::sort(sent.begin() + steps / 2, sent.end());
     const std::uint64_t late = sent[std::size_t(steps * 3 / 4)];
     EXPECT_LE(late, 6u * 64u * 64u) << "pixels uploaded by a late frame of the stroke";
-    // The first and last 20 frames apart: the stroke is re-applied whole every frame, so its
-    // later frames cost more.
+    // The first and last 20 frames apart: each frame paints only its new dabs, so the later
+    // frames of a long stroke should cost what the first ones do.
     auto median = [](std::vector<double> v) {
         std::sort(v.begin(), v.end());
         return v[v.size() / 2];
@@ -1062,6 +1062,7 @@ TEST_F(ModelToolTest, AFillRunsBesideTheWindowWithProgressAndEscCancelsIt) {
     key(GLFW_KEY_F, 0);
     app->ui().brush.colour = {1, 0, 1};
     const Document& d = *app->document();
+    const std::vector<Operation> redo_before = d.undone_operations();
     const glm::dvec2 street = screen_of(480, 560);
     // The click and Esc in the same frame: the fill starts, and is cancelled before it ends.
     move(street);
@@ -1078,6 +1079,7 @@ TEST_F(ModelToolTest, AFillRunsBesideTheWindowWithProgressAndEscCancelsIt) {
     EXPECT_EQ(app->status(), "Fill cancelled");
     EXPECT_EQ(difference(d.canvas(), d.input().colour), "");
     EXPECT_FALSE(d.can_undo());
+    EXPECT_EQ(d.undone_operations(), redo_before) << "a cancelled fill is no redo step";
     expect_framebuffer_shows_canvas(shot(), 13);
     // Without Esc it lands, and the window shows it.
     click(street);
