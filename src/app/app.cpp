@@ -98,6 +98,7 @@ void App::run_frame(bool capture) {
         set_status(*message, false);
     poll_jobs();
     poll_fill();
+    poll_import();
     const glm::dvec2 window = m_window.size();
     const glm::ivec2 framebuffer = m_window.framebuffer_size();
     m_imgui.begin_frame(m_input.state());
@@ -128,6 +129,7 @@ void App::run_frame(bool capture) {
     draw_info_bar(m_layout.info_bar, context);
     draw_popups(m_ui, context, commands);
     draw_fill_progress();
+    draw_import_progress();
     draw_brush_cursor();
     for (const Command& c : commands)
         execute(c);
@@ -220,6 +222,11 @@ void App::execute(const Command& command) {
         break;
     case CommandKind::ShowOpenDialog:
         m_ui.show_open_dialog = true;
+        break;
+    case CommandKind::ShowImportDialog:
+    case CommandKind::ImportModel:
+    case CommandKind::CancelImport:
+        execute_import_command(command);
         break;
     case CommandKind::ReleaseAccumulation:
         m_painter.apply(release_operation());
@@ -415,6 +422,7 @@ PanelContext App::panel_context() const {
             .dirty = m_dirty,
             .saving = m_save_job.running(),
             .opening = m_open_job.running(),
+            .importing = m_import.running(),
             .deriving = m_geometry_job.running() || m_geometry_wanted,
             .zoom = m_view.zoom(),
             .frame_ms = m_frame_ms,

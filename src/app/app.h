@@ -18,6 +18,7 @@
 #include "history_panel.h"
 #include "imgui_layer.h"
 #include "input_event.h"
+#include "model_import.h"
 #include "panels.h"
 #include "screenshot.h"
 #include "tablet_input.h"
@@ -64,7 +65,7 @@ public:
     bool should_close() const noexcept { return m_window.should_close(); }
     bool busy() const noexcept {
         return m_open_job.running() || m_geometry_job.running() || m_fill_job.running() ||
-               m_save_job.running();
+               m_save_job.running() || m_import.running();
     }
     /// A fill is running on its worker thread (the document must not be read meanwhile).
     bool filling() const noexcept { return m_fill_job.running(); }
@@ -129,6 +130,10 @@ private:
     void cancel_fill();
     void poll_fill();
     void draw_fill_progress();
+    // Models rendered by the converter, then opened (import_job.cpp).
+    void execute_import_command(const Command& command);
+    void poll_import();
+    void draw_import_progress();
     // Save, export, autosave and recovery (document_files.cpp).
     /// File shortcuts (Ctrl+S, Ctrl+Shift+S, Ctrl+Shift+E); keys while a file question is
     /// asked. True when taken.
@@ -181,6 +186,8 @@ private:
     std::shared_ptr<const Geometry> m_geometry;
     bool m_geometry_wanted = false;
     BackgroundJob<OpenedDocument> m_open_job;
+    ModelImport m_import;
+    double m_import_started = 0;
     BackgroundJob<DerivedGeometry> m_geometry_job;
     std::string m_opening_label;
 

@@ -38,6 +38,10 @@ enum class CommandKind {
     Export,           ///< writes `argument` in the format its extension names
     AnswerUnsaved,    ///< the unsaved-changes question: `argument` "save", "discard" or "cancel"
     AnswerRecovery,   ///< the recovery question: `argument` "recover" or "discard"
+    // Models (import_job.cpp).
+    ShowImportDialog, ///< Ctrl+I: File > Import model
+    ImportModel,      ///< renders the model `argument` (a path) with the converter, then opens it
+    CancelImport,     ///< Esc while importing
 };
 
 struct Command {

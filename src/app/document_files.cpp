@@ -49,9 +49,17 @@ bool App::file_event(const InputEvent& e, const UiCapture& capture) {
     }
     if (m_ui.file_popup_open)
         return true;
+    if (m_import.running() && press && e.key == GLFW_KEY_ESCAPE) {
+        execute({.kind = CommandKind::CancelImport});
+        return true;
+    }
     if (capture.keyboard || e.action != KeyAction::Press || !(e.mods & kModCtrl))
         return false;
     const bool shift = (e.mods & kModShift) != 0;
+    if (e.key == GLFW_KEY_I && !shift) {
+        execute({.kind = CommandKind::ShowImportDialog});
+        return true;
+    }
     if (e.key == GLFW_KEY_S) {
         execute({.kind = shift ? CommandKind::ShowSaveAsDialog : CommandKind::Save});
         return true;

@@ -67,11 +67,16 @@ void draw_file_popups(UiState& ui, const PanelContext& /*context*/,
         ImGui::OpenPopup("Export");
         ui.show_export_dialog = false;
     }
+    if (ui.show_import_dialog) {
+        ImGui::OpenPopup("Import model");
+        ui.show_import_dialog = false;
+    }
     if (!ui.unsaved_question.empty() && !ImGui::IsPopupOpen("Unsaved changes"))
         ImGui::OpenPopup("Unsaved changes");
     if (!ui.recovery_question.empty() && !ImGui::IsPopupOpen("Recover unsaved work"))
         ImGui::OpenPopup("Recover unsaved work");
     ui.file_popup_open = ImGui::IsPopupOpen("Save as") || ImGui::IsPopupOpen("Export") ||
+                         ImGui::IsPopupOpen("Import model") ||
                          ImGui::IsPopupOpen("Unsaved changes") ||
                          ImGui::IsPopupOpen("Recover unsaved work");
 
@@ -96,6 +101,19 @@ void draw_file_popups(UiState& ui, const PanelContext& /*context*/,
         });
     if (exported == DialogAnswer::Chosen)
         commands.push_back({.kind = CommandKind::Export, .argument = ui.export_path});
+
+    const DialogAnswer imported = path_dialog(
+        "Import model",
+        "A 3D model (OBJ, glTF, 3DS, DXF, COLLADA, FBX, PLY, STL, IFC), rendered by the converter\n"
+        "(capriccio render) to MODEL.epix.exr beside it, framed automatically, then opened",
+        ui.import_path, "Import", [&] {
+            ImGui::SetNextItemWidth(200);
+            ImGui::InputInt2("pixels", ui.import_size);
+            ImGui::SameLine();
+            ImGui::Checkbox("sun shadows", &ui.import_shadows);
+        });
+    if (imported == DialogAnswer::Chosen)
+        commands.push_back({.kind = CommandKind::ImportModel, .argument = ui.import_path});
 
     const ImVec2 centre = ImGui::GetMainViewport()->GetCenter();
     // The questions' keys (Enter, N, Esc) come through App::file_event, from the event queue:

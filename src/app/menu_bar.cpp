@@ -17,6 +17,8 @@ void draw_menu_bar(UiState& ui, const PanelContext& context, std::vector<Command
     };
     if (ImGui::BeginMenu("File")) {
         item("Open...", "Ctrl+O", CommandKind::ShowOpenDialog, !context.opening);
+        item("Import model...", "Ctrl+I", CommandKind::ShowImportDialog,
+             !context.opening && !context.importing);
         if (ImGui::BeginMenu("Open sample", !context.opening)) {
             for (const std::string& name : sample_scene_names())
                 if (ImGui::MenuItem(name.c_str()))

@@ -33,6 +33,11 @@ struct UiState {
     std::string unsaved_question{};  ///< non-empty: asks Save / Discard / Cancel with this text
     std::string recovery_question{}; ///< non-empty: asks Recover / Discard with this text
     bool file_popup_open = false;    ///< one of these was open in the last frame
+    // File > Import model (import_job.cpp).
+    bool show_import_dialog = false; ///< opens it on the next frame
+    std::string import_path{};       ///< the model file
+    int import_size[2] = {1920, 1080};
+    bool import_shadows = false;
     /// Where some toolbox controls were drawn in the last frame, by label ("100%", "Fit",
     /// "Brush (B)", "Eraser (E)", "Fill (F)", "Undo", "Redo", "effect:NAME"): for tests that
     /// click them.
@@ -52,6 +57,7 @@ struct PanelContext {
     bool dirty = false;           ///< it has changes not saved
     bool saving = false;          ///< a save is being written
     bool opening = false;         ///< a document is loading
+    bool importing = false;       ///< a model is being rendered by the converter
     bool deriving = false;        ///< the geometry is being derived
     double zoom = 1;
     double frame_ms = 0;

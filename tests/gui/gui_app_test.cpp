@@ -1525,5 +1525,73 @@ TEST_F(FileTest, AKilledSessionIsRecoveredAsItWasOnScreenOrDiscarded) {
     EXPECT_EQ(recover_journal(journal_path(picture)).events, 0u);
 }
 
+// File > Import model: the converter renders the model beside it while the window goes on, and
+// the picture it wrote is opened; a second import never replaces the first; a missing or broken
+// model is one message and the document stays; Cancel ends the converter and leaves no picture.
+TEST_F(FileTest, ImportModelRendersItBesideTheModelAndOpensIt) {
+    // The converter is the `capriccio` beside capriccio-app; this test binary lives elsewhere.
+    const std::string search =
+        std::filesystem::path(CAPRICCIO_APP).parent_path().string() + ":" + std::getenv("PATH");
+    ::setenv("PATH", search.c_str(), 1);
+    const std::filesystem::path models =
+        std::filesystem::path(CAPRICCIO_SOURCE_DIR) / "samples" / "models";
+    for (const char* f : {"courtyard.obj", "courtyard.mtl"})
+        std::filesystem::copy_file(models / f, dir / f);
+    const auto model = dir / "courtyard.obj";
+
+    key(GLFW_KEY_I, kModCtrl);
+    app->frame();
+    ASSERT_TRUE(app->ui().file_popup_open) << "no Import dialog";
+    app->ui().import_size[0] = 320;
+    app->ui().import_size[1] = 200;
+    type(model.string());
+    key(GLFW_KEY_ENTER, 0);
+    ASSERT_TRUE(app->run_until_idle());
+    ASSERT_FALSE(app->status_is_error()) << app->status();
+    EXPECT_EQ(app->document_source().path, dir / "courtyard.epix.exr");
+    const Document& d = *app->document();
+    EXPECT_EQ(d.canvas().width(), 320);
+    EXPECT_EQ(d.canvas().height(), 200);
+    for (const char* m : {"Paving", "Plaster", "Water"})
+        EXPECT_NE(d.materials().find(m), 0u) << m;
+    expect_framebuffer_shows_canvas(shot(), 11);
+
+    app->execute({.kind = CommandKind::ImportModel, .argument = model.string()});
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_EQ(app->document_source().path, dir / "courtyard-2.epix.exr");
+    EXPECT_TRUE(std::filesystem::exists(dir / "courtyard.epix.exr"));
+
+    const Document* before = app->document();
+    app->execute({.kind = CommandKind::ImportModel, .argument = (dir / "absent.obj").string()});
+    app->frame();
+    EXPECT_TRUE(app->status_is_error());
+    EXPECT_NE(app->ui().error_popup.find("absent.obj"), std::string::npos) << app->ui().error_popup;
+    key(GLFW_KEY_ENTER, 0);
+    app->frame();
+    {
+        std::ofstream broken(dir / "broken.obj");
+        broken << "v 0 0 0\nf 1 2 3 4 5 6 7 8 9\n";
+    }
+    app->execute({.kind = CommandKind::ImportModel, .argument = (dir / "broken.obj").string()});
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_TRUE(app->status_is_error()) << app->status();
+    EXPECT_FALSE(app->ui().error_popup.empty());
+    EXPECT_EQ(app->document(), before);
+    EXPECT_FALSE(std::filesystem::exists(dir / "broken.epix.exr"));
+    key(GLFW_KEY_ENTER, 0);
+    app->frame();
+
+    app->ui().import_size[0] = 3840;
+    app->ui().import_size[1] = 2160;
+    app->ui().import_shadows = true;
+    app->execute({.kind = CommandKind::ImportModel, .argument = model.string()});
+    EXPECT_TRUE(app->busy());
+    key(GLFW_KEY_ESCAPE, 0);
+    ASSERT_TRUE(app->run_until_idle());
+    EXPECT_EQ(app->status(), "Import cancelled");
+    EXPECT_EQ(app->document(), before);
+    EXPECT_FALSE(std::filesystem::exists(dir / "courtyard-3.epix.exr"));
+}
+
 } // namespace
 } // namespace capriccio::app
