@@ -110,7 +110,8 @@ def target_rows(rows):
         met = v <= goal if op == "<=" else v >= goal
         factor = v / goal if op == "<=" else goal / v
         verdict = "met" if met else f"missed, {factor:.1f}× off"
-        out.append(f"| {issue} | {what} {bound} | {v:.3g} {unit} | {verdict} |")
+        shown = f"{v:.0f}" if abs(v) >= 1000 else f"{v:.3g}"
+        out.append(f"| {issue} | {what} {bound} | {shown} {unit} | {verdict} |")
     return out
 
 
@@ -161,13 +162,16 @@ def plot(series, png):
             for mp, t in sorted(points):
                 f.write(f"{mp} {t}\n")
             f.write("\n\n")
+    # The copy is the floor every other line is read against: grey and dashed.
     lines = ", ".join(
-        f"'{data}' index {i} using 1:2 with linespoints lw 2 pt 7 title '{op}'"
+        f"'{data}' index {i} using 1:2 with linespoints lw 2 pt 7 "
+        + ("lc rgb 'gray40' dt 2 " if op.startswith("memcpy") else f"lt {i + 1} ")
+        + f"title '{op}'"
         for i, op in enumerate(series))
     script = f"""
 set terminal pngcairo size 1100,700 font 'DejaVu Sans,11'
 set output '{png}'
-set title 'Cost against image size (one thread unless stated; log–log: slope 1 is linear in pixels)'
+set title 'Cost against image size (blur and edges on every core, the rest one thread; log-log: slope 1 is linear in pixels)'
 set xlabel 'megapixels (480×270 … 3840×2160)'
 set ylabel 'milliseconds'
 set logscale xy
@@ -214,7 +218,11 @@ def main():
           f"- Date: {context.get('date', 'unknown')}",
           f"- Machine: {machine(context)}",
           f"- Benchmark library build: {context.get('library_build_type', '?')} "
-          "(Debian's libbenchmark; our code is built RelWithDebInfo, -O2)", "",
+          "(Debian's libbenchmark; our code is built RelWithDebInfo, -O2)",
+          f"- Each row ran for at least {os.environ.get('BENCH_MIN_TIME', '?')} s: a row slower "
+          "than that ran once, after one untimed round where the benchmark has one "
+          "(rows of `bench_support.h`'s time_against, the effect fills, the strokes), else with "
+          "its first-touch costs (page faults of fresh buffers) included.", "",
           "## The issues' targets", ""] + target_rows(rows) + [
           "", "## Beside the peers", "",
           "Each row: our time, the peer library's on the same data, the ratio, and memcpy of the",

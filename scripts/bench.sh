@@ -13,5 +13,5 @@ xvfb=(xvfb-run -a -s "-screen 0 1600x1000x24" env LIBGL_ALWAYS_SOFTWARE=1)
     --benchmark_out="$out/core.json" --benchmark_out_format=json
 "${xvfb[@]}" "$build/capriccio_app_bench" \
     --benchmark_out="$out/app.json" --benchmark_out_format=json
-python3 scripts/bench-report.py docs/performance.md docs/performance/scaling.png \
+BENCH_MIN_TIME="${BENCH_MIN_TIME:-0.2}" python3 scripts/bench-report.py docs/performance.md docs/performance/scaling.png \
     "$out/core.json" "$out/app.json"

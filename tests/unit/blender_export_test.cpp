@@ -19,6 +19,7 @@
 #include <sstream>
 #include <sys/file.h>
 #include <thread>
+#include <unistd.h>
 
 using namespace capriccio;
 namespace fs = std::filesystem;
@@ -364,8 +365,11 @@ TEST(BlenderExport, EeveeExportHasTheSameGeometryAsCycles) {
     if (!display && run_shell("command -v xvfb-run").exit_code != 0)
         GTEST_SKIP() << "EEVEE needs a display or xvfb-run; neither is here";
     const auto dir = test::scratch_dir("blender-eevee");
+    // Its own range of display numbers: the suite's other xvfb-run -a calls (render.xvfb, the
+    // GUI tests) start at :99 and run meanwhile; two that pick the same number break both.
+    const std::string xvfb = "xvfb-run -a -n " + std::to_string(300 + ::getpid() % 300) + " ";
     const auto r = run_shell(
-        std::string(display ? "" : "xvfb-run -a ") + test::quoted(blender.string()) +
+        std::string(display ? "" : xvfb) + test::quoted(blender.string()) +
         " -b --factory-startup " + test::quoted((x.dir / "scene.blend").string()) + " --python " +
         test::quoted((source_dir / "src/blender/export_epix.py").string()) +
         " -- --camera Persp --frames 1 --engine BLENDER_EEVEE --size 160,120 --samples 4 -o " +
