@@ -3,7 +3,8 @@
 # warnings as errors.
 PRESET ?= $(if $(CI),ci,default)
 BUILD_DIR := $(if $(filter ci,$(PRESET)),build-ci,$(if $(filter debug,$(PRESET)),build-debug,build))
-SAMPLE := $(BUILD_DIR)/samples/city.epix.exr
+# The project's own city model (samples/models/city.obj), rendered by the converter at build time.
+SAMPLE := $(BUILD_DIR)/samples/models/city.epix.exr
 
 .PHONY: deps configure build run test test-asan fuzz fuzz-smoke gallery bench format clean
 
@@ -17,8 +18,7 @@ build: configure
 	cmake --build --preset $(PRESET)
 
 $(SAMPLE): build
-	mkdir -p $(dir $(SAMPLE))
-	$(BUILD_DIR)/capriccio sample city -o $(SAMPLE)
+	cmake --build --preset $(PRESET) --target render_samples
 
 # Opens the application on the sample; without a display it describes the sample instead.
 run: build $(SAMPLE)

@@ -7,10 +7,7 @@
 
 #include <GLFW/glfw3.h>
 
-#include <cmath>
-
 #include <fmt/format.h>
-#include <imgui.h>
 
 namespace capriccio::app {
 
@@ -54,27 +51,17 @@ void App::poll_fill() {
 void App::draw_fill_progress() {
     if (!m_fill_job.running())
         return;
-    // The fill does not report how far it is: the bar sweeps while the seconds count.
     const double t = glfwGetTime() - m_fill_started;
-    const ScreenRect& c = m_layout.canvas;
-    ImGui::SetNextWindowPos(ImVec2(float(c.x + c.width / 2), float(c.y + 40)), ImGuiCond_Always,
-                            ImVec2(0.5f, 0));
-    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                                   ImGuiWindowFlags_AlwaysAutoResize |
-                                   ImGuiWindowFlags_NoSavedSettings;
-    if (ImGui::Begin("##fill progress", nullptr, flags)) {
-        ImGui::Text("%s %s: %.1f s", m_fill_job.cancelled() ? "Cancelling" : "Filling with",
-                    m_fill_job.operation().colour.effect.c_str(), t);
-        const float sweep = float(0.5 + 0.5 * std::sin(t * 3.0));
-        ImGui::ProgressBar(sweep, ImVec2(240, 0), "");
-        ImGui::SameLine();
-        ImGui::BeginDisabled(m_fill_job.cancelled());
-        if (ImGui::Button("Cancel (Esc)"))
-            cancel_fill();
-        ImGui::EndDisabled();
-        note_widget(m_ui, "Cancel fill");
-    }
-    ImGui::End();
+    const bool cancelled = m_fill_job.cancelled();
+    if (progress_overlay(
+            m_ui, m_layout.canvas,
+            {.id = "##fill progress",
+             .title = fmt::format("{} {}: {:.1f} s", cancelled ? "Cancelling" : "Filling with",
+                                  m_fill_job.operation().colour.effect, t),
+             .seconds = t,
+             .can_cancel = !cancelled,
+             .widget = "Cancel fill"}))
+        cancel_fill();
 }
 
 } // namespace capriccio::app

@@ -3,11 +3,8 @@
 #include "app.h"
 #include "capriccio/core/error.h"
 
-#include <cmath>
-
 #include <GLFW/glfw3.h>
 #include <fmt/format.h>
-#include <imgui.h>
 
 namespace capriccio::app {
 
@@ -75,23 +72,14 @@ void App::draw_import_progress() {
     if (!m_import.running())
         return;
     const double t = glfwGetTime() - m_import_started;
-    const ScreenRect& c = m_layout.canvas;
-    ImGui::SetNextWindowPos(ImVec2(float(c.x + c.width / 2), float(c.y + 40)), ImGuiCond_Always,
-                            ImVec2(0.5f, 0));
-    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove |
-                                   ImGuiWindowFlags_AlwaysAutoResize |
-                                   ImGuiWindowFlags_NoSavedSettings;
-    if (ImGui::Begin("##import progress", nullptr, flags)) {
-        ImGui::Text("Importing the model: %.1f s", t);
-        ImGui::TextDisabled("%s", m_import.progress().c_str());
-        const float sweep = float(0.5 + 0.5 * std::sin(t * 3.0));
-        ImGui::ProgressBar(sweep, ImVec2(240, 0), "");
-        ImGui::SameLine();
-        if (ImGui::Button("Cancel##import"))
-            m_import.cancel();
-        note_widget(m_ui, "Cancel import");
-    }
-    ImGui::End();
+    if (progress_overlay(m_ui, m_layout.canvas,
+                         {.id = "##import progress",
+                          .title = fmt::format("Importing the model: {:.1f} s", t),
+                          .detail = m_import.progress(),
+                          .seconds = t,
+                          .cancel_label = "Cancel (Esc)##import",
+                          .widget = "Cancel import"}))
+        m_import.cancel();
 }
 
 } // namespace capriccio::app

@@ -27,6 +27,19 @@ void draw_toolbox(const ScreenRect& area, UiState& ui, const PanelContext& conte
                   std::vector<Command>& commands);
 /// Remembers where the last ImGui item was drawn, under `label` (UiState::widgets).
 void note_widget(UiState& ui, const std::string& label);
+
+/// What a long job's window over the canvas shows (progress_overlay.cpp).
+struct ProgressOverlay {
+    const char* id;     ///< the ImGui window's id ("##fill progress")
+    std::string title;  ///< "Filling with fog: 1.2 s"
+    std::string detail; ///< a second, dimmer line (the converter's last), or empty
+    double seconds = 0; ///< since the job began: the bar sweeps with it
+    bool can_cancel = true;
+    const char* cancel_label = "Cancel (Esc)";
+    std::string widget; ///< the Cancel button's name for note_widget
+};
+/// Draws it; true when Cancel was clicked.
+bool progress_overlay(UiState& ui, const ScreenRect& canvas, const ProgressOverlay& overlay);
 /// The toolbox's effect list and the current effect's parameters.
 void effect_section(UiState& ui, std::vector<Command>& commands);
 /// The line under the canvas: the pixel under the cursor, then the status message.

@@ -1,6 +1,7 @@
 // Painting engine speed at the targets' sizes: a 1000-dab stroke on a 4K document, a locked fill
 // against a copy of the canvas in the same run, and undo of the stroke (dabs by radius, mode and
 // locks: dab_bench.cpp).
+#include "bench_support.h"
 #include "capriccio/document/document.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/samples/sample_scenes.h"
@@ -17,8 +18,7 @@ using namespace capriccio::paint;
 namespace {
 
 const EPix& city_4k() {
-    static const EPix e = render_sample_scene("city", {.width = 3840, .height = 2160});
-    return e;
+    return bench::city(3840, 2160);
 }
 
 /// Plane ids standing in for the geometry module's: the sample's object ids.

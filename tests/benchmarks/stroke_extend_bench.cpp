@@ -2,6 +2,7 @@
 // stroke. Extending the document's pending stroke paints only the frame's new dabs; the way the
 // app worked before (undo the partial stroke, apply it again with the new samples) is timed
 // beside it on the same stroke, and grows with the stroke's length.
+#include "bench_support.h"
 #include "capriccio/document/document.h"
 #include "capriccio/samples/sample_scenes.h"
 
@@ -15,8 +16,7 @@ using namespace capriccio::paint;
 namespace {
 
 const EPix& city_4k() {
-    static const EPix e = render_sample_scene("city", {.width = 3840, .height = 2160});
-    return e;
+    return bench::city(3840, 2160);
 }
 
 /// A sample of a stroke looping round the middle of the picture, `step` pixels of path apart,
