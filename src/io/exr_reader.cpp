@@ -43,7 +43,8 @@ ExrReader::ExrReader(const std::filesystem::path& path) : m_path(path) {
             m_width = s.full_width;
             m_height = s.full_height;
         }
-        // Every channel of a part is decoded at once, as float: its size is checked first.
+        // Every channel of a part is decoded at once (each ≤ 4 bytes, the size of a float): its
+        // size is checked first.
         check_decoded_size(s.width, s.height, s.nchannels,
                            p + " (data window of part " + std::to_string(part) + ")");
         if (s.depth > 1 || s.deep)

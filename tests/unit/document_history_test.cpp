@@ -5,6 +5,8 @@
 #include "capriccio/document/tile_snapshot.h"
 #include "capriccio/samples/sample_scenes.h"
 
+#include "test_support.h"
+
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -15,12 +17,6 @@ using namespace capriccio;
 using namespace capriccio::paint;
 
 namespace {
-
-template <class T>
-bool same_bytes(const Plane<T>& a, const Plane<T>& b) {
-    return a.width() == b.width() && a.height() == b.height() &&
-           std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
 
 struct State {
     Plane<Rgba> canvas;
@@ -34,10 +30,10 @@ State state_of(const Document& d) {
 }
 
 void expect_state(const Document& d, const State& s, const char* what) {
-    EXPECT_TRUE(same_bytes(d.canvas(), s.canvas)) << what << ": canvas";
-    EXPECT_TRUE(same_bytes(d.depth(), s.depth)) << what << ": depth";
-    EXPECT_TRUE(same_bytes(d.material(), s.material)) << what << ": material";
-    EXPECT_TRUE(same_bytes(d.accumulation(), s.accumulation)) << what << ": accumulation";
+    EXPECT_TRUE(test::same_bytes(d.canvas(), s.canvas)) << what << ": canvas";
+    EXPECT_TRUE(test::same_bytes(d.depth(), s.depth)) << what << ": depth";
+    EXPECT_TRUE(test::same_bytes(d.material(), s.material)) << what << ": material";
+    EXPECT_TRUE(test::same_bytes(d.accumulation(), s.accumulation)) << what << ": accumulation";
 }
 
 /// Plane ids from the sample's objects: enough for the plane lock to have distinct regions.
@@ -124,7 +120,7 @@ TEST(DocumentHistory, UndoOfTwoHundredRandomOperationsRestoresEveryByte) {
         const State before = state_of(doc);
         apply_random(doc, seed, 200);
         const State after = state_of(doc);
-        EXPECT_FALSE(same_bytes(after.canvas, before.canvas));
+        EXPECT_FALSE(test::same_bytes(after.canvas, before.canvas));
         int undone = 0;
         while (doc.undo())
             ++undone;
@@ -199,11 +195,11 @@ TEST(DocumentHistory, RestoreFromACheckpointAndErase) {
     restore.paint.mode = PaintMode::Restore;
     restore.colour = {.kind = ColourKind::Checkpoint, .flat = {}, .checkpoint = "blue"};
     doc.apply(restore);
-    EXPECT_TRUE(same_bytes(doc.canvas(), blue));
+    EXPECT_TRUE(test::same_bytes(doc.canvas(), blue));
     Operation erase = fill;
     erase.paint.mode = PaintMode::Erase;
     doc.apply(erase);
-    EXPECT_TRUE(same_bytes(doc.canvas(), e.colour));
+    EXPECT_TRUE(test::same_bytes(doc.canvas(), e.colour));
     restore.colour.checkpoint = "missing";
     const State s = state_of(doc);
     EXPECT_THROW(doc.apply(restore), Error);
@@ -256,7 +252,9 @@ TEST(DocumentTileSnapshot, CoversAnyPlaneDepthAndMaterialIncluded) {
     TileSnapshot snapshot = recorder.take();
     EXPECT_LT(snapshot.tiles.size(), 6u) << "only touched tiles are kept";
     snapshot.swap_with(planes);
-    EXPECT_TRUE(same_bytes(depth, d0) && same_bytes(material, m0) && same_bytes(canvas, c0));
+    EXPECT_TRUE(test::same_bytes(depth, d0) && test::same_bytes(material, m0) &&
+                test::same_bytes(canvas, c0));
     snapshot.swap_with(planes);
-    EXPECT_TRUE(same_bytes(depth, d1) && same_bytes(material, m1) && same_bytes(canvas, c1));
+    EXPECT_TRUE(test::same_bytes(depth, d1) && test::same_bytes(material, m1) &&
+                test::same_bytes(canvas, c1));
 }

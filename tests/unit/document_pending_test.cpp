@@ -6,6 +6,8 @@
 #include "capriccio/paint/stroke.h"
 #include "capriccio/samples/sample_scenes.h"
 
+#include "test_support.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -18,15 +20,9 @@ using namespace capriccio::paint;
 
 namespace {
 
-template <class T>
-bool same_bytes(const Plane<T>& a, const Plane<T>& b) {
-    return a.width() == b.width() && a.height() == b.height() &&
-           std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
 void expect_same(const Document& a, const Document& b, const std::string& what) {
-    EXPECT_TRUE(same_bytes(a.canvas(), b.canvas())) << what << ": canvas";
-    EXPECT_TRUE(same_bytes(a.accumulation(), b.accumulation())) << what << ": accumulation";
+    EXPECT_TRUE(test::same_bytes(a.canvas(), b.canvas())) << what << ": canvas";
+    EXPECT_TRUE(test::same_bytes(a.accumulation(), b.accumulation())) << what << ": accumulation";
     EXPECT_EQ(a.operations(), b.operations()) << what << ": history";
     EXPECT_EQ(a.undone_operations(), b.undone_operations()) << what << ": redo list";
     EXPECT_EQ(a.history_bytes(), b.history_bytes()) << what << ": undo tiles";
@@ -210,8 +206,8 @@ TEST(DocumentPending, ACancelledFillOrStrokeLeavesNoTrace) {
     const std::size_t bytes = doc.history_bytes();
     auto expect_untouched = [&](const char* what) {
         EXPECT_EQ(doc.pending(), nullptr) << what;
-        EXPECT_TRUE(same_bytes(doc.canvas(), canvas)) << what << ": canvas";
-        EXPECT_TRUE(same_bytes(doc.accumulation(), accumulation)) << what << ": accumulation";
+        EXPECT_TRUE(test::same_bytes(doc.canvas(), canvas)) << what << ": canvas";
+        EXPECT_TRUE(test::same_bytes(doc.accumulation(), accumulation)) << what << ": accumulation";
         EXPECT_EQ(doc.operations(), applied) << what;
         EXPECT_EQ(doc.undone_operations(), undone) << what;
         EXPECT_EQ(doc.history_bytes(), bytes) << what;
@@ -222,7 +218,7 @@ TEST(DocumentPending, ACancelledFillOrStrokeLeavesNoTrace) {
     EXPECT_FALSE(filled.empty());
     ASSERT_NE(doc.pending(), nullptr);
     EXPECT_EQ(doc.pending()->kind, OperationKind::Fill);
-    EXPECT_FALSE(same_bytes(doc.canvas(), canvas));
+    EXPECT_FALSE(test::same_bytes(doc.canvas(), canvas));
     EXPECT_EQ(doc.cancel(), filled) << "cancel reports the tiles it restored";
     expect_untouched("cancelled fill");
 
@@ -236,7 +232,7 @@ TEST(DocumentPending, ACancelledFillOrStrokeLeavesNoTrace) {
     Document fresh(e);
     for (const Operation& op : doc.operations())
         fresh.apply(op);
-    EXPECT_TRUE(same_bytes(fresh.canvas(), doc.canvas()));
+    EXPECT_TRUE(test::same_bytes(fresh.canvas(), doc.canvas()));
 }
 
 TEST(DocumentPending, CommittingRecordsOneStepAndDropsTheRedoSteps) {
@@ -269,10 +265,10 @@ TEST(DocumentPending, RefusalsLeaveNothingPending) {
     EXPECT_THROW(doc.begin(stroke({{.x = 10, .y = 10}}, {.radius = 4}, {.plane = true})),
                  ParameterError);
     EXPECT_EQ(doc.pending(), nullptr);
-    EXPECT_TRUE(same_bytes(doc.canvas(), canvas));
+    EXPECT_TRUE(test::same_bytes(doc.canvas(), canvas));
     doc.begin(fill(3, 3, {}));
     EXPECT_THROW(doc.extend_stroke(std::vector<StrokeSample>{{.x = 1, .y = 1}}), ParameterError)
         << "a fill does not grow";
     EXPECT_TRUE(doc.cancel().size() > 0);
-    EXPECT_TRUE(same_bytes(doc.canvas(), canvas));
+    EXPECT_TRUE(test::same_bytes(doc.canvas(), canvas));
 }

@@ -141,17 +141,11 @@ EPix version_b() {
     return render_sample_scene("city", {.width = 640, .height = 400, .seed = 2});
 }
 
-template <class T>
-bool same_bytes(const Plane<T>& a, const Plane<T>& b) {
-    return a.width() == b.width() && a.height() == b.height() &&
-           std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
-}
-
 /// The same picture, depth and materials (the EXR bytes may differ between two writes of it:
 /// OpenEXR compresses blocks on several threads).
 bool same_epix(const EPix& a, const EPix& b) {
-    return same_bytes(a.colour, b.colour) && same_bytes(a.depth, b.depth) &&
-           same_bytes(a.material, b.material);
+    return test::same_bytes(a.colour, b.colour) && test::same_bytes(a.depth, b.depth) &&
+           test::same_bytes(a.material, b.material);
 }
 
 } // namespace

@@ -1,5 +1,8 @@
 #pragma once
 // Helpers shared by the unit tests: where the third-party data lives, scratch folders.
+#include "capriccio/core/plane.h"
+
+#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -8,6 +11,13 @@
 #include <gtest/gtest.h>
 
 namespace capriccio::test {
+
+/// The same size and the same bytes (NaN included, which operator== would call unequal).
+template <class T>
+bool same_bytes(const Plane<T>& a, const Plane<T>& b) {
+    return a.width() == b.width() && a.height() == b.height() &&
+           std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
 
 /// `../shared/data` relative to the project root, or an empty path when it is absent.
 inline std::filesystem::path shared_data() {
