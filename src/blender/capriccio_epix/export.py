@@ -284,8 +284,10 @@ def convert(capriccio, exr, out):
 def open_in_capriccio(capriccio, path):
     """Starts capriccio-app (beside the capriccio executable or the file it links to, else on
     PATH) on `path`, without waiting for it."""
-    beside = {os.path.dirname(capriccio), os.path.dirname(os.path.realpath(capriccio))}
-    apps = [os.path.join(d, "capriccio-app") for d in sorted(beside)] if capriccio else []
+    # The folder of the path as given comes first: a link's own folder may hold its own app.
+    beside = dict.fromkeys([os.path.dirname(capriccio),
+                            os.path.dirname(os.path.realpath(capriccio))])
+    apps = [os.path.join(d, "capriccio-app") for d in beside] if capriccio else []
     app = next((a for a in apps if os.access(a, os.X_OK)), None) or shutil.which("capriccio-app")
     if not app:
         raise ExportError("capriccio-app was not found beside capriccio or on PATH")
