@@ -96,7 +96,7 @@ struct Document::Painting {
         : colour(std::move(c)), accumulate(operation.paint.locks.accumulation),
           recorder(d.planes_of(plane_ids), plane_ids, &d.m_tile_pool),
           marks(recorder, d.m_canvas.width(), d.m_canvas.height()),
-          surface(d.m_input, d.lock_sources(), d.m_canvas,
+          surface(*d.m_input, d.lock_sources(), d.m_canvas,
                   accumulate ? d.m_accumulation : d.m_scratch, *colour, operation.paint,
                   // Fills record from several threads at once: they go to the recorder itself.
                   live_stroke ? static_cast<paint::WriteObserver*>(&marks) : &recorder),
@@ -113,29 +113,32 @@ struct Document::Painting {
 };
 
 Document::Document(EPix input, DocumentSettings settings)
-    : m_input(std::move(input)), m_settings(settings), m_canvas(m_input.colour),
-      m_depth(m_input.depth), m_material(m_input.material),
-      m_accumulation(m_input.width(), m_input.height(), 0.0f),
-      m_scratch(m_input.width(), m_input.height(), 0.0f), m_materials(m_input.materials),
-      m_normal(m_input.normal) {}
+    : Document(std::make_shared<const EPix>(std::move(input)), settings) {}
+
+Document::Document(std::shared_ptr<const EPix> input, DocumentSettings settings)
+    : m_input(std::move(input)), m_settings(settings), m_canvas(m_input->colour),
+      m_depth(m_input->depth), m_material(m_input->material),
+      m_accumulation(m_input->width(), m_input->height(), 0.0f),
+      m_scratch(m_input->width(), m_input->height(), 0.0f), m_materials(m_input->materials),
+      m_normal(m_input->normal) {}
 
 Document::~Document() = default;
 Document::Document(Document&&) noexcept = default;
 Document& Document::operator=(Document&&) noexcept = default;
 
 void Document::set_plane_ids(std::optional<Plane<std::uint32_t>> ids) {
-    check_ids(ids, m_input, "plane");
+    check_ids(ids, *m_input, "plane");
     m_plane_ids = std::move(ids);
 }
 
 void Document::set_orientation_ids(std::optional<Plane<std::uint32_t>> ids) {
-    check_ids(ids, m_input, "orientation");
+    check_ids(ids, *m_input, "orientation");
     m_orientation_ids = std::move(ids);
 }
 
 void Document::set_geometry(std::shared_ptr<const Geometry> geometry) {
     if (geometry &&
-        (geometry->width() != m_input.width() || geometry->height() != m_input.height()))
+        (geometry->width() != m_input->width() || geometry->height() != m_input->height()))
         throw ParameterError("the geometry does not have the image's size");
     m_input_geometry = geometry;
     m_geometry = std::move(geometry);
@@ -152,9 +155,9 @@ paint::LockSources Document::lock_sources() const noexcept {
             .plane = m_plane_ids ? &*m_plane_ids : nullptr,
             .orientation = m_orientation_ids ? &*m_orientation_ids : nullptr,
             .depth = &m_depth,
-            .input_colour = &m_input.colour,
+            .input_colour = &m_input->colour,
             .material_coverage =
-                m_input.material_coverage && !modelled ? &*m_input.material_coverage : nullptr,
+                m_input->material_coverage && !modelled ? &*m_input->material_coverage : nullptr,
             .normal = m_normal ? &*m_normal : nullptr};
 }
 
@@ -191,11 +194,11 @@ void Document::run(const Operation& op, Entry& entry) {
         entry.checkpoint_existed = it != m_checkpoints.end();
         if (entry.checkpoint_existed) {
             entry.checkpoint_other = std::move(it->second);
-            it->second = m_canvas;
+            it->second = std::make_shared<const Plane<Rgba>>(m_canvas);
         } else {
-            m_checkpoints.emplace(op.name, m_canvas);
+            m_checkpoints.emplace(op.name, std::make_shared<const Plane<Rgba>>(m_canvas));
         }
-        entry.bytes = entry.checkpoint_other.size() * sizeof(Rgba);
+        entry.bytes = entry.checkpoint_other ? entry.checkpoint_other->size() * sizeof(Rgba) : 0;
         return;
     }
     if (op.kind == OperationKind::ReleaseAccumulation) {
@@ -238,7 +241,7 @@ std::unique_ptr<paint::ColourSource> Document::colour_of(const Operation& op) {
         colour = std::make_unique<paint::FlatColour>(op.colour.flat);
         break;
     case ColourKind::PickUp:
-        colour = std::make_unique<paint::ImageColour>(m_input.colour);
+        colour = std::make_unique<paint::ImageColour>(m_input->colour);
         break;
     case ColourKind::Checkpoint: {
         const Plane<Rgba>* source = checkpoint(op.colour.checkpoint);
@@ -314,7 +317,7 @@ std::shared_ptr<const paint::ColourSource> Document::effect_source(const Operati
     if (c.source && c.state == state && c.seed == op.seed && c.colour == op.colour)
         return c.source;
     const effects::EffectContext context{
-        .input = m_input,
+        .input = *m_input,
         .canvas = m_canvas,
         .depth = m_depth,
         .material = m_material,
@@ -452,7 +455,7 @@ void Document::drop_to_budget() {
         Entry& e = m_entries[m_floor];
         m_history_bytes -= e.bytes;
         e.tiles = {};
-        e.checkpoint_other = {};
+        e.checkpoint_other = nullptr;
         if (e.model_other)
             e.model_other->second = nullptr;
         e.bytes = 0;
@@ -470,7 +473,7 @@ void Document::swap_entry(Entry& entry) {
             m_checkpoints.erase(it);
         } else { // redo
             m_checkpoints.emplace(entry.op.name, std::move(entry.checkpoint_other));
-            entry.checkpoint_other = {};
+            entry.checkpoint_other = nullptr;
         }
         return;
     }
@@ -537,7 +540,12 @@ Document Document::replayed() const {
 
 const Plane<Rgba>* Document::checkpoint(const std::string& name) const {
     auto it = m_checkpoints.find(name);
-    return it == m_checkpoints.end() ? nullptr : &it->second;
+    return it == m_checkpoints.end() ? nullptr : it->second.get();
+}
+
+std::shared_ptr<const Plane<Rgba>> Document::shared_checkpoint(const std::string& name) const {
+    auto it = m_checkpoints.find(name);
+    return it == m_checkpoints.end() ? nullptr : it->second;
 }
 
 } // namespace capriccio

@@ -11,6 +11,7 @@
 #include "operation_json.h"
 
 #include <atomic>
+#include <cstring>
 #include <random>
 
 #include <OpenImageIO/imageio.h>
@@ -116,20 +117,55 @@ operation_json::CutoutCodec embedded_reader(const io::ZipReader& zip, const Scra
 
 } // namespace
 
+namespace {
+
+/// `current` when it differs from `input` (a byte compare reads; a copy would also write).
+template <typename T>
+std::optional<Plane<T>> if_changed(const Plane<T>& current, const Plane<T>& input) {
+    const auto a = std::as_bytes(current.pixels()), b = std::as_bytes(input.pixels());
+    if (a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size()) == 0)
+        return std::nullopt;
+    return current;
+}
+
+} // namespace
+
 DocumentSnapshot snapshot_document(const Document& d, JournalMark journal) {
-    DocumentSnapshot s{.input = d.input(),
-                       .current = d.model_epix(true),
+    const EPix& in = d.input();
+    DocumentSnapshot s{.input = d.shared_input(),
+                       .canvas = d.canvas(),
+                       .depth = if_changed(d.depth(), in.depth),
+                       .material = if_changed(d.material(), in.material),
+                       .normal = std::nullopt,
+                       .materials = d.materials(),
                        .geometry = d.geometry() != nullptr,
                        .operations = d.operations(),
                        .applied = 0,
                        .checkpoints = {},
                        .journal = std::move(journal)};
+    if (d.normal() && in.normal)
+        s.normal = if_changed(*d.normal(), *in.normal);
     s.applied = s.operations.size();
     for (Operation& op : d.undone_operations())
         s.operations.push_back(std::move(op));
     for (const std::string& name : d.checkpoint_names())
-        s.checkpoints.emplace(name, *d.checkpoint(name));
+        s.checkpoints.emplace(name, d.shared_checkpoint(name));
     return s;
+}
+
+EPix current_epix(const DocumentSnapshot& s) {
+    EPix e = *s.input;
+    e.colour = s.canvas;
+    if (s.depth)
+        e.depth = *s.depth;
+    if (s.material)
+        e.material = *s.material;
+    if (s.normal)
+        e.normal = *s.normal;
+    if (s.materials != e.materials) // the coverage no longer describes the materials
+        e.material_coverage.reset();
+    e.materials = s.materials;
+    return e;
 }
 
 std::string save_document(const DocumentSnapshot& s, const std::filesystem::path& path) {
@@ -137,8 +173,8 @@ std::string save_document(const DocumentSnapshot& s, const std::filesystem::path
     const std::string generation = new_generation();
     try {
         ScratchFolder scratch;
-        save_epix(s.input, scratch / "input.epix.exr");
-        save_epix(s.current, scratch / "current.epix.exr");
+        save_epix(*s.input, scratch / "input.epix.exr");
+        save_epix(current_epix(s), scratch / "current.epix.exr");
         EmbeddedCutouts cutouts;
         const operation_json::CutoutCodec codec = cutouts.writer();
         nlohmann::json history = nlohmann::json::array();
@@ -148,14 +184,14 @@ std::string save_document(const DocumentSnapshot& s, const std::filesystem::path
         int index = 0;
         for (const auto& [name, plane] : s.checkpoints) {
             const std::string entry = fmt::format("checkpoints/{}.exr", index++);
-            write_rgba_exr(plane, scratch / entry);
+            write_rgba_exr(*plane, scratch / entry);
             checkpoints.push_back({{"name", name}, {"picture", entry}});
         }
         for (const auto& [entry, picture] : cutouts.pictures)
             write_rgba_exr(picture, scratch / entry);
         const nlohmann::json doc{{"capriccio_document", kDocumentFormatVersion},
                                  {"generation", generation},
-                                 {"size", {s.input.width(), s.input.height()}},
+                                 {"size", {s.input->width(), s.input->height()}},
                                  {"input", "input.epix.exr"},
                                  {"current", "current.epix.exr"},
                                  {"geometry", s.geometry},

@@ -21,14 +21,14 @@ std::size_t geometry_bytes(const Geometry& g) noexcept {
 } // namespace
 
 EPix Document::model_epix(bool with_canvas) const {
-    EPix e = m_input;
+    EPix e = *m_input;
     if (with_canvas)
         e.colour = m_canvas;
     e.depth = m_depth;
     e.material = m_material;
     e.materials = m_materials;
     e.normal = m_normal;
-    if (m_materials != m_input.materials) // the coverage no longer describes the materials
+    if (m_materials != m_input->materials) // the coverage no longer describes the materials
         e.material_coverage.reset();
     return e;
 }
@@ -53,8 +53,8 @@ void Document::run_model(const Operation& op, Entry& entry) {
     if (m_normal)
         ids.push_back(int(DocumentPlane::Normal));
     TileRecorder recorder(planes_of(ids), ids, &m_tile_pool);
-    model::ModelTarget target{.camera = m_input.camera,
-                              .units = m_input.units,
+    model::ModelTarget target{.camera = m_input->camera,
+                              .units = m_input->units,
                               .canvas = m_canvas,
                               .depth = m_depth,
                               .material = m_material,
@@ -80,9 +80,10 @@ void Document::run_model(const Operation& op, Entry& entry) {
     Rect changed;
     try {
         const Rgb tint{op.colour.flat.r, op.colour.flat.g, op.colour.flat.b};
-        changed = op.kind == OperationKind::PlaceCutout
-                      ? model::place_cutout(target, op.cutout, op.placement, material, tint)
-                      : model::depth_stroke(target, m_input, op.depth_stroke, op.samples, material);
+        changed =
+            op.kind == OperationKind::PlaceCutout
+                ? model::place_cutout(target, op.cutout, op.placement, material, tint)
+                : model::depth_stroke(target, *m_input, op.depth_stroke, op.samples, material);
     } catch (...) { // not expected after the checks; leave no trace all the same
         TileSnapshot partial = recorder.take();
         partial.swap_with(planes_of(partial.plane_ids));

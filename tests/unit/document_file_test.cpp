@@ -106,6 +106,44 @@ TEST(DocumentFile, SaveThenOpenIsTheSameDocumentWithItsUndoAndRedo) {
     EXPECT_TRUE(back->canvas() == back->input().colour);
 }
 
+TEST(DocumentFile, ASnapshotSharesWhatNeverChangesAndCopiesWhatPaintingChanges) {
+    // Painted only: the input and the checkpoint are the document's own, and the model is the
+    // input's; only the canvas is copied.
+    auto d = test::sample_document("courtyard", 160, 100);
+    d->apply(stroke(30, {1, 0, 0}));
+    Operation cp;
+    cp.kind = OperationKind::Checkpoint;
+    cp.name = "red";
+    d->apply(cp);
+    const DocumentSnapshot s = snapshot_document(*d);
+    EXPECT_EQ(s.input.get(), &d->input());
+    ASSERT_EQ(s.checkpoints.count("red"), 1u);
+    EXPECT_EQ(s.checkpoints.at("red").get(), d->checkpoint("red"));
+    EXPECT_FALSE(s.depth || s.material || s.normal);
+    EXPECT_TRUE(s.canvas == d->canvas());
+    EXPECT_NE(s.canvas.data(), d->canvas().data());
+    // Painting after the snapshot changes the document, not the snapshot.
+    const Plane<Rgba> at_snapshot = d->canvas();
+    d->apply(stroke(30, {0, 0, 1}));
+    EXPECT_TRUE(s.canvas == at_snapshot);
+    EXPECT_FALSE(s.canvas == d->canvas());
+
+    // Modelled: the snapshot's model is the live one, as Document::model_epix gives it.
+    const auto modelled = painted();
+    const DocumentSnapshot m = snapshot_document(*modelled);
+    ASSERT_TRUE(m.depth.has_value());
+    const EPix current = current_epix(m), live = modelled->model_epix(true);
+    EXPECT_TRUE(current.colour == live.colour);
+    EXPECT_TRUE(current.depth == live.depth);
+    EXPECT_TRUE(current.material == live.material);
+    EXPECT_TRUE(current.materials == live.materials);
+    EXPECT_EQ(current.normal.has_value(), live.normal.has_value());
+    if (current.normal && live.normal) {
+        EXPECT_TRUE(*current.normal == *live.normal);
+    }
+    EXPECT_EQ(current.material_coverage.has_value(), live.material_coverage.has_value());
+}
+
 TEST(DocumentFile, ASaveReplacesTheFileWholeAndAFailedOneLeavesItAlone) {
     const auto dir = test::scratch_dir("document-file-replace");
     auto d = painted();
@@ -121,7 +159,7 @@ TEST(DocumentFile, ASaveReplacesTheFileWholeAndAFailedOneLeavesItAlone) {
     // A cut-out that cannot be written (an empty picture) fails before the file is touched.
     const std::string before = read_bytes(file);
     DocumentSnapshot bad = snapshot_document(*d);
-    bad.checkpoints.emplace("broken", Plane<Rgba>());
+    bad.checkpoints.emplace("broken", std::make_shared<const Plane<Rgba>>());
     EXPECT_THROW(save_document(bad, file), FileError);
     EXPECT_EQ(read_bytes(file), before);
     std::size_t entries = 0;

@@ -46,11 +46,14 @@ enum class DocumentPlane : int {
 class Document {
 public:
     explicit Document(EPix input, DocumentSettings settings = {});
+    /// Shares `input` (never changed by the document), as a save's snapshot and replay do.
+    explicit Document(std::shared_ptr<const EPix> input, DocumentSettings settings = {});
     ~Document();
     Document(Document&&) noexcept;
     Document& operator=(Document&&) noexcept;
 
-    const EPix& input() const noexcept { return m_input; }
+    const EPix& input() const noexcept { return *m_input; }
+    const std::shared_ptr<const EPix>& shared_input() const noexcept { return m_input; }
     const Plane<Rgba>& canvas() const noexcept { return m_canvas; }
     const Plane<float>& depth() const noexcept { return m_depth; }
     const Plane<std::uint32_t>& material() const noexcept { return m_material; }
@@ -119,6 +122,8 @@ public:
     Document replayed() const;
     /// The named checkpoint's canvas, or null.
     const Plane<Rgba>* checkpoint(const std::string& name) const;
+    /// The same, shared: a checkpoint's canvas never changes once taken.
+    std::shared_ptr<const Plane<Rgba>> shared_checkpoint(const std::string& name) const;
     /// The checkpoints' names, sorted.
     std::vector<std::string> checkpoint_names() const;
     /// Bytes the undo history holds (tiles and replaced checkpoints).
@@ -130,7 +135,8 @@ private:
         std::uint64_t serial = 0; ///< unique among the entries ever applied
         TileSnapshot tiles;
         bool checkpoint_existed = false;
-        Plane<Rgba> checkpoint_other; ///< the checkpoint's other version, for undo and redo
+        /// The checkpoint's other version, for undo and redo.
+        std::shared_ptr<const Plane<Rgba>> checkpoint_other;
         /// Modelling operations: the material table and geometry of the other side of the step.
         std::optional<std::pair<IdTable, std::shared_ptr<const Geometry>>> model_other;
         std::size_t bytes = 0;
@@ -156,7 +162,7 @@ private:
     void drop_to_budget();
     std::shared_ptr<const paint::ColourSource> effect_source(const Operation& op);
 
-    EPix m_input;
+    std::shared_ptr<const EPix> m_input; ///< never null
     DocumentSettings m_settings;
     Plane<Rgba> m_canvas;
     Plane<float> m_depth;
@@ -177,7 +183,7 @@ private:
     } m_effect_cache;
     std::uint64_t m_next_serial = 1;
     std::shared_ptr<const Geometry> m_input_geometry; ///< as set_geometry gave it, for replay
-    std::map<std::string, Plane<Rgba>> m_checkpoints;
+    std::map<std::string, std::shared_ptr<const Plane<Rgba>>> m_checkpoints;
     std::deque<Entry> m_entries;
     std::unique_ptr<Pending> m_pending;
     std::size_t m_cursor = 0; ///< entries [0, m_cursor) are applied

@@ -24,20 +24,31 @@ struct JournalMark {
     std::uint64_t events = 0;
 };
 
-/// Everything a save writes, copied out of a document so that the writing can run on another
-/// thread while the document goes on changing.
+/// Everything a save writes, taken out of a document so that the writing can run on another
+/// thread while the document goes on changing. What the document never changes (its input, its
+/// checkpoints) is shared, not copied, so that taking it holds up painting as little as can be.
 struct DocumentSnapshot {
-    EPix input;
-    EPix current;          ///< the model as it now is, with the canvas as its colour
+    std::shared_ptr<const EPix> input;
+    Plane<Rgba> canvas;
+    /// The model where it differs from the input's (modelling changed it); else empty.
+    std::optional<Plane<float>> depth;
+    std::optional<Plane<std::uint32_t>> material;
+    std::optional<Plane<glm::vec3>> normal;
+    IdTable materials;
     bool geometry = false; ///< the input's geometry was attached (derived again on open)
     std::vector<Operation> operations; ///< the applied ones, then the undone ones (redo order)
     std::size_t applied = 0;
-    std::map<std::string, Plane<Rgba>> checkpoints;
+    std::map<std::string, std::shared_ptr<const Plane<Rgba>>> checkpoints;
     JournalMark journal;
 };
 
-/// The snapshot of `document` (copies its planes; the cost of a memory copy).
+/// The snapshot of `document`: copies the canvas, and the depth, material and normals only
+/// where modelling changed them.
 DocumentSnapshot snapshot_document(const Document& document, JournalMark journal = {});
+
+/// The model a snapshot holds as one EPix (the input with the canvas as its colour and the
+/// current depth, material and normals), as Document::model_epix(true) gives it.
+EPix current_epix(const DocumentSnapshot& snapshot);
 
 /// Writes `snapshot` to `path` through a temporary sibling renamed into place (an existing file
 /// is never left half-written). Returns the new file's generation (a random id recorded in it).
