@@ -73,7 +73,8 @@ file(GLOB CAPRICCIO_TABLET_SOURCES CONFIGURE_DEPENDS src/tablet/*.cpp)
 add_library(capriccio_tablet STATIC ${CAPRICCIO_TABLET_SOURCES})
 target_include_directories(capriccio_tablet PUBLIC include PRIVATE src)
 target_link_libraries(capriccio_tablet PUBLIC capriccio_core Threads::Threads
-                                       PRIVATE capriccio_options PkgConfig::CAPRICCIO_LIBUSB fmt::fmt)
+                                       PRIVATE capriccio_options PkgConfig::CAPRICCIO_LIBUSB fmt::fmt
+                                               nlohmann_json::nlohmann_json)
 
 # The command-line tool.
 file(GLOB CAPRICCIO_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

@@ -4,6 +4,7 @@
 /// eraser, side buttons bound to pointer buttons. The app turns these into its InputEvents, so a
 /// pen drives exactly the path a mouse drives.
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -63,6 +64,9 @@ public:
 
     bool pressed() const noexcept { return m_pressed.has_value(); }
     const PenMappingSettings& settings() const noexcept { return m_settings; }
+    /// New settings from the next sample on; a press in progress keeps its button until it
+    /// ends.
+    void set_settings(PenMappingSettings settings) { m_settings = std::move(settings); }
 
 private:
     PenMappingSettings m_settings;
