@@ -3,6 +3,7 @@
 #include "capriccio/core/error.h"
 #include "capriccio/document/document_geometry.h"
 #include "capriccio/effects/effect.h"
+#include "capriccio/tablet/pen_settings_file.h"
 #include "gl.h"
 #include "glfw_callbacks.h"
 #include "pixel_info.h"
@@ -51,6 +52,8 @@ App::App(const AppOptions& options)
     load_palette(options.palette ? *options.palette
                                  : std::filesystem::path(CAPRICCIO_DATA_DIR) / "brushes" /
                                        "default.palette.json");
+    load_tablet_settings(options.tablet_settings ? *options.tablet_settings
+                                                 : tablet::default_pen_settings_path());
     if (options.file)
         start_open({.path = *options.file});
     else
@@ -108,9 +111,14 @@ void App::run_frame(bool capture) {
 
     const UiCapture capture_state{.mouse = popup_open() || ImGui::IsAnyItemActive(),
                                   .keyboard = ImGui::GetIO().WantTextInput};
-    for (const InputEvent& e : m_input.take())
-        if (!file_event(e, capture_state) && !model_tool_event(e, capture_state))
-            m_tools.handle(e, capture_state);
+    for (const InputEvent& e : m_input.take()) {
+        // The Tablet window floats over the canvas: a press on it is not a stroke.
+        const UiCapture capture_here{.mouse =
+                                         capture_state.mouse || over_tablet_panel(m_ui, e.cursor),
+                                     .keyboard = capture_state.keyboard};
+        if (!file_event(e, capture_here) && !model_tool_event(e, capture_here))
+            m_tools.handle(e, capture_here);
+    }
     for (const Command& c : m_tools.take_commands())
         execute(c);
     m_painter.flush();
@@ -128,6 +136,7 @@ void App::run_frame(bool capture) {
     draw_toolbox(m_layout.toolbox, m_ui, context, commands);
     draw_info_bar(m_layout.info_bar, context);
     draw_popups(m_ui, context, commands);
+    tablet_frame();
     draw_fill_progress();
     draw_import_progress();
     draw_brush_cursor();
@@ -384,7 +393,7 @@ void App::set_status(std::string message, bool error) {
 void App::update_pixel_text() {
     m_pixel_text.clear();
     const glm::dvec2 cursor = m_input.state().cursor;
-    if (!m_document || !m_view.viewport().contains(cursor))
+    if (!m_document || !m_view.viewport().contains(cursor) || over_tablet_panel(m_ui, cursor))
         return;
     if (const auto info =
             pixel_info(*m_document, m_document->geometry(), m_view.screen_to_image(cursor)))

@@ -37,6 +37,8 @@ struct AppOptions {
     bool vsync = true;              ///< off for scripts and tests: frames as fast as they go
     /// The brush palette the toolbox lists; without one, the default palette the project ships.
     std::optional<std::filesystem::path> palette{};
+    /// The user's tablet settings; without, tablet::default_pen_settings_path().
+    std::optional<std::filesystem::path> tablet_settings{};
 };
 
 /// Owns the window, the document and everything shown. Each `frame()` polls the window's input,
@@ -100,6 +102,12 @@ public:
     /// Reads the palette the toolbox lists; a missing or broken one leaves the toolbox without
     /// presets and says why.
     void load_palette(const std::filesystem::path& path);
+    /// Reads the tablet settings from `path` (where the Tablet panel saves them from then on);
+    /// a broken file says why, once, and leaves the defaults (tablet_settings.cpp).
+    void load_tablet_settings(const std::filesystem::path& path);
+    const std::filesystem::path& tablet_settings_path() const noexcept { return m_tablet_file; }
+    /// The pens (tests give it a mock bus).
+    TabletInput& tablet() noexcept { return m_tablet; }
 
 private:
     struct DerivedGeometry {
@@ -163,6 +171,9 @@ private:
     std::string document_title() const;
     void show_file_error(const std::string& title, const std::string& message,
                          const std::string& note);
+    /// Edit > Tablet: draws it, applies its edits and saves them (tablet_settings.cpp).
+    void tablet_frame();
+    void save_tablet_settings();
     void run_frame(bool capture);
     PanelContext panel_context() const;
 
@@ -179,7 +190,9 @@ private:
     Layout m_layout;
     DocumentPainter m_painter{m_ui.brush};
     ToolController m_tools{m_view, m_painter};
-    TabletInput m_tablet; ///< pens push into m_input, as the mouse does
+    TabletInput m_tablet;                ///< pens push into m_input, as the mouse does
+    std::filesystem::path m_tablet_file; ///< the tablet settings' file
+    std::string m_tablet_problem;        ///< why it could not be read or written, or empty
 
     std::shared_ptr<Document> m_document;
     DocumentSource m_source;

@@ -34,10 +34,17 @@ void draw_menu_bar(UiState& ui, const PanelContext& context, std::vector<Command
         item("Quit", "Ctrl+Q", CommandKind::Quit);
         ImGui::EndMenu();
     }
-    if (ImGui::BeginMenu("Edit")) {
+    const bool edit_open = ImGui::BeginMenu("Edit");
+    if (!edit_open)
+        note_widget(ui, "menu:Edit"); // the menu bar's item (open, the menu is the last window)
+    if (edit_open) {
         const Document* d = context.document;
         item("Undo", "Ctrl+Z", CommandKind::Undo, d && d->can_undo());
         item("Redo", "Ctrl+Shift+Z", CommandKind::Redo, d && d->can_redo());
+        ImGui::Separator();
+        if (ImGui::MenuItem("Tablet...", nullptr, ui.show_tablet_panel))
+            ui.show_tablet_panel = !ui.show_tablet_panel;
+        note_widget(ui, "menu:Tablet...");
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {

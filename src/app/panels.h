@@ -1,8 +1,12 @@
 #pragma once
 /// The Dear ImGui panels around the canvas: menu bar, toolbox, info bar and the popups.
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "capriccio/tablet/pen_mapping.h"
+#include "capriccio/tablet/tablet_transport.h"
 #include "command.h"
 #include "ui_state.h"
 #include "view_transform.h"
@@ -50,5 +54,27 @@ void draw_popups(UiState& ui, const PanelContext& context, std::vector<Command>&
 void draw_file_popups(UiState& ui, const PanelContext& context, std::vector<Command>& commands);
 /// True while a popup (menu or modal) is open: the canvas then leaves the mouse alone.
 bool popup_open() noexcept;
+
+/// What the Tablet window shows about the tablets (tablet_panel.cpp).
+struct TabletPanelInfo {
+    std::vector<std::pair<tablet::TabletDeviceInfo, tablet::PenCapabilities>> tablets{};
+    std::string situation{};           ///< the tablets' last news: why none is in use...
+    std::string udev_rule{};           ///< the shipped rule that gives access to tablets
+    std::optional<float> pen_pressure; ///< the pen's pressure now, before the curve
+    std::string settings_file{};       ///< where the settings are saved
+    std::string settings_problem{};    ///< why they could not be read or saved, or empty
+};
+/// How the Tablet window changed the settings this frame.
+enum class TabletEdit {
+    None,
+    Live, ///< a point is being dragged: apply, save when it is let go
+    Done, ///< apply and save
+};
+/// Edit > Tablet, while ui.show_tablet_panel: the tablet in use, the pressure curve editor, the
+/// side buttons' bindings and the aspect ratio, editing `settings`.
+TabletEdit draw_tablet_panel(UiState& ui, const TabletPanelInfo& info,
+                             tablet::PenMappingSettings& settings);
+/// True when `cursor` is over the Tablet window (the canvas then leaves the mouse alone).
+bool over_tablet_panel(const UiState& ui, glm::dvec2 cursor) noexcept;
 
 } // namespace capriccio::app

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -34,12 +35,26 @@ public:
     std::optional<std::string> take_message();
 
     /// The pressure curve and button bindings new samples are mapped with.
-    tablet::PenMappingSettings& settings() noexcept { return m_settings; }
+    const tablet::PenMappingSettings& settings() const noexcept { return m_settings; }
+    /// Applies `settings` from the next sample on, to every tablet (the Tablet panel's edits).
+    void set_settings(const tablet::PenMappingSettings& settings);
+
+    /// The tablets in use now, with what they can do.
+    std::vector<std::pair<tablet::TabletDeviceInfo, tablet::PenCapabilities>> active() const;
+    /// The last line take_message() gave (why no tablet is in use...), or empty.
+    const std::string& last_message() const noexcept { return m_last_message; }
+    /// The pen's pressure (0..1, before the curve) while a pen is near a tablet.
+    std::optional<float> pen_pressure() const noexcept { return m_pen_pressure; }
+
+    /// Looks for tablets on `bus` instead (tests: a mock bus); null: no bus, `error` says why.
+    void use_bus(std::unique_ptr<tablet::TabletBus> bus, const std::string& error = {});
 
 private:
     std::unique_ptr<tablet::TabletService> m_service;
     tablet::PenMappingSettings m_settings;
     std::map<std::string, tablet::PenMapper> m_mappers; ///< per tablet
+    std::string m_last_message;
+    std::optional<float> m_pen_pressure;
 };
 
 } // namespace capriccio::app

@@ -1,6 +1,8 @@
 #pragma once
 /// What the panels edit and show. Plain values; the App owns them.
+#include <cstddef>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "brush_state.h"
@@ -47,6 +49,10 @@ struct UiState {
     CutoutSettings cutout{};     ///< the cut-out tool
     /// How far the toolbox could scroll in the last frame (0: everything shows).
     double toolbox_overflow = 0;
+    // Edit > Tablet (tablet_panel.cpp).
+    bool show_tablet_panel = false;
+    std::optional<std::size_t> tablet_curve_drag{}; ///< the curve point being dragged
+    ScreenRect tablet_panel_rect{};                 ///< where its window was drawn last
 };
 
 /// What the panels show about the application this frame.

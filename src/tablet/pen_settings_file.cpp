@@ -89,15 +89,16 @@ const char* pointer_button_name(PointerButton button) noexcept {
 }
 
 std::string pen_settings_json(const PenMappingSettings& s) {
-    nlohmann::json curve = nlohmann::json::array();
+    // Written by hand: the points on one line, each number in the shortest form that reads back
+    // to the same float (0.8, not 0.800000011920929).
+    std::string curve;
     for (const paint::CurvePoint& p : s.pressure_curve.points)
-        curve.push_back({p.x, p.y});
-    const nlohmann::json j{{"capriccio_tablet", kPenSettingsVersion},
-                           {"pressure_curve", curve},
-                           {"barrel1", pointer_button_name(s.barrel1)},
-                           {"barrel2", pointer_button_name(s.barrel2)},
-                           {"keep_aspect", s.keep_aspect}};
-    return j.dump(2) + "\n";
+        curve += fmt::format("{}[{}, {}]", curve.empty() ? "" : ", ", p.x, p.y);
+    return fmt::format("{{\n  \"capriccio_tablet\": {},\n  \"pressure_curve\": [{}],\n"
+                       "  \"barrel1\": \"{}\",\n  \"barrel2\": \"{}\",\n"
+                       "  \"keep_aspect\": {}\n}}\n",
+                       kPenSettingsVersion, curve, pointer_button_name(s.barrel1),
+                       pointer_button_name(s.barrel2), s.keep_aspect);
 }
 
 PenMappingSettings parse_pen_settings(std::string_view text, const std::string& source) {

@@ -61,6 +61,15 @@ private:
 [[maybe_unused]] ::testing::Environment* const g_environment =
     ::testing::AddGlobalTestEnvironment(new AppEnvironment);
 
+} // namespace
+
+/// The suite's App for the other gui_*_test.cpp files (null without a window).
+App* gui_test_app() noexcept {
+    return g_app;
+}
+
+namespace {
+
 using Rgb8 = std::array<int, 3>;
 
 /// The largest difference of any channel between two images of the same size.

@@ -47,7 +47,10 @@ void write(const std::filesystem::path& p, const std::string& text) {
 
 TEST(TabletSettings, RoundTripThroughTextAndFile) {
     const PenMappingSettings s = edited();
-    expect_same(parse_pen_settings(pen_settings_json(s), "x"), s);
+    const std::string text = pen_settings_json(s);
+    expect_same(parse_pen_settings(text, "x"), s);
+    // Readable: the floats as short as they read back exactly.
+    EXPECT_NE(text.find("[[0, 0.05], [0.25, 0.5], [0.7, 0.8], [1, 1]]"), std::string::npos) << text;
     expect_same(parse_pen_settings(pen_settings_json({}), "x"), PenMappingSettings{});
     // Through a file, in a folder that does not exist yet; no temporary is left behind.
     const auto dir = test::scratch_dir("tablet_settings_round_trip");
