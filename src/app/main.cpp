@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
     using namespace capriccio::app;
     CLI::App cli{"Capriccio: paint renderings that know their geometry"};
     cli.set_version_flag("--version", "capriccio-app " CAPRICCIO_VERSION);
-    std::string file, sample = "city", script, screenshot, palette;
+    std::string file, sample = "city", script, screenshot, palette, tablet_settings;
     int frames = 0;
     std::vector<int> size;
     cli.add_option("FILE", file, "An EPix or any file `capriccio info` reads");
@@ -29,6 +29,9 @@ int main(int argc, char** argv) {
     cli.add_option("--size", size, "Window size in screen units, e.g. --size 1280 800")
         ->expected(2);
     cli.add_option("--palette", palette, "The brush palette to list (default: the project's)");
+    cli.add_option("--tablet-settings", tablet_settings,
+                   "The tablet settings file (default: $XDG_CONFIG_HOME/capriccio/tablet.json, "
+                   "else ~/.config/capriccio/tablet.json)");
     bool interactive = false;
     cli.add_flag("--interactive", interactive,
                  "With --screenshot: take input until the window is closed, then write it");
@@ -43,6 +46,8 @@ int main(int argc, char** argv) {
             options.file = file;
         if (!palette.empty())
             options.palette = palette;
+        if (!tablet_settings.empty())
+            options.tablet_settings = tablet_settings;
         if (size.size() == 2) {
             options.width = size[0];
             options.height = size[1];

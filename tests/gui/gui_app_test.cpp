@@ -43,7 +43,9 @@ class AppEnvironment final : public ::testing::Environment {
 public:
     void SetUp() override {
         try {
-            m_app = std::make_unique<App>(AppOptions{.vsync = false});
+            // No tablet settings file: the user's own (maybe broken) must not reach the tests.
+            m_app = std::make_unique<App>(
+                AppOptions{.vsync = false, .tablet_settings = std::filesystem::path{}});
         } catch (const Error& e) {
             GTEST_SKIP() << "no window (run under xvfb-run): " << e.what();
         }

@@ -178,7 +178,7 @@ protected:
             app->execute({.kind = CommandKind::Undo});
         app->tablet().use_bus(nullptr, "the tablet test is over");
         app->ui() = UiState{};
-        app->load_tablet_settings(dir / "none.json");
+        app->load_tablet_settings({}); // as the suite starts: no settings file
         app->frame();
         std::filesystem::remove_all(dir);
     }
