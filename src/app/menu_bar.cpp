@@ -36,7 +36,7 @@ void draw_menu_bar(UiState& ui, const PanelContext& context, std::vector<Command
     }
     const bool edit_open = ImGui::BeginMenu("Edit");
     if (!edit_open)
-        note_widget(ui, "menu:Edit"); // the menu bar's item (open, the menu is the last window)
+        note_widget(ui, "menu:Edit"); // while closed, the last item is the menu bar's entry
     if (edit_open) {
         const Document* d = context.document;
         item("Undo", "Ctrl+Z", CommandKind::Undo, d && d->can_undo());

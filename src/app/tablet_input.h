@@ -46,7 +46,8 @@ public:
     /// The pen's pressure (0..1, before the curve) while a pen is near a tablet.
     std::optional<float> pen_pressure() const noexcept { return m_pen_pressure; }
 
-    /// Looks for tablets on `bus` instead (tests: a mock bus); null: no bus, `error` says why.
+    /// Looks for tablets on `bus` instead, between strokes (tests: a mock bus); null: no bus,
+    /// `error` says why.
     void use_bus(std::unique_ptr<tablet::TabletBus> bus, const std::string& error = {});
 
 private:

@@ -366,7 +366,7 @@ TEST_F(TabletPanelTest, ABrokenSettingsFileIsOneMessageAndTheDefaults) {
     const auto saved = tablet::read_pen_settings(settings_file);
     ASSERT_TRUE(saved);
     EXPECT_FALSE(saved->keep_aspect);
-    // Hostile files too: a folder in its place, a huge file.
+    // A folder in the file's place is one message too.
     std::filesystem::remove(settings_file);
     std::filesystem::create_directories(settings_file);
     app->load_tablet_settings(settings_file);

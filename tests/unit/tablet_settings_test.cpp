@@ -157,6 +157,19 @@ TEST(TabletSettings, PressureCurvesAreValidated) {
     EXPECT_FALSE(std::filesystem::exists(path));
 }
 
+TEST(TabletSettings, AFileThatCannotBeWrittenIsAFileErrorAndLeavesTheOldOne) {
+    const auto dir = test::scratch_dir("tablet_settings_unwritable");
+    // Its folder's place is taken by a file.
+    write(dir / "capriccio", "not a folder");
+    EXPECT_THROW(write_pen_settings(dir / "capriccio" / "tablet.json", {}), FileError);
+    // A folder in the file's place: the rename fails, the temporary goes, the folder stays.
+    const auto path = dir / "tablet.json";
+    std::filesystem::create_directories(path / "inside");
+    EXPECT_THROW(write_pen_settings(path, edited()), FileError);
+    EXPECT_TRUE(std::filesystem::is_directory(path / "inside"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "tablet.json.tmp"));
+}
+
 TEST(TabletSettings, TheFileLivesWhereXdgSays) {
     const char* old_xdg = std::getenv("XDG_CONFIG_HOME");
     const char* old_home = std::getenv("HOME");
