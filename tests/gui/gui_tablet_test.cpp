@@ -10,6 +10,7 @@
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <array>
@@ -20,6 +21,7 @@
 #include <fstream>
 #include <mutex>
 #include <thread>
+#include <utility>
 
 #include <unistd.h>
 
@@ -168,6 +170,9 @@ protected:
         std::filesystem::create_directories(dir);
         settings_file = dir / "capriccio" / "tablet.json";
         app->load_tablet_settings(settings_file); // none yet: the defaults
+        // Two clicks a few frames apart are a double-click even where frames are slow
+        // (software OpenGL, sanitizers).
+        double_click_time = std::exchange(ImGui::GetIO().MouseDoubleClickTime, 2.0f);
         app->frame();
     }
     void TearDown() override {
@@ -179,6 +184,7 @@ protected:
         app->tablet().use_bus(nullptr, "the tablet test is over");
         app->ui() = UiState{};
         app->load_tablet_settings({}); // as the suite starts: no settings file
+        ImGui::GetIO().MouseDoubleClickTime = double_click_time;
         app->frame();
         std::filesystem::remove_all(dir);
     }
@@ -233,6 +239,7 @@ protected:
     App* app = nullptr;
     GLFWwindow* window = nullptr;
     std::filesystem::path dir, settings_file;
+    float double_click_time = 0;
 };
 
 TEST_F(TabletPanelTest, ADraggedCurvePointShapesThePenPressureAndIsSaved) {
