@@ -43,7 +43,9 @@ class AppEnvironment final : public ::testing::Environment {
 public:
     void SetUp() override {
         try {
-            m_app = std::make_unique<App>(AppOptions{.vsync = false});
+            // No tablet settings file: the user's own (maybe broken) must not reach the tests.
+            m_app = std::make_unique<App>(
+                AppOptions{.vsync = false, .tablet_settings = std::filesystem::path{}});
         } catch (const Error& e) {
             GTEST_SKIP() << "no window (run under xvfb-run): " << e.what();
         }
@@ -60,6 +62,15 @@ private:
 
 [[maybe_unused]] ::testing::Environment* const g_environment =
     ::testing::AddGlobalTestEnvironment(new AppEnvironment);
+
+} // namespace
+
+/// The suite's App for the other gui_*_test.cpp files (null without a window).
+App* gui_test_app() noexcept {
+    return g_app;
+}
+
+namespace {
 
 using Rgb8 = std::array<int, 3>;
 
