@@ -76,8 +76,9 @@ if(CAPRICCIO_TESTS)
         CAPRICCIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         CAPRICCIO_APP="$<TARGET_FILE:capriccio-app>")
     add_dependencies(capriccio_gui_tests capriccio-app)
-    # xvfb-run's default screen (640x480x8) has no GLX visual and is smaller than the window.
-    set(CAPRICCIO_XVFB xvfb-run -a -s "-screen 0 1600x1000x24")
+    # An Xvfb of the test's own, on a display number the server picks (scripts/with-xvfb.sh), with
+    # a 24-bit screen (8-bit has no GLX visual) larger than the window.
+    set(CAPRICCIO_XVFB bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh --screen 1600x1000x24)
     add_test(NAME gui.app
              COMMAND ${CAPRICCIO_XVFB} env LIBGL_ALWAYS_SOFTWARE=1
                      $<TARGET_FILE:capriccio_gui_tests> --gtest_brief=1
@@ -89,11 +90,11 @@ if(CAPRICCIO_TESTS)
                      --script ${PROJECT_SOURCE_DIR}/tests/gui/scripts/smoke.script
                      --screenshot ${CAPRICCIO_SMOKE_PNG}
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-    # Parallel xvfb-run -a calls can pick the same display number: run them one at a time.
+    # One at a time: software OpenGL is slow, and the tests' input timing wants the cores.
     set_tests_properties(gui.app gui.script_smoke PROPERTIES
         LABELS gui RESOURCE_LOCK xvfb TIMEOUT 300)
 
-    # The frame time while painting, in a real window (`make bench` runs it under xvfb-run).
+    # The frame time while painting, in a real window (`make bench` runs it on an Xvfb of its own).
     if(NOT CAPRICCIO_SANITIZE)
         find_package(benchmark CONFIG REQUIRED)
         add_executable(capriccio_app_bench

@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
 # Renders the project's own models (samples/models/*.obj, written by make-sample-models.py) to
 # EPix files with `capriccio render`: BUILD/samples/models/{city,courtyard,interior}.epix.exr.
-# Without a display it runs itself under xvfb-run (Mesa's software OpenGL).
+# Without a display it runs itself on an Xvfb of its own (with-xvfb.sh, Mesa's software OpenGL).
 # Usage: scripts/render-samples.sh BUILD_DIR [SIZE]
 set -euo pipefail
 build=${1:?usage: render-samples.sh BUILD_DIR [WIDTHxHEIGHT]}
 size=${2:-1280x800}
 root=$(cd "$(dirname "$0")/.." && pwd)
 if [ -z "${DISPLAY:-}" ] && [ -z "${CAPRICCIO_UNDER_XVFB:-}" ]; then
-    exec env CAPRICCIO_UNDER_XVFB=1 LIBGL_ALWAYS_SOFTWARE=1 \
-        xvfb-run -a -s "-screen 0 640x480x24" "$0" "$@"
+    exec env CAPRICCIO_UNDER_XVFB=1 bash "$(dirname "$0")/with-xvfb.sh" --screen 640x480x24 \
+        "$0" "$@"
 fi
 cli="$build/capriccio"
 out="$build/samples/models"

@@ -16,10 +16,11 @@ target_link_libraries(capriccio_tests PRIVATE capriccio_tablet)
 gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The renderer's tests (render_*_test.cpp) need OpenGL: without a display they skip with a
-# message, so the suite also runs them under Xvfb with Mesa's software renderer.
+# message, so the suite also runs them under Xvfb with Mesa's software renderer (with-xvfb.sh:
+# the server picks its own display number, so it never races another suite's for one).
 target_link_libraries(capriccio_tests PRIVATE capriccio_render)
 add_test(NAME render.xvfb
-         COMMAND xvfb-run -a -s "-screen 0 640x480x24" env LIBGL_ALWAYS_SOFTWARE=1
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/with-xvfb.sh --screen 640x480x24
                  $<TARGET_FILE:capriccio_tests> --gtest_filter=Render* --gtest_brief=1
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 # The project's own models rendered as `make run` uses them (scripts/render-samples.sh).

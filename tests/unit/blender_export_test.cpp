@@ -362,12 +362,12 @@ TEST(BlenderExport, EeveeExportHasTheSameGeometryAsCycles) {
     CAPRICCIO_EXPORT(x);
     // EEVEE needs an OpenGL context even in the background: a display, or a virtual one.
     const bool display = std::getenv("DISPLAY") != nullptr;
-    if (!display && run_shell("command -v xvfb-run").exit_code != 0)
-        GTEST_SKIP() << "EEVEE needs a display or xvfb-run; neither is here";
+    if (!display && run_shell("command -v Xvfb").exit_code != 0)
+        GTEST_SKIP() << "EEVEE needs a display or Xvfb; neither is here";
     const auto dir = test::scratch_dir("blender-eevee");
-    // Its own range of display numbers: the suite's other xvfb-run -a calls (render.xvfb, the
-    // GUI tests) start at :99 and run meanwhile; two that pick the same number break both.
-    const std::string xvfb = "xvfb-run -a -n " + std::to_string(300 + ::getpid() % 300) + " ";
+    // A server of its own, on a display number it picks itself (other tests run Xvfb meanwhile).
+    const std::string xvfb =
+        "bash " + test::quoted((source_dir / "scripts/with-xvfb.sh").string()) + " ";
     const auto r = run_shell(
         std::string(display ? "" : xvfb) + test::quoted(blender.string()) +
         " -b --factory-startup " + test::quoted((x.dir / "scene.blend").string()) + " --python " +
