@@ -17,7 +17,7 @@ for script in scripts/user-guide/*.script; do
     rm -f "$settings_dir/tablet.json"
     name=$(basename "$script" .script)
     sample=$(sed -n 's/^# sample: *//p' "$script" | head -n 1)
-    xvfb-run -a -s "-screen 0 1600x1000x24" env LIBGL_ALWAYS_SOFTWARE=1 \
+    bash scripts/with-xvfb.sh \
         "$app" --sample "${sample:-city}" --size 1280 800 --script "$script" \
         --tablet-settings "$settings_dir/tablet.json" \
         --screenshot "docs/user-guide/$name.png"
