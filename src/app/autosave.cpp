@@ -8,26 +8,19 @@ namespace capriccio::app {
 
 bool HistoryLine::same_applied(const HistoryLine& other) const {
     return applied == other.applied &&
-           std::equal(operations.begin(), operations.begin() + std::ptrdiff_t(applied),
-                      other.operations.begin());
+           std::equal(steps.begin(), steps.begin() + std::ptrdiff_t(applied), other.steps.begin());
 }
 
 HistoryLine history_line(const Document& document) {
-    HistoryLine line{.operations = document.operations()};
-    line.applied = line.operations.size();
-    std::vector<Operation> undone = document.undone_operations();
-    line.operations.insert(line.operations.end(), std::make_move_iterator(undone.begin()),
-                           std::make_move_iterator(undone.end()));
-    return line;
+    return {.steps = document.step_serials(), .applied = document.applied_steps()};
 }
 
 std::vector<JournalEvent> journal_events(const HistoryLine& from, const HistoryLine& to) {
     using Kind = JournalEvent::Kind;
     std::vector<JournalEvent> events;
-    const auto mismatch = std::mismatch(from.operations.begin(), from.operations.end(),
-                                        to.operations.begin(), to.operations.end())
-                              .first;
-    const std::size_t common = std::size_t(mismatch - from.operations.begin());
+    const auto mismatch =
+        std::mismatch(from.steps.begin(), from.steps.end(), to.steps.begin(), to.steps.end()).first;
+    const std::size_t common = std::size_t(mismatch - from.steps.begin());
     // Within the common part, steps are undone and redone; past it, `to`'s own applied
     // operations are applied. Its undone ones are not written: the canvas does not need them
     // (a cancelled fill is not replayed on recovery), and a later redo is an apply then.
@@ -53,8 +46,8 @@ HistoryLine after_events(HistoryLine from, const HistoryLine& to,
             ++from.applied;
             break;
         case JournalEvent::Kind::Apply:
-            from.operations.resize(from.applied);
-            from.operations.push_back(to.operations[e.operation]);
+            from.steps.resize(from.applied);
+            from.steps.push_back(to.steps[e.operation]);
             ++from.applied;
             break;
         }
@@ -70,7 +63,7 @@ void Autosave::start(const std::filesystem::path& path, JournalBase base, Histor
     m_known = std::move(state);
 }
 
-void Autosave::sync(const HistoryLine& now) {
+void Autosave::sync(const HistoryLine& now, const Document& document) {
     if (!m_journal)
         return;
     if (now == m_known)
@@ -80,7 +73,7 @@ void Autosave::sync(const HistoryLine& now) {
         for (const JournalEvent& e : events) {
             switch (e.kind) {
             case JournalEvent::Kind::Apply:
-                m_journal->append_apply(now.operations[e.operation]);
+                m_journal->append_apply(document.step_operation(e.operation));
                 break;
             case JournalEvent::Kind::Undo:
                 m_journal->append_undo();

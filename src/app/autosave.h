@@ -5,6 +5,7 @@
 /// once), so the journal is not told of each call: between frames, once nothing is in progress,
 /// the history is compared with the one the journal describes and the difference is appended.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -15,10 +16,11 @@
 
 namespace capriccio::app {
 
-/// A history as a line of operations with a cursor: the applied ones, then the undone ones in
-/// redo order.
+/// A history as a line of steps with a cursor: the applied ones, then the undone ones in redo
+/// order. Steps are the document's numbers (Document::step_serials), so that keeping the journal
+/// level costs a comparison of numbers, not of every operation, however long the history.
 struct HistoryLine {
-    std::vector<Operation> operations;
+    std::vector<std::uint64_t> steps;
     std::size_t applied = 0;
     bool operator==(const HistoryLine&) const = default;
     /// Both have the same operations applied (the canvas is the same; redo steps may differ).
@@ -30,7 +32,7 @@ HistoryLine history_line(const Document& document);
 /// A journal event: `apply` (an operation), `undo` or `redo`.
 struct JournalEvent {
     enum class Kind { Apply, Undo, Redo } kind = Kind::Apply;
-    std::size_t operation = 0; ///< Apply: the index in `to.operations`
+    std::size_t operation = 0; ///< Apply: the index in `to.steps`
     bool operator==(const JournalEvent&) const = default;
 };
 /// The events that take a document at `from` to the same applied operations as `to` (the same
@@ -45,9 +47,9 @@ public:
     /// Starts a journal at `path` about `base`, for a document whose history is `state` (the
     /// base's). A journal this one had is removed once the new one is written. Throws FileError.
     void start(const std::filesystem::path& path, JournalBase base, HistoryLine state);
-    /// Appends what changed since the last call for the document's history to be `now`
-    /// (history_line). Throws FileError (autosave then stops; the document is untouched).
-    void sync(const HistoryLine& now);
+    /// Appends what changed since the last call for the history of `document` to be `now`
+    /// (its history_line). Throws FileError (autosave then stops; the document is untouched).
+    void sync(const HistoryLine& now, const Document& document);
     /// After a save of the snapshot taken at `mark` (whose history was `state`) finished as
     /// `document` with `generation`: the journal goes on from that file, beside it.
     void saved(const std::filesystem::path& document, const std::string& generation,

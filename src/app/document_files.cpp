@@ -261,7 +261,7 @@ void App::sync_journal() {
     if (!m_autosave.active())
         return;
     try {
-        m_autosave.sync(now);
+        m_autosave.sync(now, *m_document);
     } catch (const Error& e) {
         set_status(std::string("Autosave stopped: ") + e.what(), true);
     }

@@ -8,6 +8,7 @@
 #include "capriccio/paint/colour_source.h"
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
 
 namespace capriccio {
@@ -17,6 +18,12 @@ namespace {
 /// 1e12) it stays far outside instead of overflowing int, which is undefined.
 int pixel_of(float v) noexcept {
     return int(std::clamp(v, -1.0e9f, 1.0e9f));
+}
+
+/// A step's number, unique in the process (see Document::step_serials).
+std::uint64_t next_serial() noexcept {
+    static std::atomic<std::uint64_t> next{1};
+    return next.fetch_add(1, std::memory_order_relaxed);
 }
 
 } // namespace
@@ -338,7 +345,7 @@ void Document::apply(const Operation& op) {
     discard_redo();
     Entry entry;
     entry.op = op;
-    entry.serial = m_next_serial++;
+    entry.serial = next_serial();
     run(op, entry);
     push_entry(std::move(entry));
 }
@@ -395,7 +402,7 @@ std::vector<Rect> Document::begin(const Operation& op) {
         commit();
     auto pending = std::make_unique<Pending>();
     pending->entry.op = op;
-    pending->entry.serial = m_next_serial++;
+    pending->entry.serial = next_serial();
     std::vector<Rect> written;
     if (op.kind == OperationKind::Stroke) {
         pending->live = start_painting(pending->entry.op, true);
@@ -503,6 +510,14 @@ bool Document::redo() {
     swap_entry(m_entries[m_cursor]);
     ++m_cursor;
     return true;
+}
+
+std::vector<std::uint64_t> Document::step_serials() const {
+    std::vector<std::uint64_t> serials;
+    serials.reserve(m_entries.size());
+    for (const Entry& e : m_entries)
+        serials.push_back(e.serial);
+    return serials;
 }
 
 std::vector<Operation> Document::operations() const {

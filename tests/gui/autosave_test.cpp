@@ -32,7 +32,7 @@ HistoryLine replay(HistoryLine from, const HistoryLine& to,
         if (e.kind == Kind::Undo) {
             EXPECT_GT(h.applied, 0u);
         } else if (e.kind == Kind::Redo) {
-            EXPECT_LT(h.applied, h.operations.size());
+            EXPECT_LT(h.applied, h.steps.size());
         }
         h = after_events(h, to, {e});
     }
@@ -41,30 +41,50 @@ HistoryLine replay(HistoryLine from, const HistoryLine& to,
 }
 
 TEST(AutosaveEvents, NothingChangedWritesNothing) {
-    const HistoryLine h{.operations = {stroke(1), stroke(2)}, .applied = 1};
+    const HistoryLine h{.steps = {1, 2}, .applied = 1};
     EXPECT_TRUE(journal_events(h, h).empty());
 }
 
 TEST(AutosaveEvents, UndoRedoAndANewStrokeAreTheirOwnEvents) {
-    const HistoryLine two{.operations = {stroke(1), stroke(2)}, .applied = 2};
+    const HistoryLine two{.steps = {1, 2}, .applied = 2};
     HistoryLine undone = two;
     undone.applied = 1;
     EXPECT_EQ(journal_events(two, undone), (std::vector<JournalEvent>{{.kind = Kind::Undo}}));
     EXPECT_EQ(journal_events(undone, two), (std::vector<JournalEvent>{{.kind = Kind::Redo}}));
     // A new stroke after an undo drops the redo step: one apply.
-    const HistoryLine branched{.operations = {stroke(1), stroke(3)}, .applied = 2};
+    const HistoryLine branched{.steps = {1, 3}, .applied = 2};
     EXPECT_EQ(journal_events(undone, branched),
               (std::vector<JournalEvent>{{.kind = Kind::Apply, .operation = 1}}));
     // A fill applied then taken back (cancelled) in between: nothing to write, no fill to
     // replay on recovery.
     HistoryLine cancelled = undone;
-    cancelled.operations[1] = stroke(9);
+    cancelled.steps[1] = 9;
     EXPECT_TRUE(journal_events(undone, cancelled).empty());
+}
+
+TEST(AutosaveEvents, StepsAreNumberedOnceInTheProcess) {
+    Document a(render_sample_scene("boxes", {.width = 32, .height = 24}));
+    Document b(render_sample_scene("boxes", {.width = 32, .height = 24}));
+    a.apply(stroke(5));
+    b.apply(stroke(5));
+    EXPECT_NE(a.step_serials(), b.step_serials()) << "the same stroke in another document";
+    const std::vector<std::uint64_t> one = a.step_serials();
+    ASSERT_EQ(one.size(), 1u);
+    a.undo();
+    EXPECT_EQ(history_line(a), (HistoryLine{.steps = one, .applied = 0}));
+    a.redo();
+    EXPECT_EQ(history_line(a), (HistoryLine{.steps = one, .applied = 1}));
+    EXPECT_EQ(a.step_operation(0), stroke(5));
+    // The same stroke made again is another step: the journal must write it.
+    a.undo();
+    a.apply(stroke(5));
+    EXPECT_NE(a.step_serials(), one);
+    EXPECT_EQ(journal_events({.steps = one, .applied = 1}, history_line(a)).size(), 2u);
 }
 
 TEST(AutosaveEvents, AnyTwoHistoriesMeetAfterTheEvents) {
     // Random histories sharing prefixes: the events always take the journal to the same
-    // applied operations (the canvas), whatever came before.
+    // applied steps (the canvas), whatever came before.
     std::mt19937 random(7);
     HistoryLine known; // what the journal knows, trial after trial
     for (int trial = 0; trial < 500; ++trial) {
@@ -72,8 +92,8 @@ TEST(AutosaveEvents, AnyTwoHistoriesMeetAfterTheEvents) {
             HistoryLine h;
             const int n = int(random() % 6);
             for (int i = 0; i < n; ++i)
-                h.operations.push_back(stroke(float(random() % 3)));
-            h.applied = h.operations.empty() ? 0 : random() % (h.operations.size() + 1);
+                h.steps.push_back(random() % 3);
+            h.applied = h.steps.empty() ? 0 : random() % (h.steps.size() + 1);
             return h;
         };
         const HistoryLine from = line(), to = line();
@@ -97,18 +117,18 @@ TEST(Autosave, AJournalKeptLevelRecoversTheDocument) {
     // The painter's ways: a stroke, several, undo of two at once (a history click), a new
     // stroke over the redo steps, a redo.
     doc.apply(stroke(5));
-    autosave.sync(history_line(doc));
+    autosave.sync(history_line(doc), doc);
     doc.apply(stroke(30, 6));
     doc.apply(stroke(50));
-    autosave.sync(history_line(doc));
+    autosave.sync(history_line(doc), doc);
     doc.undo();
     doc.undo();
-    autosave.sync(history_line(doc));
+    autosave.sync(history_line(doc), doc);
     doc.apply(stroke(60, 8));
     doc.undo();
-    autosave.sync(history_line(doc));
+    autosave.sync(history_line(doc), doc);
     doc.redo();
-    autosave.sync(history_line(doc));
+    autosave.sync(history_line(doc), doc);
     autosave.close(); // as a kill leaves it
     ASSERT_TRUE(std::filesystem::exists(journal));
     const RecoveredDocument r = recover_journal(journal);

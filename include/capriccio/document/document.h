@@ -118,6 +118,15 @@ public:
     std::vector<Operation> operations() const;
     /// The undone operations redo() would apply again, the next one first.
     std::vector<Operation> undone_operations() const;
+    /// The history's steps by number: the applied ones, then the undone ones in redo order. A
+    /// step keeps its number when undone and redone; no two steps of any documents in the
+    /// process share one, so comparing numbers tells whether two histories hold the same steps
+    /// without comparing their operations (autosave does this after every change).
+    std::vector<std::uint64_t> step_serials() const;
+    /// The operation of step `i` of step_serials(). Throws std::out_of_range.
+    const Operation& step_operation(std::size_t i) const { return m_entries.at(i).op; }
+    /// How many of step_serials() are applied.
+    std::size_t applied_steps() const noexcept { return m_cursor; }
     /// A new document with the same input, ids and settings, replaying operations().
     Document replayed() const;
     /// The named checkpoint's canvas, or null.
@@ -181,7 +190,6 @@ private:
         std::uint64_t seed = 0;
         std::shared_ptr<const paint::ColourSource> source;
     } m_effect_cache;
-    std::uint64_t m_next_serial = 1;
     std::shared_ptr<const Geometry> m_input_geometry; ///< as set_geometry gave it, for replay
     std::map<std::string, std::shared_ptr<const Plane<Rgba>>> m_checkpoints;
     std::deque<Entry> m_entries;
