@@ -1,45 +1,12 @@
 #pragma once
-// Internals shared by the geometry kernels: a padded window buffer and the tolerances that
-// follow from the camera and the depth's quantisation.
-#include <cstddef>
-#include <utility>
-#include <vector>
-
+// Internals shared by the geometry kernels: the tolerances that follow from the camera and the
+// depth's quantisation.
 #include <glm/mat3x3.hpp>
 
 #include "capriccio/core/rect.h"
 #include "capriccio/geometry/geometry.h"
 
 namespace capriccio::geometry_detail {
-
-/// A buffer covering `rect` (global pixel coordinates), filled with `fill`.
-template <class T>
-class Window {
-public:
-    Window(Rect rect, T fill)
-        : m_rect(rect), m_stride(rect.width()),
-          m_data(std::size_t(rect.width()) * std::size_t(rect.height()), fill) {}
-    /// The same, reusing `storage` (whose capacity avoids a fresh allocation and page faults).
-    Window(Rect rect, T fill, std::vector<T>&& storage)
-        : m_rect(rect), m_stride(rect.width()), m_data(std::move(storage)) {
-        m_data.assign(std::size_t(rect.width()) * std::size_t(rect.height()), fill);
-    }
-    /// Gives the storage back for reuse.
-    std::vector<T> release() noexcept { return std::move(m_data); }
-    const Rect& rect() const noexcept { return m_rect; }
-    /// Row `y`, indexed by x − rect().x0.
-    T* row(int y) noexcept { return m_data.data() + std::size_t(y - m_rect.y0) * m_stride; }
-    const T* row(int y) const noexcept {
-        return m_data.data() + std::size_t(y - m_rect.y0) * m_stride;
-    }
-    T& at(int x, int y) noexcept { return row(y)[x - m_rect.x0]; }
-    const T& at(int x, int y) const noexcept { return row(y)[x - m_rect.x0]; }
-
-private:
-    Rect m_rect;
-    std::size_t m_stride;
-    std::vector<T> m_data;
-};
 
 /// What the derivation needs to know about the camera and the depth, resolved once per image.
 struct Setup {
