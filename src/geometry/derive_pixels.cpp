@@ -64,7 +64,6 @@ inline std::uint8_t to_byte(float v) noexcept {
 
 /// What the stored-buffer kernel knows of the camera.
 struct Frame {
-    bool persp;
     float cos_curv;
     glm::mat3 c2w;
 };
@@ -83,10 +82,10 @@ struct Neighbour {
 
 /// The neighbour with discontinuity strength j, s `sq_in`, normal m and camera ray (rxq, ryq);
 /// raises the silhouette and crease strengths of p.
-[[gnu::always_inline]] inline Neighbour neighbour(const Frame& f, const Centre& p, float j,
-                                                  float sq_in, float mx, float my, float mz,
-                                                  float rxq, float ryq, float& sil,
-                                                  float& crease) noexcept {
+template <bool Persp>
+[[gnu::always_inline]] inline Neighbour
+neighbour(const Frame& f, const Centre& p, float j, float sq_in, float mx, float my, float mz,
+          float rxq, float ryq, float& sil, float& crease) noexcept {
     sil = std::max(sil, j);
     const bool cont = continuous(j);
     Neighbour b;
@@ -97,9 +96,9 @@ struct Neighbour {
     crease = std::max(crease, cont ? c : 0.0f);
     b.ok = cont && c < f.cos_curv;
     const float sq = cont ? sq_in : p.s;
-    const float zq = f.persp ? 1.0f / sq : sq;
-    const float vx = (f.persp ? rxq * zq : rxq) - p.x;
-    const float vy = (f.persp ? ryq * zq : ryq) - p.y;
+    const float zq = Persp ? 1.0f / sq : sq;
+    const float vx = (Persp ? rxq * zq : rxq) - p.x;
+    const float vy = (Persp ? ryq * zq : ryq) - p.y;
     const float vz = zq - p.z;
     const glm::mat3& m = f.c2w;
     b.dx = m[0][0] * vx + m[1][0] * vy + m[2][0] * vz;
@@ -122,6 +121,123 @@ struct Neighbour {
     const float dot = dnx * px + dny * py + dnz * pz;
     const float kappa = dot / l2;
     return (f.ok || b.ok) && l2 > 0.0f ? kappa : 0.0f;
+}
+
+/// Normals of pixels [x0, x1) of row t from the s rows t − 2 … t + 2 (sv0 … sv4, s0 = sv2) and
+/// the discontinuities of the pairs: into nd (the depth's, only when `Imported`) and nf (final).
+/// The outputs are restrict parameters (kept by not inlining): GCC then vectorises without
+/// run-time alias checks.
+template <bool Imported, bool Persp>
+[[gnu::noinline]] void
+normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const float* sv0,
+             const float* sv1, const float* s0, const float* sv3, const float* sv4, const float* r,
+             const float* dv0, const float* dv1, const float* dv2, const float* dv3,
+             const glm::vec3* imp, float* __restrict ndx, float* __restrict ndy,
+             float* __restrict ndz, float* __restrict nfx, float* __restrict nfy,
+             float* __restrict nfz) noexcept {
+    constexpr bool persp = Persp;
+    const glm::mat3 m = st.normal_to_world;
+    for (int x = x0; x < x1; ++x) {
+        const float sp = s0[x];
+        const float tol = persp ? tol_fp * sp / st.fx : tol_fp / st.fx;
+        const float gu =
+            gradient(s0[x - 2], s0[x - 1], sp, s0[x + 1], s0[x + 2], continuous(r[x - 2]),
+                     continuous(r[x - 1]), continuous(r[x]), continuous(r[x + 1]), tol);
+        const float gv = gradient(sv0[x], sv1[x], sp, sv3[x], sv4[x], continuous(dv0[x]),
+                                  continuous(dv1[x]), continuous(dv2[x]), continuous(dv3[x]), tol);
+        const float u = float(x) + 0.5f;
+        // Camera normal: −(gu·fx, −gv·fy, s − gu·(u − cx) − gv·(v − cy)) in perspective.
+        const float cxn = persp ? -(gu * st.fx) : gu * st.fx;
+        const float cyn = persp ? gv * st.fy : -gv * st.fy;
+        const float czn = persp ? -(sp - gu * (u - st.cx) - gv * vterm) : -1.0f;
+        const float wx = m[0][0] * cxn + m[1][0] * cyn + m[2][0] * czn;
+        const float wy = m[0][1] * cxn + m[1][1] * cyn + m[2][1] * czn;
+        const float wz = m[0][2] * cxn + m[1][2] * cyn + m[2][2] * czn;
+        const float len2 = wx * wx + wy * wy + wz * wz;
+        const bool valid = sp == sp && len2 > 0.0f;
+        const float len = std::sqrt(len2);
+        const float qx = wx / len, qy = wy / len, qz = wz / len;
+        const float nx = valid ? qx : 0.0f;
+        const float ny = valid ? qy : 0.0f;
+        const float nz = valid ? qz : 0.0f;
+        if constexpr (!Imported) {
+            nfx[x] = nx;
+            nfy[x] = ny;
+            nfz[x] = nz;
+        } else {
+            ndx[x] = nx;
+            ndy[x] = ny;
+            ndz[x] = nz;
+            const glm::vec3 mi = imp[x];
+            const float ml2 = mi.x * mi.x + mi.y * mi.y + mi.z * mi.z;
+            const float ml = std::sqrt(ml2);
+            const bool use = ml2 > 0.25f;
+            const float ix = mi.x / ml, iy = mi.y / ml, iz = mi.z / ml;
+            // nx, ny, nz are 0 already where there is no surface; one select per value lets GCC
+            // vectorise (nested selects on two conditions do not).
+            const float vx = valid ? ix : 0.0f, vy = valid ? iy : 0.0f, vz = valid ? iz : 0.0f;
+            nfx[x] = use ? vx : nx;
+            nfy[x] = use ? vy : ny;
+            nfz[x] = use ? vz : nz;
+        }
+    }
+}
+
+/// The rows the stored-buffer kernel reads for one output row (indexed by global x).
+struct StoredRows {
+    const float *s0, *su, *sd;       ///< s of the row, the row above and below
+    const float *r, *d0, *du;        ///< pair discontinuities: +x, +y, and +y of the row above
+    const float *n0x, *n0y, *n0z;    ///< final normals of the row
+    const float *nux, *nuy, *nuz;    ///< of the row above
+    const float *ndnx, *ndny, *ndnz; ///< of the row below
+    const float *ndx, *ndy, *ndz;    ///< the depth's normals of the row (when imported)
+    const float* rxt;                ///< camera ray x per column
+    float ry0, ryu, ryd;             ///< camera ray y of the row, above and below
+};
+
+/// Curvature, normal, silhouette, crease and disagreement of pixels [x0, x1) of one row. The
+/// outputs are restrict parameters (kept by not inlining), so GCC vectorises without run-time
+/// alias checks.
+template <bool Imported, bool Persp>
+[[gnu::noinline]] void
+stored_span(int x0, int x1, const StoredRows in, const Frame f, float cos_disagree,
+            float* __restrict curv, glm::vec3* __restrict nout, std::uint8_t* __restrict silo,
+            std::uint8_t* __restrict cro, std::uint8_t* __restrict dis) noexcept {
+    constexpr bool persp = Persp;
+    const float *s0 = in.s0, *su = in.su, *sd = in.sd, *r = in.r, *d0 = in.d0, *du = in.du;
+    const float *n0x = in.n0x, *n0y = in.n0y, *n0z = in.n0z;
+    const float *nux = in.nux, *nuy = in.nuy, *nuz = in.nuz;
+    const float *ndnx = in.ndnx, *ndny = in.ndny, *ndnz = in.ndnz;
+    const float *ndx = in.ndx, *ndy = in.ndy, *ndz = in.ndz;
+    const float* rxt = in.rxt;
+    const float ry0 = in.ry0, ryu = in.ryu, ryd = in.ryd;
+    for (int x = x0; x < x1; ++x) {
+        const float sp = s0[x];
+        const bool valid = sp == sp;
+        const float nx = n0x[x], ny = n0y[x], nz = n0z[x];
+        const float zp = persp ? 1.0f / sp : sp;
+        const Centre p{sp, zp, persp ? rxt[x] * zp : rxt[x], persp ? ry0 * zp : ry0, nx, ny, nz};
+        float sil = 0.0f, crease = 0.0f;
+        const Neighbour e0 = neighbour<Persp>(f, p, r[x], s0[x + 1], n0x[x + 1], n0y[x + 1],
+                                              n0z[x + 1], rxt[x + 1], ry0, sil, crease);
+        const Neighbour e1 = neighbour<Persp>(f, p, r[x - 1], s0[x - 1], n0x[x - 1], n0y[x - 1],
+                                              n0z[x - 1], rxt[x - 1], ry0, sil, crease);
+        const Neighbour e2 = neighbour<Persp>(f, p, d0[x], sd[x], ndnx[x], ndny[x], ndnz[x], rxt[x],
+                                              ryd, sil, crease);
+        const Neighbour e3 =
+            neighbour<Persp>(f, p, du[x], su[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
+        const float kappa0 = axis_curvature(p, e0, e1), kappa1 = axis_curvature(p, e2, e3);
+        const int axes = int(e0.ok || e1.ok) + int(e2.ok || e3.ok);
+        const float mean_kappa = (kappa0 + kappa1) / float(axes);
+        curv[x] = valid && axes > 0 ? mean_kappa : 0.0f;
+        nout[x] = glm::vec3(nx, ny, nz);
+        silo[x] = valid ? to_byte(sil) : 0;
+        const std::uint8_t cr = valid ? to_byte(std::sqrt(std::max(crease, 0.0f))) : 0;
+        cro[x] = cr;
+        if constexpr (Imported)
+            dis[x] = valid && sil < 0.5f && cr < 77 &&
+                     nx * ndx[x] + ny * ndy[x] + nz * ndz[x] < cos_disagree;
+    }
 }
 
 /// A row buffer indexed by global x over [x0, x1), filled with `fill` once.
@@ -198,9 +314,9 @@ public:
         for (int y = b0; y < b1; ++y) {
             need_normals(std::min(y + 2, m_r.n.y1));
             if (m_imported)
-                stored_row<true>(y);
+                m_persp ? stored_row<true, true>(y) : stored_row<true, false>(y);
             else
-                stored_row<false>(y);
+                m_persp ? stored_row<false, true>(y) : stored_row<false, false>(y);
         }
     }
 
@@ -234,10 +350,11 @@ private:
     void need_normals(int upto) {
         for (; m_next_n < upto; ++m_next_n) {
             need_pairs(std::min(m_next_n + 2, m_r.a.y1));
+            const int t = m_next_n;
             if (m_imported)
-                normals_row<true>(m_next_n);
+                m_persp ? normals_row<true, true>(t) : normals_row<true, false>(t);
             else
-                normals_row<false>(m_next_n);
+                m_persp ? normals_row<false, true>(t) : normals_row<false, false>(t);
         }
     }
 
@@ -342,7 +459,9 @@ private:
 
     /// Normals from the depth (nd, kept only when imported normals are checked against them) and
     /// the final normals (nf: imported where asked and present).
-    template <bool Imported>
+    // A run-time bool selecting between floats keeps GCC 12 from vectorising the loop ("no
+    // vectype"), so the projection kind is a template parameter of the two big kernels.
+    template <bool Imported, bool Persp>
     void normals_row(int t) {
         const Setup st = m_st; // a copy: stores through the rows cannot change it
         const float* sv0 = s_row(t - 2);
@@ -363,60 +482,17 @@ private:
         float* nfz = m_nf.z.row(t);
         const glm::vec3* imp = Imported ? m_e.normal->row(t).data() : nullptr;
         const float tol_fp = 0.02f + st.quantum * 0.5f * (st.fx + st.fy);
-        const glm::mat3 m = st.normal_to_world;
         const float vterm = (float(t) + 0.5f) - st.cy;
-        const bool persp = m_persp;
         const int x0 = m_r.n.x0, x1 = m_r.n.x1;
-        for (int x = x0; x < x1; ++x) {
-            const float sp = s0[x];
-            const float tol = persp ? tol_fp * sp / st.fx : tol_fp / st.fx;
-            const float gu =
-                gradient(s0[x - 2], s0[x - 1], sp, s0[x + 1], s0[x + 2], continuous(r[x - 2]),
-                         continuous(r[x - 1]), continuous(r[x]), continuous(r[x + 1]), tol);
-            const float gv =
-                gradient(sv0[x], sv1[x], sp, sv3[x], sv4[x], continuous(dv0[x]), continuous(dv1[x]),
-                         continuous(dv2[x]), continuous(dv3[x]), tol);
-            const float u = float(x) + 0.5f;
-            // Camera normal: −(gu·fx, −gv·fy, s − gu·(u − cx) − gv·(v − cy)) in perspective.
-            const float cxn = persp ? -(gu * st.fx) : gu * st.fx;
-            const float cyn = persp ? gv * st.fy : -gv * st.fy;
-            const float czn = persp ? -(sp - gu * (u - st.cx) - gv * vterm) : -1.0f;
-            const float wx = m[0][0] * cxn + m[1][0] * cyn + m[2][0] * czn;
-            const float wy = m[0][1] * cxn + m[1][1] * cyn + m[2][1] * czn;
-            const float wz = m[0][2] * cxn + m[1][2] * cyn + m[2][2] * czn;
-            const float len2 = wx * wx + wy * wy + wz * wz;
-            const bool valid = sp == sp && len2 > 0.0f;
-            const float len = std::sqrt(len2);
-            const float qx = wx / len, qy = wy / len, qz = wz / len;
-            const float nx = valid ? qx : 0.0f;
-            const float ny = valid ? qy : 0.0f;
-            const float nz = valid ? qz : 0.0f;
-            if constexpr (!Imported) {
-                nfx[x] = nx;
-                nfy[x] = ny;
-                nfz[x] = nz;
-            } else {
-                ndx[x] = nx;
-                ndy[x] = ny;
-                ndz[x] = nz;
-                const glm::vec3 mi = imp[x];
-                const float ml2 = mi.x * mi.x + mi.y * mi.y + mi.z * mi.z;
-                const float ml = std::sqrt(ml2);
-                const bool use = ml2 > 0.25f;
-                const float ix = mi.x / ml, iy = mi.y / ml, iz = mi.z / ml;
-                nfx[x] = valid ? (use ? ix : nx) : 0.0f;
-                nfy[x] = valid ? (use ? iy : ny) : 0.0f;
-                nfz[x] = valid ? (use ? iz : nz) : 0.0f;
-            }
-        }
+        normals_span<Imported, Persp>(x0, x1, st, tol_fp, vterm, sv0, sv1, s0, sv3, sv4, r, dv0,
+                                      dv1, dv2, dv3, imp, ndx, ndy, ndz, nfx, nfy, nfz);
     }
 
     /// The stored buffers of row y: normal, curvature, silhouette, crease, material edge and
     /// the disagreement of the imported normals.
-    template <bool Imported>
+    template <bool Imported, bool Persp>
     void stored_row(int y) {
         const Setup st = m_st; // a copy: stores through the rows cannot change it
-        const bool persp = m_persp;
         const float cos_curv = 1.0f - std::cos(float(20.0 * M_PI / 180.0));
         const float cos_disagree = float(std::cos(kNormalDisagreementDeg * M_PI / 180.0));
         const float* rxt = m_rx.at();
@@ -474,35 +550,10 @@ private:
         }
         for (int x = std::max(i1, x0); x < x1; ++x)
             mat_edge(x);
-        const Frame f{persp, cos_curv, c2w};
-        for (int x = x0; x < x1; ++x) {
-            const float sp = s0[x];
-            const bool valid = sp == sp;
-            const float nx = n0x[x], ny = n0y[x], nz = n0z[x];
-            const float zp = persp ? 1.0f / sp : sp;
-            const Centre p{sp, zp, persp ? rxt[x] * zp : rxt[x], persp ? ry0 * zp : ry0, nx,
-                           ny, nz};
-            float sil = 0.0f, crease = 0.0f;
-            const Neighbour e0 = neighbour(f, p, r[x], s0[x + 1], n0x[x + 1], n0y[x + 1],
-                                           n0z[x + 1], rxt[x + 1], ry0, sil, crease);
-            const Neighbour e1 = neighbour(f, p, r[x - 1], s0[x - 1], n0x[x - 1], n0y[x - 1],
-                                           n0z[x - 1], rxt[x - 1], ry0, sil, crease);
-            const Neighbour e2 =
-                neighbour(f, p, d0[x], sd[x], ndnx[x], ndny[x], ndnz[x], rxt[x], ryd, sil, crease);
-            const Neighbour e3 =
-                neighbour(f, p, du[x], su[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
-            const float kappa0 = axis_curvature(p, e0, e1), kappa1 = axis_curvature(p, e2, e3);
-            const int axes = int(e0.ok || e1.ok) + int(e2.ok || e3.ok);
-            const float mean_kappa = (kappa0 + kappa1) / float(axes);
-            curv[x] = valid && axes > 0 ? mean_kappa : 0.0f;
-            nout[x] = glm::vec3(nx, ny, nz);
-            silo[x] = valid ? to_byte(sil) : 0;
-            const std::uint8_t cr = valid ? to_byte(std::sqrt(std::max(crease, 0.0f))) : 0;
-            cro[x] = cr;
-            if constexpr (Imported)
-                dis[x] = valid && sil < 0.5f && cr < 77 &&
-                         nx * ndx[x] + ny * ndy[x] + nz * ndz[x] < cos_disagree;
-        }
+        const StoredRows in{s0,  su,   sd,   r,    d0,  du,  n0x, n0y, n0z, nux, nuy,
+                            nuz, ndnx, ndny, ndnz, ndx, ndy, ndz, rxt, ry0, ryu, ryd};
+        stored_span<Imported, Persp>(x0, x1, in, Frame{cos_curv, c2w}, cos_disagree, curv, nout,
+                                     silo, cro, dis);
     }
 
     Geometry& m_g;
