@@ -70,13 +70,18 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
     const auto& c2w = g.camera.camera_to_world();
     const auto& k = g.camera.intrinsics();
 
+    // The camera ray's x per column, as camera_point computes it.
+    std::vector<double> rx_of(static_cast<std::size_t>(w));
+    for (int x = 0; x < w; ++x)
+        rx_of[std::size_t(x)] = (x + 0.5 - k.cx) / k.fx;
+
     // Runs per row and the vertical connections, in parallel.
     std::vector<std::vector<Run>> runs(static_cast<std::size_t>(h));
     // Reused between calls: a fresh buffer of the image's size costs page faults.
     // (A local reference, so that the workers of parallel_for see this thread's buffer.)
     static thread_local std::vector<std::uint8_t> down_storage;
     std::vector<std::uint8_t>& down = down_storage;
-    down.assign(std::size_t(w) * std::size_t(h), 0);
+    down.resize(std::size_t(w) * std::size_t(h)); // rows 0 … h − 2 are all written below
     parallel_for(
         0, h,
         [&](int y0, int y1) {
@@ -121,7 +126,7 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                     r.x0 = x;
                     for (;;) {
                         const double z = d[x];
-                        const double rx = (x + 0.5 - k.cx) / k.fx;
+                        const double rx = rx_of[std::size_t(x)];
                         const glm::dvec3 pc =
                             st.perspective ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
                         r.sum_p += glm::dvec3(c2w * glm::dvec4(pc, 1.0));

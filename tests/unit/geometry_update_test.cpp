@@ -99,3 +99,35 @@ TEST(GeometryRobustness, GrazingGroundReachingTheHorizonIsOnePlane) {
     ASSERT_NE(id, 0u);
     EXPECT_GE(double(in_first), 0.97 * double(n)) << in_first << " of " << n;
 }
+
+// The per-pixel buffers are derived per band of rows with rings of the intermediate rows, and
+// the smoothing of quantised depth reads up to 12 rows around each: the result must not depend
+// on where the bands start (thread count) nor on the rectangle re-derived (any update region,
+// odd sizes and image borders included).
+TEST(GeometryUpdate, SmoothedDepthSameForAnyBandsAndRegions) {
+    for (bool ortho : {false, true}) {
+        SCOPED_TRACE(ortho ? "ortho" : "persp");
+        EPix e = sample("courtyard", ortho);
+        for (float& d : e.depth.pixels())
+            if (std::isfinite(d))
+                d = std::round(d * 4.0f) / 4.0f; // 25 cm steps: a wide smoothing radius
+        GeometryOptions o;
+        o.threads = 1;
+        const Geometry one = derive_geometry(e, o);
+        ASSERT_GE(one.options.smoothing_radius, 4);
+        for (int threads : {2, 3, 7}) {
+            GeometryOptions t = one.options;
+            t.threads = threads;
+            Geometry g = derive_geometry(e, t);
+            g.options.threads = 1;
+            ASSERT_TRUE(g == one) << threads << " threads";
+        }
+        Geometry g = one;
+        for (Rect r : {Rect{0, 0, 1, 1}, Rect{317, 3, 320, 197}, Rect{37, 41, 38, 160},
+                       Rect{150, 0, 151, 200}}) {
+            paint(e, r);
+            update_geometry(g, e, r);
+            ASSERT_TRUE(g == derive_geometry(e, g.options)) << r.x0 << "," << r.y0;
+        }
+    }
+}
