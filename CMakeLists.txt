@@ -65,7 +65,8 @@ target_link_libraries(capriccio_core
 target_compile_definitions(capriccio_core PUBLIC GLM_FORCE_XYZW_ONLY)
 # The geometry's pixel kernels select between values that may be NaN or a division by zero; without
 # trapping maths GCC may compute both sides and vectorise them (results are unchanged).
-set_source_files_properties(src/geometry/derive_pixels.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+set_source_files_properties(src/geometry/derive_pixels.cpp src/geometry/derive_geometry.cpp
+                            PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 # Where the shipped data (samples/cutouts) is found when $CAPRICCIO_DATA_DIR is not set.
 target_compile_definitions(capriccio_core PRIVATE CAPRICCIO_DATA_DIR="${PROJECT_SOURCE_DIR}")
 

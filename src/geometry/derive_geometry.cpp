@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -100,21 +101,31 @@ void check_input(const EPix& e) {
         throw ParameterError("geometry: the EPix's material plane is not of its depth's size");
 }
 
-/// The normal check's counts over `r`: pixels compared and disagreeing.
+/// The normal check's counts over `r`: pixels compared and disagreeing (rows in parallel).
 std::pair<std::size_t, std::size_t> normal_check_counts(const Geometry& g, Rect r) {
     std::size_t compared = 0, disagreeing = 0;
-    for (int y = r.y0; y < r.y1; ++y) {
-        const glm::vec3* n = g.normal.row(y).data();
-        const std::uint8_t* sil = g.silhouette.row(y).data();
-        const std::uint8_t* cr = g.crease.row(y).data();
-        const std::uint8_t* dis = g.normal_disagrees.row(y).data();
-        for (int x = r.x0; x < r.x1; ++x) {
-            const bool surface = n[x].x != 0.0f || n[x].y != 0.0f || n[x].z != 0.0f;
-            const bool edge = sil[x] >= kEdgeThreshold || cr[x] >= 77;
-            compared += surface && !edge;
-            disagreeing += dis[x];
-        }
-    }
+    std::mutex total;
+    parallel_for(
+        r.y0, r.y1,
+        [&](int y0, int y1) {
+            std::size_t c = 0, d = 0;
+            for (int y = y0; y < y1; ++y) {
+                const glm::vec3* n = g.normal.row(y).data();
+                const std::uint8_t* sil = g.silhouette.row(y).data();
+                const std::uint8_t* cr = g.crease.row(y).data();
+                const std::uint8_t* dis = g.normal_disagrees.row(y).data();
+                for (int x = r.x0; x < r.x1; ++x) {
+                    const bool surface = n[x].x != 0.0f || n[x].y != 0.0f || n[x].z != 0.0f;
+                    const bool edge = sil[x] >= kEdgeThreshold || cr[x] >= 77;
+                    c += surface && !edge;
+                    d += dis[x];
+                }
+            }
+            const std::lock_guard lock(total);
+            compared += c;
+            disagreeing += d;
+        },
+        g.options.threads, 64);
     return {compared, disagreeing};
 }
 
@@ -132,16 +143,29 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
     const Setup st = make_setup(e, g.options);
     g.options.smoothing_radius = st.radius;
     const int w = e.width(), h = e.height();
-    g.normal = Plane<glm::vec3>(w, h);
-    g.curvature = Plane<float>(w, h);
-    g.silhouette = Plane<std::uint8_t>(w, h);
-    g.crease = Plane<std::uint8_t>(w, h);
-    g.material_edge = Plane<std::uint8_t>(w, h);
-    g.plane_id = Plane<std::uint32_t>(w, h);
-    g.orientation_id = Plane<std::uint16_t>(w, h);
     g.normal_check.imported = options.normal_source == NormalSource::Auto && e.normal.has_value();
-    if (g.normal_check.imported)
-        g.normal_disagrees = Plane<std::uint8_t>(w, h);
+    // Fresh buffers cost a page fault per 4 KiB on first touch (≈ 200 MB at 4K, more time than
+    // deriving them on a virtual machine): the normals (half the bytes) and the rest are
+    // allocated on two threads at once.
+    parallel_for(
+        0, 2,
+        [&](int b0, int b1) {
+            for (int b = b0; b < b1; ++b) {
+                if (b == 0) {
+                    g.normal = Plane<glm::vec3>(w, h);
+                    continue;
+                }
+                g.curvature = Plane<float>(w, h);
+                g.silhouette = Plane<std::uint8_t>(w, h);
+                g.crease = Plane<std::uint8_t>(w, h);
+                g.material_edge = Plane<std::uint8_t>(w, h);
+                g.plane_id = Plane<std::uint32_t>(w, h);
+                g.orientation_id = Plane<std::uint16_t>(w, h);
+                if (g.normal_check.imported)
+                    g.normal_disagrees = Plane<std::uint8_t>(w, h);
+            }
+        },
+        options.threads, 1);
     derive_pixels(g, e, st, Rect::of_size(w, h));
     if (g.normal_check.imported)
         std::tie(g.normal_check.compared, g.normal_check.disagreeing) =
