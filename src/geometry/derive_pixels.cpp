@@ -80,12 +80,12 @@ struct Neighbour {
     float qx, qy, qz, dx, dy, dz;
 };
 
-/// The neighbour with discontinuity strength j, s `sq_in`, normal m and camera ray (rxq, ryq);
-/// raises the silhouette and crease strengths of p.
+/// The neighbour with discontinuity strength j, depth zq (its own where continuous, else p's),
+/// normal m and camera ray (rxq, ryq); raises the silhouette and crease strengths of p.
 template <bool Persp>
-[[gnu::always_inline]] inline Neighbour
-neighbour(const Frame& f, const Centre& p, float j, float sq_in, float mx, float my, float mz,
-          float rxq, float ryq, float& sil, float& crease) noexcept {
+[[gnu::always_inline]] inline Neighbour neighbour(const Frame& f, const Centre& p, float j,
+                                                  float zq, float mx, float my, float mz, float rxq,
+                                                  float ryq, float& sil, float& crease) noexcept {
     sil = std::max(sil, j);
     const bool cont = continuous(j);
     Neighbour b;
@@ -94,9 +94,7 @@ neighbour(const Frame& f, const Centre& p, float j, float sq_in, float mx, float
     b.qz = cont ? mz : p.nz;
     const float c = 1.0f - (p.nx * b.qx + p.ny * b.qy + p.nz * b.qz);
     crease = std::max(crease, cont ? c : 0.0f);
-    b.ok = cont && c < f.cos_curv;
-    const float sq = cont ? sq_in : p.s;
-    const float zq = Persp ? 1.0f / sq : sq;
+    b.ok = cont & (c < f.cos_curv);
     const float vx = (Persp ? rxq * zq : rxq) - p.x;
     const float vy = (Persp ? ryq * zq : ryq) - p.y;
     const float vz = zq - p.z;
@@ -110,17 +108,28 @@ neighbour(const Frame& f, const Centre& p, float j, float sq_in, float mx, float
 /// Normal curvature of p along one axis from its forward (f) and backward (b) neighbour.
 [[gnu::always_inline]] inline float axis_curvature(const Centre& p, const Neighbour& f,
                                                    const Neighbour& b) noexcept {
-    const bool both = f.ok && b.ok;
-    const float dnx = both ? f.qx - b.qx : f.ok ? f.qx - p.nx : p.nx - b.qx;
-    const float dny = both ? f.qy - b.qy : f.ok ? f.qy - p.ny : p.ny - b.qy;
-    const float dnz = both ? f.qz - b.qz : f.ok ? f.qz - p.nz : p.nz - b.qz;
-    const float px = both ? f.dx - b.dx : f.ok ? f.dx : -b.dx;
-    const float py = both ? f.dy - b.dy : f.ok ? f.dy : -b.dy;
-    const float pz = both ? f.dz - b.dz : f.ok ? f.dz : -b.dz;
+    // One select per value and bitwise logic: GCC vectorises neither nested selects nor
+    // short-circuit conditions here.
+    const float fx = f.ok ? f.qx - p.nx : p.nx - b.qx;
+    const float fy = f.ok ? f.qy - p.ny : p.ny - b.qy;
+    const float fz = f.ok ? f.qz - p.nz : p.nz - b.qz;
+    const float gx = f.ok ? f.dx : -b.dx;
+    const float gy = f.ok ? f.dy : -b.dy;
+    const float gz = f.ok ? f.dz : -b.dz;
+    const float cx = f.qx - b.qx, cy = f.qy - b.qy, cz = f.qz - b.qz;
+    const float ex = f.dx - b.dx, ey = f.dy - b.dy, ez = f.dz - b.dz;
+    const bool both = f.ok & b.ok;
+    const float dnx = both ? cx : fx;
+    const float dny = both ? cy : fy;
+    const float dnz = both ? cz : fz;
+    const float px = both ? ex : gx;
+    const float py = both ? ey : gy;
+    const float pz = both ? ez : gz;
     const float l2 = px * px + py * py + pz * pz;
     const float dot = dnx * px + dny * py + dnz * pz;
     const float kappa = dot / l2;
-    return (f.ok || b.ok) && l2 > 0.0f ? kappa : 0.0f;
+    const float k1 = l2 > 0.0f ? kappa : 0.0f;
+    return f.ok | b.ok ? k1 : 0.0f;
 }
 
 /// Normals of pixels [x0, x1) of row t from the s rows t − 2 … t + 2 (sv0 … sv4, s0 = sv2) and
@@ -195,20 +204,32 @@ struct StoredRows {
     float ry0, ryu, ryd;             ///< camera ray y of the row, above and below
 };
 
-/// Curvature, normal, silhouette, crease and disagreement of pixels [x0, x1) of one row. The
-/// outputs are restrict parameters (kept by not inlining), so GCC vectorises without run-time
-/// alias checks.
-template <bool Imported, bool Persp>
-[[gnu::noinline]] void
-stored_span(int x0, int x1, const StoredRows in, const Frame f, float cos_disagree,
-            float* __restrict curv, glm::vec3* __restrict nout, std::uint8_t* __restrict silo,
-            std::uint8_t* __restrict cro, std::uint8_t* __restrict dis) noexcept {
+/// zq[x] = the depth of neighbour q of pixel x as the curvature uses it: q's where the pair is
+/// continuous (strength j), else p's; 1 / (cont ? s_q : s_p) taken as cont ? 1 / s_q : 1 / s_p
+/// (the same value) in a loop of its own, where it vectorises.
+template <bool Persp>
+[[gnu::noinline]] void neighbour_depths(int x0, int x1, const float* s0, const float* sq,
+                                        const float* j, float* __restrict zq) noexcept {
+    for (int x = x0; x < x1; ++x) {
+        const float zin = Persp ? 1.0f / sq[x] : sq[x];
+        const float zp = Persp ? 1.0f / s0[x] : s0[x];
+        zq[x] = continuous(j[x]) ? zin : zp;
+    }
+}
+
+/// Curvature, silhouette and crease strengths (as floats) of pixels [x0, x1) of one row; zq
+/// holds the depth of each neighbour (+x, −x, +y, −y). The outputs are restrict parameters (kept
+/// by not inlining), so GCC vectorises without run-time alias checks.
+template <bool Persp>
+[[gnu::noinline]] void stored_span(int x0, int x1, const StoredRows in, const float* const zq[4],
+                                   const Frame f, float* __restrict curv, float* __restrict silf,
+                                   float* __restrict crf) noexcept {
     constexpr bool persp = Persp;
-    const float *s0 = in.s0, *su = in.su, *sd = in.sd, *r = in.r, *d0 = in.d0, *du = in.du;
+    const float *s0 = in.s0, *r = in.r, *d0 = in.d0, *du = in.du;
     const float *n0x = in.n0x, *n0y = in.n0y, *n0z = in.n0z;
     const float *nux = in.nux, *nuy = in.nuy, *nuz = in.nuz;
     const float *ndnx = in.ndnx, *ndny = in.ndny, *ndnz = in.ndnz;
-    const float *ndx = in.ndx, *ndy = in.ndy, *ndz = in.ndz;
+    const float *z0 = zq[0], *z1 = zq[1], *z2 = zq[2], *z3 = zq[3];
     const float* rxt = in.rxt;
     const float ry0 = in.ry0, ryu = in.ryu, ryd = in.ryd;
     for (int x = x0; x < x1; ++x) {
@@ -218,25 +239,23 @@ stored_span(int x0, int x1, const StoredRows in, const Frame f, float cos_disagr
         const float zp = persp ? 1.0f / sp : sp;
         const Centre p{sp, zp, persp ? rxt[x] * zp : rxt[x], persp ? ry0 * zp : ry0, nx, ny, nz};
         float sil = 0.0f, crease = 0.0f;
-        const Neighbour e0 = neighbour<Persp>(f, p, r[x], s0[x + 1], n0x[x + 1], n0y[x + 1],
-                                              n0z[x + 1], rxt[x + 1], ry0, sil, crease);
-        const Neighbour e1 = neighbour<Persp>(f, p, r[x - 1], s0[x - 1], n0x[x - 1], n0y[x - 1],
+        const Neighbour e0 = neighbour<Persp>(f, p, r[x], z0[x], n0x[x + 1], n0y[x + 1], n0z[x + 1],
+                                              rxt[x + 1], ry0, sil, crease);
+        const Neighbour e1 = neighbour<Persp>(f, p, r[x - 1], z1[x], n0x[x - 1], n0y[x - 1],
                                               n0z[x - 1], rxt[x - 1], ry0, sil, crease);
-        const Neighbour e2 = neighbour<Persp>(f, p, d0[x], sd[x], ndnx[x], ndny[x], ndnz[x], rxt[x],
+        const Neighbour e2 = neighbour<Persp>(f, p, d0[x], z2[x], ndnx[x], ndny[x], ndnz[x], rxt[x],
                                               ryd, sil, crease);
         const Neighbour e3 =
-            neighbour<Persp>(f, p, du[x], su[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
+            neighbour<Persp>(f, p, du[x], z3[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
         const float kappa0 = axis_curvature(p, e0, e1), kappa1 = axis_curvature(p, e2, e3);
-        const int axes = int(e0.ok || e1.ok) + int(e2.ok || e3.ok);
-        const float mean_kappa = (kappa0 + kappa1) / float(axes);
-        curv[x] = valid && axes > 0 ? mean_kappa : 0.0f;
-        nout[x] = glm::vec3(nx, ny, nz);
-        silo[x] = valid ? to_byte(sil) : 0;
-        const std::uint8_t cr = valid ? to_byte(std::sqrt(std::max(crease, 0.0f))) : 0;
-        cro[x] = cr;
-        if constexpr (Imported)
-            dis[x] = valid && sil < 0.5f && cr < 77 &&
-                     nx * ndx[x] + ny * ndy[x] + nz * ndz[x] < cos_disagree;
+        // Counted in floats (exact for 0, 1, 2): bool-to-int counts stop the vectoriser.
+        const float axes = (e0.ok | e1.ok ? 1.0f : 0.0f) + (e2.ok | e3.ok ? 1.0f : 0.0f);
+        const float mean_kappa = (kappa0 + kappa1) / axes;
+        const float k1 = axes > 0.0f ? mean_kappa : 0.0f;
+        curv[x] = valid ? k1 : 0.0f;
+        silf[x] = valid ? sil : 0.0f; // to_byte(0) is 0
+        const float cr = std::sqrt(std::max(crease, 0.0f));
+        crf[x] = valid ? cr : 0.0f;
     }
 }
 
@@ -300,7 +319,11 @@ public:
           m_nf(4, r.n.x0 - 1, r.n.x1 + 1), m_zero(r.n.x0 - 1, r.n.x1 + 1, 0.0f),
           m_line(r.h.x0 - st.radius, r.h.x1 + st.radius, kNaN), m_sum(r.s.x0, r.s.x1, 0.0f),
           m_count(r.s.x0, r.s.x1, 0.0f), m_tol(r.s.x0, r.s.x1, 0.0f),
-          m_rx(r.out.x0 - 1, r.out.x1 + 1, 0.0f) {
+          m_rx(r.out.x0 - 1, r.out.x1 + 1, 0.0f), m_zq{Row<float>(r.out.x0, r.out.x1, 0.0f),
+                                                       Row<float>(r.out.x0, r.out.x1, 0.0f),
+                                                       Row<float>(r.out.x0, r.out.x1, 0.0f),
+                                                       Row<float>(r.out.x0, r.out.x1, 0.0f)},
+          m_silf(r.out.x0, r.out.x1, 0.0f), m_crf(r.out.x0, r.out.x1, 0.0f) {
         float* rx = m_rx.at();
         for (int x = r.out.x0 - 1; x <= r.out.x1; ++x)
             rx[x] = (float(x) + 0.5f - st.cx) / st.fx; // as camera_point computes it
@@ -550,10 +573,28 @@ private:
         }
         for (int x = std::max(i1, x0); x < x1; ++x)
             mat_edge(x);
+        const float* sq[4] = {s0 + 1, s0 - 1, sd, su};
+        const float* jq[4] = {r, r - 1, d0, du};
+        float* zq[4] = {m_zq[0].at(), m_zq[1].at(), m_zq[2].at(), m_zq[3].at()};
+        for (int k = 0; k < 4; ++k)
+            neighbour_depths<Persp>(x0, x1, s0, sq[k], jq[k], zq[k]);
+        const float* const zqc[4] = {zq[0], zq[1], zq[2], zq[3]};
         const StoredRows in{s0,  su,   sd,   r,    d0,  du,  n0x, n0y, n0z, nux, nuy,
                             nuz, ndnx, ndny, ndnz, ndx, ndy, ndz, rxt, ry0, ryu, ryd};
-        stored_span<Imported, Persp>(x0, x1, in, Frame{cos_curv, c2w}, cos_disagree, curv, nout,
-                                     silo, cro, dis);
+        float* silf = m_silf.at();
+        float* crf = m_crf.at();
+        stored_span<Persp>(x0, x1, in, zqc, Frame{cos_curv, c2w}, curv, silf, crf);
+        for (int x = x0; x < x1; ++x) {
+            nout[x] = glm::vec3(n0x[x], n0y[x], n0z[x]);
+            silo[x] = to_byte(silf[x]);
+            cro[x] = to_byte(crf[x]);
+        }
+        if constexpr (Imported)
+            for (int x = x0; x < x1; ++x) {
+                const bool valid = s0[x] == s0[x];
+                const float dot = n0x[x] * ndx[x] + n0y[x] * ndy[x] + n0z[x] * ndz[x];
+                dis[x] = valid && silf[x] < 0.5f && cro[x] < 77 && dot < cos_disagree;
+            }
     }
 
     Geometry& m_g;
@@ -569,6 +610,7 @@ private:
     NormalRing m_nd, m_nf;
     Row<float> m_zero;
     Row<float> m_line, m_sum, m_count, m_tol, m_rx;
+    Row<float> m_zq[4], m_silf, m_crf; // per output row: neighbour depths, edge strengths
     int m_next_h = 0, m_next_s = 0, m_next_j = 0, m_next_n = 0;
 };
 
