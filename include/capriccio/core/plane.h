@@ -5,6 +5,7 @@
 #include <span>
 #include <vector>
 
+#include "capriccio/core/large_allocator.h"
 #include "capriccio/core/limits.h"
 
 namespace capriccio {
@@ -52,7 +53,7 @@ public:
 private:
     int m_width = 0;
     int m_height = 0;
-    std::vector<T> m_pixels;
+    std::vector<T, LargeAllocator<T>> m_pixels; // image-sized: huge pages
 };
 
 } // namespace capriccio

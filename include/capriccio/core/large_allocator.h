@@ -1,0 +1,57 @@
+#pragma once
+/// An allocator for image-sized buffers: blocks of 2 MiB and more come straight from the kernel,
+/// aligned and marked for transparent huge pages. Faulting in a fresh 4K image buffer page by
+/// page costs more than computing it (≈ 50 000 faults for the derived geometry of 3840×2160);
+/// huge pages need 512 times fewer faults. Smaller blocks use the ordinary heap.
+#include <cstddef>
+#include <new>
+
+namespace capriccio {
+
+namespace large_allocator_detail {
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define CAPRICCIO_SANITIZED_HEAP 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) ||                               \
+    defined(CAPRICCIO_SANITIZED_HEAP)
+/// Under the sanitizers every block is a heap block, which they watch (mapped ones they do not).
+inline constexpr std::size_t kLargeBlockBytes = ~std::size_t{0};
+#else
+/// Blocks of at least this many bytes are mapped directly.
+inline constexpr std::size_t kLargeBlockBytes = std::size_t{2} << 20;
+#endif
+/// `bytes` (≥ kLargeBlockBytes) of zeroed, 2 MiB-aligned memory; throws std::bad_alloc.
+void* map_large(std::size_t bytes);
+void unmap_large(void* p, std::size_t bytes) noexcept;
+} // namespace large_allocator_detail
+
+/// A stateless std::allocator replacement (all instances are equal). Thread safety: as malloc.
+template <class T>
+struct LargeAllocator {
+    using value_type = T;
+    LargeAllocator() noexcept = default;
+    template <class U>
+    LargeAllocator(const LargeAllocator<U>&) noexcept {}
+
+    T* allocate(std::size_t n) {
+        const std::size_t bytes = n * sizeof(T);
+        if (bytes >= large_allocator_detail::kLargeBlockBytes)
+            return static_cast<T*>(large_allocator_detail::map_large(bytes));
+        return static_cast<T*>(::operator new (bytes, std::align_val_t{alignof(T)}));
+    }
+    void deallocate(T* p, std::size_t n) noexcept {
+        const std::size_t bytes = n * sizeof(T);
+        if (bytes >= large_allocator_detail::kLargeBlockBytes)
+            large_allocator_detail::unmap_large(p, bytes);
+        else
+            ::operator delete (p, std::align_val_t{alignof(T)});
+    }
+    template <class U>
+    bool operator==(const LargeAllocator<U>&) const noexcept {
+        return true;
+    }
+};
+
+} // namespace capriccio
