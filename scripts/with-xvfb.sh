@@ -20,7 +20,9 @@ cleanup() {
 trap cleanup EXIT
 trap 'exit 130' INT TERM
 mkfifo "$dir/display"
-Xvfb -displayfd 3 -screen 0 "$screen" -nolisten tcp 3>"$dir/display" 2>"$dir/log" &
+# -noreset: by default the server resets when its last client leaves, and a test connecting
+# just then is refused ("Failed to open display").
+Xvfb -displayfd 3 -screen 0 "$screen" -nolisten tcp -noreset 3>"$dir/display" 2>"$dir/log" &
 pid=$!
 if ! read -r -t 60 number <"$dir/display" || [ -z "$number" ]; then
     echo "with-xvfb: Xvfb did not start: $(tail -n 1 "$dir/log")" >&2

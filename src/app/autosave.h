@@ -1,9 +1,9 @@
 #pragma once
 /// The app's side of autosave: keeps the journal beside the document (document_journal.h) level
-/// with the document's history. The painter changes the history in its own ways (a stroke in
-/// progress is undone and applied again each frame, a history click undoes several steps at
-/// once), so the journal is not told of each call: between frames, once nothing is in progress,
-/// the history is compared with the one the journal describes and the difference is appended.
+/// with the document's history. The painter changes the history in its own ways (a history
+/// click undoes several steps at once, a cancelled fill leaves no step), so the journal is not
+/// told of each call: between frames, once nothing is in progress, the history's step numbers
+/// are compared with those the journal describes and the difference is appended.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>

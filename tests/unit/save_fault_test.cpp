@@ -317,8 +317,10 @@ void kill_during_saves(const std::string& kind, int rounds) {
 
     std::mt19937 random(20261214);
     std::uniform_real_distribution<double> moment(0.0, 3.0 * save_seconds);
-    int mid_save = 0, was_b = 0;
-    for (int round = 0; round < rounds; ++round) {
+    int mid_save = 0, was_b = 0, round = 0;
+    // Random moments may all miss the short writes of a fast save (a palette's file is written
+    // in a millisecond or two): then more rounds, until one lands in a write.
+    for (; round < rounds || (mid_save == 0 && round < 4 * rounds); ++round) {
         const fs::path ready = path.string() + ".ready";
         fs::remove(ready);
         const pid_t pid = spawn_self("SaveFaultChild.SavesUntilKilled",
@@ -356,7 +358,7 @@ void kill_during_saves(const std::string& kind, int rounds) {
             fs::remove(d);
         }
     }
-    std::cout << kind << ": " << rounds << " kills, " << mid_save << " in the middle of a save, "
+    std::cout << kind << ": " << round << " kills, " << mid_save << " in the middle of a save, "
               << was_b << " found the second version\n";
     EXPECT_GT(mid_save, 0) << "no kill landed during a save; the test proved nothing";
 }
