@@ -40,14 +40,18 @@ Operation stroke(float y, Rgb c) {
     return op;
 }
 
+Operation checkpoint(const std::string& name) {
+    Operation op;
+    op.kind = OperationKind::Checkpoint;
+    op.name = name;
+    return op;
+}
+
 /// Painting, a checkpoint, a cut-out, a z-buffer stroke, and two undone steps to redo.
 std::unique_ptr<Document> painted() {
     auto d = test::sample_document("courtyard", 160, 100);
     d->apply(stroke(30, {1, 0, 0}));
-    Operation cp;
-    cp.kind = OperationKind::Checkpoint;
-    cp.name = "red";
-    d->apply(cp);
+    d->apply(checkpoint("red"));
     d->apply(test::place(model::make_cutout_art("person", 48), 80.5f, 75.5f));
     Operation ruin;
     ruin.kind = OperationKind::DepthStroke;
@@ -111,10 +115,7 @@ TEST(DocumentFile, ASnapshotSharesWhatNeverChangesAndCopiesWhatPaintingChanges) 
     // input's; only the canvas is copied.
     auto d = test::sample_document("courtyard", 160, 100);
     d->apply(stroke(30, {1, 0, 0}));
-    Operation cp;
-    cp.kind = OperationKind::Checkpoint;
-    cp.name = "red";
-    d->apply(cp);
+    d->apply(checkpoint("red"));
     const DocumentSnapshot s = snapshot_document(*d);
     EXPECT_EQ(s.input.get(), &d->input());
     ASSERT_EQ(s.checkpoints.count("red"), 1u);

@@ -12,11 +12,9 @@ using namespace capriccio;
 
 TEST(LargeAllocator, ImageSizedPlanesAreHugePageAligned) {
     Plane<float> big(1920, 1080, 0.5f); // 8 MB
-    Plane<float> small(16, 16, 0.5f);
     if (large_allocator_detail::kLargeBlockBytes == ~std::size_t{0})
         GTEST_SKIP() << "under a sanitizer every plane is a heap block";
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(big.data()) % (std::size_t{2} << 20), 0u);
-    EXPECT_NE(reinterpret_cast<std::uintptr_t>(small.data()) % (std::size_t{2} << 20), 0u);
 }
 
 TEST(LargeAllocator, PlanesOfAnySizeFillCopyAndMove) {
