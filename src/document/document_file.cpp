@@ -6,6 +6,7 @@
 #include "capriccio/document/document_geometry.h"
 #include "capriccio/io/epix_file.h"
 #include "capriccio/io/file_io.h"
+#include "io/exr_reader.h"
 #include "io/zip_archive.h"
 #include "json_codec.h"
 #include "operation_json.h"
@@ -260,9 +261,17 @@ std::unique_ptr<Document> open_document(const std::filesystem::path& path,
             throw FormatError(file, std::string("the archive has no ") + entry);
     ScratchFolder scratch;
     auto read_epix = [&](const char* entry) {
-        zip.extract(entry, scratch / entry, kMaxPlaneBytes);
+        // A stored entry (as Capriccio saves them) is read where it lies in the archive.
+        const auto span = zip.stored_span(entry, kMaxPlaneBytes);
+        if (!span)
+            zip.extract(entry, scratch / entry, kMaxPlaneBytes);
         try {
-            return load_epix(scratch / entry);
+            if (!span)
+                return load_epix(scratch / entry);
+            io::ExrReader exr(path, span->offset, span->size);
+            if (!exr.number_attribute("epix/version"))
+                throw FormatError(file, "not an EPix file");
+            return io::read_epix_file(exr).epix;
         } catch (const Error& e) {
             const std::string m = e.what();
             const std::size_t colon = m.find(": ");

@@ -7,11 +7,13 @@
 #include "io/import_support.h"
 
 #include <OpenImageIO/imageio.h>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <system_error>
+#include <type_traits>
 
 namespace capriccio {
 namespace {
@@ -215,21 +217,37 @@ bool is_epix_file(const std::filesystem::path& path) {
 namespace io {
 namespace {
 
-std::optional<IdCoverage> read_coverage(ExrReader& exr, const std::string& prefix,
-                                        LoadReport& report) {
+/// A target for component `component` (of `components` floats or uints) of each pixel of `plane`.
+template <class T>
+ChannelTarget target(const ExrChannel& channel, Plane<T>& plane, std::size_t component = 0) {
+    using Element = std::conditional_t<std::is_same_v<T, std::uint32_t>, std::uint32_t, float>;
+    return {channel,
+            std::is_same_v<Element, float> ? OIIO::TypeDesc::FLOAT : OIIO::TypeDesc::UINT32,
+            reinterpret_cast<std::byte*>(plane.data()) + component * sizeof(Element), sizeof(T)};
+}
+
+/// The ranked id coverage planes `prefix0.id`, `prefix0.coverage`, `prefix1.id`, ..., sized and
+/// targeted for one read.
+std::optional<IdCoverage> coverage_targets(ExrReader& exr, const std::string& prefix,
+                                           LoadReport& report, std::vector<ChannelTarget>& out) {
     IdCoverage c;
     for (int r = 0;; ++r) {
         const std::string base = prefix + std::to_string(r);
         auto id = exr.find(base + ".id"), cov = exr.find(base + ".coverage");
         if (!id || !cov)
             break;
-        c.ids.push_back(exr.read_uint(*id));
-        c.coverage.push_back(exr.read_float(*cov, 0.0f));
+        c.ids.emplace_back(exr.width(), exr.height(), 0u);
+        c.coverage.emplace_back(exr.width(), exr.height(), 0.0f);
         report.channels.push_back(base + ".id");
         report.channels.push_back(base + ".coverage");
     }
     if (c.ids.empty())
         return std::nullopt;
+    for (std::size_t r = 0; r < c.ids.size(); ++r) {
+        const std::string base = prefix + std::to_string(r);
+        out.push_back(target(*exr.find(base + ".id"), c.ids[r]));
+        out.push_back(target(*exr.find(base + ".coverage"), c.coverage[r]));
+    }
     return c;
 }
 
@@ -284,27 +302,31 @@ LoadResult read_epix_file(ExrReader& exr) {
         report.channels.push_back(name);
         return *c;
     };
-    auto rgba = exr.read_floats({need("R"), need("G"), need("B"), need("A")}, 0.0f);
-    e.colour = Plane<Rgba>(w, h);
-    for (std::size_t i = 0; i < e.colour.size(); ++i)
-        e.colour.pixels()[i] = {rgba[0].pixels()[i], rgba[1].pixels()[i], rgba[2].pixels()[i],
-                                rgba[3].pixels()[i]};
-    e.depth = exr.read_float(need("Z"), kEpixBackgroundDepth);
+    // Every plane in its final place first, then one pass over the file fills them all.
+    std::vector<ChannelTarget> targets;
+    e.colour = Plane<Rgba>(w, h, Rgba{0, 0, 0, 0});
+    for (std::size_t k = 0; k < 4; ++k)
+        targets.push_back(target(need(std::array{"R", "G", "B", "A"}[k]), e.colour, k));
+    e.depth = Plane<float>(w, h, kEpixBackgroundDepth);
+    targets.push_back(target(need("Z"), e.depth));
+    e.material = Plane<std::uint32_t>(w, h, 0u);
+    targets.push_back(target(need("materialid"), e.material));
+    if (exr.find("objectid")) {
+        e.object = Plane<std::uint32_t>(w, h, 0u);
+        targets.push_back(target(need("objectid"), *e.object));
+    }
+    if (exr.find("N.X")) {
+        e.normal = Plane<glm::vec3>(w, h, glm::vec3(0.0f));
+        for (std::size_t k = 0; k < 3; ++k)
+            targets.push_back(target(need(std::array{"N.X", "N.Y", "N.Z"}[k]), *e.normal, k));
+    }
+    e.material_coverage = coverage_targets(exr, "materialrank", report, targets);
+    e.object_coverage = coverage_targets(exr, "objectrank", report, targets);
+    exr.read_into(targets);
     sanitize_depth(e.depth, kEpixBackgroundDepth, report);
     report.has_depth = true;
     report.has_camera = true;
     report.camera_source = "file";
-    e.material = exr.read_uint(need("materialid"));
-    if (exr.find("objectid"))
-        e.object = exr.read_uint(need("objectid"));
-    if (exr.find("N.X")) {
-        auto n = exr.read_floats({need("N.X"), need("N.Y"), need("N.Z")}, 0.0f);
-        e.normal = Plane<glm::vec3>(w, h);
-        for (std::size_t i = 0; i < e.normal->size(); ++i)
-            e.normal->pixels()[i] = {n[0].pixels()[i], n[1].pixels()[i], n[2].pixels()[i]};
-    }
-    e.material_coverage = read_coverage(exr, "materialrank", report);
-    e.object_coverage = read_coverage(exr, "objectrank", report);
     e.validate(path);
     return result;
 }

@@ -5,8 +5,14 @@
 #include "io/import_support.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <limits>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace capriccio::io {
 namespace {
@@ -17,6 +23,54 @@ bool equal_ignoring_case(std::string_view a, std::string_view b) {
                       std::tolower(static_cast<unsigned char>(y));
            });
 }
+
+/// The bytes [offset, offset + size) of a file, as OpenImageIO reads a file.
+class FileRange final : public OIIO::Filesystem::IOProxy {
+public:
+    FileRange(const std::filesystem::path& path, std::uint64_t offset, std::uint64_t size)
+        : IOProxy(path.string(), Read), m_offset(offset), m_size(size) {
+        m_fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (m_fd < 0)
+            throw FileError(path.string(), std::string("cannot read: ") + std::strerror(errno));
+    }
+    ~FileRange() override { ::close(m_fd); }
+    FileRange(const FileRange&) = delete;
+    FileRange& operator=(const FileRange&) = delete;
+
+    const char* proxytype() const override { return "capriccio-file-range"; }
+    bool seek(int64_t offset) override {
+        if (offset < 0 || std::uint64_t(offset) > m_size)
+            return false;
+        m_pos = offset;
+        return true;
+    }
+    size_t read(void* buffer, size_t n) override {
+        const size_t got = pread(buffer, n, m_pos);
+        m_pos += int64_t(got);
+        return got;
+    }
+    size_t pread(void* buffer, size_t n, int64_t at) override {
+        if (at < 0 || std::uint64_t(at) >= m_size)
+            return 0;
+        n = size_t(std::min<std::uint64_t>(n, m_size - std::uint64_t(at)));
+        size_t done = 0;
+        while (done < n) {
+            const ssize_t r = ::pread(m_fd, static_cast<char*>(buffer) + done, n - done,
+                                      off_t(m_offset + std::uint64_t(at) + done));
+            if (r < 0 && errno == EINTR)
+                continue;
+            if (r <= 0)
+                break;
+            done += size_t(r);
+        }
+        return done;
+    }
+    size_t size() const override { return size_t(m_size); }
+
+private:
+    int m_fd = -1;
+    std::uint64_t m_offset, m_size;
+};
 
 } // namespace
 
@@ -36,6 +90,25 @@ ExrReader::ExrReader(const std::filesystem::path& path) : m_path(path) {
     m_input = OIIO::ImageInput::open(p);
     if (!m_input)
         throw FormatError(p, "broken OpenEXR header (" + OIIO::geterror() + ")");
+    open_parts();
+}
+
+ExrReader::ExrReader(const std::filesystem::path& path, std::uint64_t offset, std::uint64_t size)
+    : m_path(path), m_range(std::make_unique<FileRange>(path, offset, size)) {
+    const std::string p = path.string();
+    unsigned char magic[4] = {};
+    if (m_range->pread(magic, 4, 0) != 4 || magic[0] != 0x76 || magic[1] != 0x2f ||
+        magic[2] != 0x31 || magic[3] != 0x01)
+        throw FormatError(p, "not an OpenEXR file");
+    // The name only picks OpenImageIO's reader; the bytes come from the range.
+    m_input = OIIO::ImageInput::open("range.exr", nullptr, m_range.get());
+    if (!m_input)
+        throw FormatError(p, "broken OpenEXR header (" + OIIO::geterror() + ")");
+    open_parts();
+}
+
+void ExrReader::open_parts() {
+    const std::string p = m_path.string();
     for (int part = 0; m_input->seek_subimage(part, 0); ++part) {
         const OIIO::ImageSpec& s = m_input->spec();
         if (part == 0) {
@@ -87,31 +160,78 @@ const std::byte* ExrReader::decoded(int part) {
     return data.get();
 }
 
-void ExrReader::convert_channel(const ExrChannel& c, OIIO::TypeDesc type, void* plane,
-                                std::size_t element_bytes) {
+void ExrReader::scatter(const ChannelTarget& t, const std::byte* rows, int row0, int row1,
+                        int chbegin, int chend) const {
+    const ExrChannel& c = t.channel;
     const OIIO::ImageSpec& s = spec(c.part);
-    const std::byte* data = decoded(c.part);
-    std::size_t offset = 0;
-    for (int i = 0; i < c.index; ++i)
-        offset += s.channelformat(i).size();
-    const auto pixel = OIIO::stride_t(s.pixel_bytes(true));
-    // The data window where it overlaps the display window (the plane).
+    std::size_t offset = 0, pixel_bytes = 0;
+    for (int i = chbegin; i < chend; ++i)
+        (i < c.index ? offset : pixel_bytes) += s.channelformat(i).size();
+    pixel_bytes += offset;
+    const auto pixel = OIIO::stride_t(pixel_bytes);
+    // The data window's rows [row0, row1) where they overlap the display window (the plane).
     const int left = s.x - s.full_x, top = s.y - s.full_y;
-    const int x0 = std::max(0, left), y0 = std::max(0, top);
-    const int x1 = std::min(m_width, left + s.width), y1 = std::min(m_height, top + s.height);
+    const int x0 = std::max(0, left), y0 = std::max(0, top + row0);
+    const int x1 = std::min(m_width, left + s.width), y1 = std::min(m_height, top + row1);
     if (x1 <= x0 || y1 <= y0)
         return;
-    const std::byte* src = data +
-                           (std::size_t(y0 - top) * std::size_t(s.width) + std::size_t(x0 - left)) *
-                               std::size_t(pixel) +
-                           offset;
-    auto* dst = static_cast<std::byte*>(plane) +
-                (std::size_t(y0) * std::size_t(m_width) + std::size_t(x0)) * element_bytes;
-    const auto element = OIIO::stride_t(element_bytes);
+    const std::byte* src =
+        rows +
+        (std::size_t(y0 - top - row0) * std::size_t(s.width) + std::size_t(x0 - left)) *
+            pixel_bytes +
+        offset;
+    std::byte* dst =
+        t.first + (std::size_t(y0) * std::size_t(m_width) + std::size_t(x0)) * t.stride;
+    const auto element = OIIO::stride_t(t.stride);
     if (!OIIO::convert_image(1, x1 - x0, y1 - y0, 1, src, s.channelformat(c.index), pixel,
-                             pixel * s.width, OIIO::AutoStride, dst, type, element,
+                             pixel * s.width, OIIO::AutoStride, dst, t.type, element,
                              element * m_width, OIIO::AutoStride))
         throw FormatError(m_path.string(), "cannot convert channel " + c.name);
+}
+
+void ExrReader::read_into(const std::vector<ChannelTarget>& targets) {
+    for (int part = 0; part < parts(); ++part) {
+        int chbegin = std::numeric_limits<int>::max(), chend = -1;
+        for (const ChannelTarget& t : targets)
+            if (t.channel.part == part) {
+                chbegin = std::min(chbegin, t.channel.index);
+                chend = std::max(chend, t.channel.index + 1);
+            }
+        if (chend < 0)
+            continue;
+        const OIIO::ImageSpec& s = spec(part);
+        if (part < int(m_decoded.size()) && m_decoded[std::size_t(part)]) {
+            for (const ChannelTarget& t : targets)
+                if (t.channel.part == part)
+                    scatter(t, m_decoded[std::size_t(part)].get(), 0, s.height, 0, s.nchannels);
+            continue;
+        }
+        if (s.tile_width > 0) { // tiled parts are rare in renders: decoded whole
+            for (const ChannelTarget& t : targets)
+                if (t.channel.part == part)
+                    scatter(t, decoded(part), 0, s.height, 0, s.nchannels);
+            continue;
+        }
+        // Bands of 64 rows, a whole number of the compression's blocks (DWAB's hold 256): a
+        // band decodes in parallel and is small enough to stay in cache while it is scattered.
+        const std::string compression = s.get_string_attribute("compression");
+        const int band = compression.rfind("dwab", 0) == 0 ? 256 : 64;
+        std::size_t pixel_bytes = 0;
+        for (int i = chbegin; i < chend; ++i)
+            pixel_bytes += s.channelformat(i).size();
+        std::vector<std::byte> rows(std::size_t(band) * std::size_t(s.width) * pixel_bytes);
+        for (int row0 = 0; row0 < s.height; row0 += band) {
+            const int row1 = std::min(s.height, row0 + band);
+            if (!m_input->read_scanlines(part, 0, s.y + row0, s.y + row1, 0, chbegin, chend,
+                                         OIIO::TypeDesc::UNKNOWN, rows.data()))
+                throw FormatError(m_path.string(),
+                                  "cannot read pixels, the file may be truncated (" +
+                                      m_input->geterror() + ")");
+            for (const ChannelTarget& t : targets)
+                if (t.channel.part == part)
+                    scatter(t, rows.data(), row0, row1, chbegin, chend);
+        }
+    }
 }
 
 std::vector<Plane<float>> ExrReader::read_floats(const std::vector<ExrChannel>& channels,
@@ -119,7 +239,9 @@ std::vector<Plane<float>> ExrReader::read_floats(const std::vector<ExrChannel>& 
     std::vector<Plane<float>> out;
     for (const ExrChannel& c : channels) {
         Plane<float> plane(m_width, m_height, fill);
-        convert_channel(c, OIIO::TypeDesc::FLOAT, plane.data(), sizeof(float));
+        scatter(
+            {c, OIIO::TypeDesc::FLOAT, reinterpret_cast<std::byte*>(plane.data()), sizeof(float)},
+            decoded(c.part), 0, spec(c.part).height, 0, spec(c.part).nchannels);
         out.push_back(std::move(plane));
     }
     return out;
@@ -127,7 +249,9 @@ std::vector<Plane<float>> ExrReader::read_floats(const std::vector<ExrChannel>& 
 
 Plane<std::uint32_t> ExrReader::read_uint(const ExrChannel& c) {
     Plane<std::uint32_t> plane(m_width, m_height, 0u);
-    convert_channel(c, OIIO::TypeDesc::UINT32, plane.data(), sizeof(std::uint32_t));
+    scatter({c, OIIO::TypeDesc::UINT32, reinterpret_cast<std::byte*>(plane.data()),
+             sizeof(std::uint32_t)},
+            decoded(c.part), 0, spec(c.part).height, 0, spec(c.part).nchannels);
     return plane;
 }
 

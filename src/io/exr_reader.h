@@ -1,6 +1,7 @@
 #pragma once
 // Reads channels of an OpenEXR file (all parts) by name through OpenImageIO, onto the display
-// window of the first part, with size limits checked before anything is allocated.
+// window of the first part, with size limits checked before anything is allocated. The file may
+// be a byte range of another file (an entry stored in a document's zip archive).
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -9,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <glm/mat4x4.hpp>
 
@@ -24,11 +26,24 @@ struct ExrChannel {
     OIIO::TypeDesc type;
 };
 
+/// Where read_into puts one channel: converted to `type` (FLOAT or UINT32), into the element
+/// at `first` (the display window's top left pixel, the component's offset applied) and every
+/// `stride` bytes after it, row after row of the display window.
+struct ChannelTarget {
+    ExrChannel channel;
+    OIIO::TypeDesc type;
+    std::byte* first = nullptr;
+    std::size_t stride = 0;
+};
+
 class ExrReader {
 public:
     /// Opens `path`; throws FileError (cannot open), FormatError (not an OpenEXR file or broken
     /// header) or LimitError (display or data window beyond the image limits).
     explicit ExrReader(const std::filesystem::path& path);
+    /// Opens the `size` bytes at `offset` in `path` as an OpenEXR file (read in place, never
+    /// copied out); errors name `path`.
+    ExrReader(const std::filesystem::path& path, std::uint64_t offset, std::uint64_t size);
     ~ExrReader();
 
     const std::filesystem::path& path() const noexcept { return m_path; }
@@ -53,6 +68,10 @@ public:
     }
     /// Reads a UINT channel exactly (no float conversion), 0 outside the data window.
     Plane<std::uint32_t> read_uint(const ExrChannel& channel);
+    /// Reads every target in one pass over the file, decoding a band of scanlines at a time
+    /// straight into the targets (a part already decoded whole is read from memory). Pixels
+    /// outside a part's data window are left as they are.
+    void read_into(const std::vector<ChannelTarget>& targets);
 
     /// A string attribute of part `part`, if present.
     std::optional<std::string> string_attribute(std::string_view name, int part = 0) const;
@@ -64,6 +83,7 @@ public:
 
 private:
     std::filesystem::path m_path;
+    std::unique_ptr<OIIO::Filesystem::IOProxy> m_range; // outlives m_input, which reads it
     std::unique_ptr<OIIO::ImageInput> m_input;
     std::vector<OIIO::ImageSpec> m_specs;
     std::vector<ExrChannel> m_channels;
@@ -74,9 +94,11 @@ private:
     // decode the file once per channel. Channels are converted from it on request.
     std::vector<std::unique_ptr<std::byte[]>> m_decoded;
     const std::byte* decoded(int part);
-    /// Converts channel `c` to `type` onto a display-window plane of `element_bytes` elements.
-    void convert_channel(const ExrChannel& c, OIIO::TypeDesc type, void* plane,
-                         std::size_t element_bytes);
+    void open_parts();
+    /// Converts target `t` from `rows`, which hold data-window rows [row0, row1) of its part,
+    /// native channels [chbegin, chend) of each pixel.
+    void scatter(const ChannelTarget& t, const std::byte* rows, int row0, int row1, int chbegin,
+                 int chend) const;
 };
 
 /// True when the first bytes of `path` are the OpenEXR magic number.

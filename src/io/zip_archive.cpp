@@ -270,17 +270,46 @@ const ZipReader::Entry& ZipReader::find(const std::string& name) const {
     fail("has no entry " + name);
 }
 
-std::vector<std::byte> ZipReader::read(const std::string& name, std::uint64_t max_bytes) const {
-    const Entry& e = find(name);
+std::uint64_t ZipReader::data_offset(const Entry& e, std::uint64_t max_bytes) const {
     if (e.size > max_bytes)
-        fail(fmt::format("entry {} is larger ({} bytes) than it may be", name, e.size));
+        fail(fmt::format("entry {} is larger ({} bytes) than it may be", e.name, e.size));
     std::array<unsigned char, 30> h{};
     if (std::fseek(m_file, long(e.header_offset), SEEK_SET) != 0 ||
         std::fread(h.data(), 1, h.size(), m_file) != h.size() || get32(h.data()) != kLocalSig)
-        fail("entry " + name + " is damaged (no local header)");
+        fail("entry " + e.name + " is damaged (no local header)");
     const std::uint64_t data_at = e.header_offset + 30 + get16(&h[26]) + get16(&h[28]);
     if (data_at + e.compressed > m_file_size)
+        fail("entry " + e.name + " is truncated");
+    return data_at;
+}
+
+std::optional<ZipReader::Span> ZipReader::stored_span(const std::string& name,
+                                                      std::uint64_t max_bytes) const {
+    const Entry& e = find(name);
+    const std::uint64_t data_at = data_offset(e, max_bytes);
+    if (e.method != 0)
+        return std::nullopt;
+    if (e.compressed != e.size)
+        fail("entry " + name + " is damaged (sizes disagree)");
+    std::vector<unsigned char> chunk(std::size_t(1) << 20);
+    std::uint32_t crc = 0;
+    if (std::fseek(m_file, long(data_at), SEEK_SET) != 0)
         fail("entry " + name + " is truncated");
+    for (std::uint64_t left = e.size; left > 0;) {
+        const std::size_t n = std::size_t(std::min<std::uint64_t>(left, chunk.size()));
+        if (std::fread(chunk.data(), 1, n, m_file) != n)
+            fail("entry " + name + " is truncated");
+        crc = crc_of(crc, chunk.data(), n);
+        left -= n;
+    }
+    if (crc != e.crc)
+        fail("entry " + name + " is damaged (CRC mismatch)");
+    return Span{data_at, e.size};
+}
+
+std::vector<std::byte> ZipReader::read(const std::string& name, std::uint64_t max_bytes) const {
+    const Entry& e = find(name);
+    const std::uint64_t data_at = data_offset(e, max_bytes);
     std::vector<unsigned char> packed(e.compressed);
     if (std::fseek(m_file, long(data_at), SEEK_SET) != 0 ||
         std::fread(packed.data(), 1, packed.size(), m_file) != packed.size())

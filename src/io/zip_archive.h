@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -59,6 +60,13 @@ public:
     /// or corrupt).
     std::vector<std::byte> read(const std::string& name, std::uint64_t max_bytes) const;
     std::string read_text(const std::string& name, std::uint64_t max_bytes) const;
+    /// Where a stored (uncompressed) entry's bytes lie in the archive.
+    struct Span {
+        std::uint64_t offset = 0, size = 0;
+    };
+    /// The bytes of stored entry `name`, their CRC checked, to be read in place; nullopt when
+    /// the entry is compressed. FormatError when missing, larger than `max_bytes` or corrupt.
+    std::optional<Span> stored_span(const std::string& name, std::uint64_t max_bytes) const;
     /// Writes entry `name` to `file`.
     void extract(const std::string& name, const std::filesystem::path& file,
                  std::uint64_t max_bytes) const;
@@ -73,6 +81,8 @@ private:
         std::uint64_t compressed = 0, size = 0, header_offset = 0;
     };
     const Entry& find(const std::string& name) const;
+    /// Checks the entry's local header and size; the offset of its data.
+    std::uint64_t data_offset(const Entry& e, std::uint64_t max_bytes) const;
     [[noreturn]] void fail(const std::string& message) const;
     std::filesystem::path m_path;
     std::FILE* m_file = nullptr;

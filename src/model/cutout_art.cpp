@@ -249,13 +249,12 @@ Cutout sign(int h) {
         Rgb{0.08f, 0.08f, 0.08f});
     const double cell = 1.05, x0 = -cell * (double(text.size()) - 1) / 2 - 0.3;
     for (std::size_t i = 0; i < text.size(); ++i)
-        for (const auto& [a, b] : letter(text[i])) {
+        for (const auto& stroke : letter(text[i])) {
             const dvec2 o{x0 + cell * double(i), 0.35}, s{1.0, 0.9};
+            const dvec2 a = o + stroke.first * s, b = o + stroke.second * s;
             // A soft halo first, then the bright tube.
-            c.fill([=](dvec2 p) { return capsule(p, o + a * s, o + b * s, tube * 2.6); },
-                   Rgb{0.35f, 0.35f, 0.35f});
-            c.fill([=](dvec2 p) { return capsule(p, o + a * s, o + b * s, tube); },
-                   Rgb{1.0f, 1.0f, 1.0f});
+            c.fill([=](dvec2 p) { return capsule(p, a, b, tube * 2.6); }, Rgb{0.35f, 0.35f, 0.35f});
+            c.fill([=](dvec2 p) { return capsule(p, a, b, tube); }, Rgb{1.0f, 1.0f, 1.0f});
         }
     return {.name = "Sign",
             .source = "capriccio cutouts: sign",

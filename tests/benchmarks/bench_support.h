@@ -49,15 +49,20 @@ inline const EPix& city(const benchmark::State& state) {
     return city(int(state.range(0)), int(state.range(1)));
 }
 
-/// A scratch folder for the files the benchmarks write, one per run.
+/// A scratch folder for the files the benchmarks write, one per run, removed at exit (a run
+/// writes hundreds of MB of 4K files).
 inline const std::filesystem::path& scratch_dir() {
-    static const std::filesystem::path dir = [] {
-        auto d = std::filesystem::temp_directory_path() /
-                 ("capriccio-bench-" + std::to_string(::getpid()));
-        std::filesystem::create_directories(d);
-        return d;
-    }();
-    return dir;
+    struct Folder {
+        std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("capriccio-bench-" + std::to_string(::getpid()));
+        Folder() { std::filesystem::create_directories(path); }
+        ~Folder() {
+            std::error_code ec;
+            std::filesystem::remove_all(path, ec);
+        }
+    };
+    static const Folder folder;
+    return folder.path;
 }
 
 /// The context an effect is made in to paint over the picture itself, in black.

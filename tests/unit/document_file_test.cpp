@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
 using namespace capriccio;
 
@@ -28,6 +29,70 @@ std::string read_bytes(const std::filesystem::path& p) {
 
 void write_bytes(const std::filesystem::path& p, const std::string& bytes) {
     std::ofstream(p, std::ios::binary) << bytes;
+}
+
+void put(std::string& out, std::uint32_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i)
+        out.push_back(char((v >> (8 * i)) & 0xff));
+}
+
+/// `from` written again as another zip tool would: every entry deflated (our writer only
+/// stores), with local headers, a central directory and an end record.
+void rezip_deflated(const std::filesystem::path& from, const std::filesystem::path& to) {
+    const io::ZipReader zip(from);
+    std::string out, directory;
+    std::uint32_t count = 0;
+    for (const std::string& name : zip.names()) {
+        const std::vector<std::byte> b = zip.read(name, 1u << 30);
+        const auto* data = reinterpret_cast<const Bytef*>(b.data());
+        const auto crc = std::uint32_t(crc32(0, data, uInt(b.size())));
+        std::string packed(compressBound(uLong(b.size())) + 64, '\0');
+        z_stream z{};
+        ASSERT_EQ(deflateInit2(&z, 6, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY), Z_OK);
+        z.next_in = const_cast<Bytef*>(data);
+        z.avail_in = uInt(b.size());
+        z.next_out = reinterpret_cast<Bytef*>(packed.data());
+        z.avail_out = uInt(packed.size());
+        ASSERT_EQ(deflate(&z, Z_FINISH), Z_STREAM_END);
+        packed.resize(z.total_out);
+        deflateEnd(&z);
+        const auto offset = std::uint32_t(out.size());
+        for (std::string* h : {&out, &directory}) {
+            const bool central = h == &directory;
+            put(*h, central ? 0x02014b50 : 0x04034b50, 4);
+            if (central)
+                put(*h, 20, 2); // made by
+            put(*h, 20, 2);     // version needed
+            put(*h, 0, 2);      // flags
+            put(*h, 8, 2);      // deflated
+            put(*h, 0, 4);      // time and date
+            put(*h, crc, 4);
+            put(*h, std::uint32_t(packed.size()), 4);
+            put(*h, std::uint32_t(b.size()), 4);
+            put(*h, std::uint32_t(name.size()), 2);
+            put(*h, 0, 2); // extra
+            if (central) {
+                put(*h, 0, 2); // comment
+                put(*h, 0, 2); // disk
+                put(*h, 0, 2); // internal attributes
+                put(*h, 0, 4); // external attributes
+                put(*h, offset, 4);
+            }
+            *h += name;
+        }
+        out += packed;
+        ++count;
+    }
+    const auto directory_at = std::uint32_t(out.size());
+    out += directory;
+    put(out, 0x06054b50, 4);
+    put(out, 0, 4);
+    put(out, count, 2);
+    put(out, count, 2);
+    put(out, std::uint32_t(directory.size()), 4);
+    put(out, directory_at, 4);
+    put(out, 0, 2);
+    write_bytes(to, out);
 }
 
 Operation stroke(float y, Rgb c) {
@@ -108,6 +173,20 @@ TEST(DocumentFile, SaveThenOpenIsTheSameDocumentWithItsUndoAndRedo) {
     }
     EXPECT_FALSE(back->can_undo());
     EXPECT_TRUE(back->canvas() == back->input().colour);
+}
+
+TEST(DocumentFile, ADocumentZippedAgainWithDeflateOpensTheSame) {
+    // Capriccio stores its pictures and reads them where they lie in the archive; a document
+    // unpacked and zipped again by another tool has them deflated, and opens all the same.
+    const auto dir = test::scratch_dir("document-file-deflated");
+    auto live = painted();
+    const auto file = dir / "court.capriccio";
+    save_document(*live, file);
+    const auto deflated = dir / "court-rezipped.capriccio";
+    rezip_deflated(file, deflated);
+    ASSERT_LT(std::filesystem::file_size(deflated), std::filesystem::file_size(file));
+    EXPECT_TRUE(is_document_file(deflated));
+    expect_same(*open_document(deflated, {.verify = true}), *live);
 }
 
 TEST(DocumentFile, ASnapshotSharesWhatNeverChangesAndCopiesWhatPaintingChanges) {
@@ -192,6 +271,8 @@ TEST(DocumentFile, BrokenHostileAndTruncatedFilesGiveOneLine) {
         {patched("application/x-capriccio-document", "application/x-capriccio-documenu"),
          "CRC mismatch"},
         {patched("\"capriccio_document\": 1", "\"capriccio_document\": 9"), "CRC mismatch"},
+        // A byte of the input picture, read in place: its CRC is checked all the same.
+        {patched("capriccio sample courtyard", "capriccio sample courtyare"), "CRC mismatch"},
     };
     for (const auto& [content, expected] : cases) {
         const auto f = dir / "bad.capriccio";
