@@ -66,6 +66,7 @@ App::~App() {
     m_open_job.wait();
     m_geometry_job.wait();
     m_save_job.wait();
+    m_export_job.wait();
     close_autosave();
 }
 

@@ -67,7 +67,7 @@ public:
     bool should_close() const noexcept { return m_window.should_close(); }
     bool busy() const noexcept {
         return m_open_job.running() || m_geometry_job.running() || m_fill_job.running() ||
-               m_save_job.running() || m_import.running();
+               m_save_job.running() || m_export_job.running() || m_import.running();
     }
     /// A fill is running on its worker thread (the document must not be read meanwhile).
     bool filling() const noexcept { return m_fill_job.running(); }
@@ -163,6 +163,7 @@ private:
     void poll_save();
     void draw_save_progress();
     void export_to(const std::filesystem::path& path);
+    void poll_export();
     void answer_unsaved(const std::string& answer);
     void answer_recovery(bool recover);
     /// The app closes: the journal goes when nothing is unsaved, else stays to be recovered.
@@ -237,6 +238,9 @@ private:
     HistoryLine m_saving_line;
     JournalMark m_saving_mark;
     double m_save_started = 0;
+    BackgroundJob<void> m_export_job; ///< writes a snapshot while painting goes on
+    std::filesystem::path m_exporting_to;
+    double m_export_started = 0;
     std::shared_ptr<Document> m_recovered; ///< the journal's work, while the question is asked
     std::string m_title;
 };

@@ -152,7 +152,7 @@ void App::execute_file_command(const Command& command) {
         break;
     }
     case CommandKind::Export:
-        if (m_painter.stroking() || m_fill_job.running())
+        if (m_painter.stroking() || m_fill_job.running() || m_export_job.running())
             m_deferred = command;
         else
             export_to(command.argument);
@@ -176,7 +176,9 @@ void App::file_frame() {
     else
         m_close_confirmed = false;
     poll_save();
-    if (m_deferred && !m_painter.stroking() && !m_fill_job.running() && !m_save_job.running())
+    poll_export();
+    if (m_deferred && !m_painter.stroking() && !m_fill_job.running() && !m_save_job.running() &&
+        !m_export_job.running())
         execute(*std::exchange(m_deferred, std::nullopt));
     sync_journal();
     const std::string title =
@@ -345,10 +347,11 @@ void App::poll_save() {
 }
 
 void App::draw_save_progress() {
-    if (!m_save_job.running())
+    const bool saving = m_save_job.running();
+    if (!saving && !m_export_job.running())
         return;
-    // The writer does not report how far it is: the bar sweeps while the seconds count.
-    const double t = glfwGetTime() - m_save_started;
+    // The writers do not report how far they are: the bar sweeps while the seconds count.
+    const double t = glfwGetTime() - (saving ? m_save_started : m_export_started);
     const ScreenRect& c = m_layout.canvas;
     ImGui::SetNextWindowPos(ImVec2(float(c.x + c.width / 2), float(c.y + c.height - 60)),
                             ImGuiCond_Always, ImVec2(0.5f, 0));
@@ -356,7 +359,8 @@ void App::draw_save_progress() {
                                    ImGuiWindowFlags_AlwaysAutoResize |
                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoInputs;
     if (ImGui::Begin("##save progress", nullptr, flags)) {
-        ImGui::Text("Saving %s: %.1f s (painting goes on)", m_saving_to.filename().c_str(), t);
+        ImGui::Text("%s %s: %.1f s (painting goes on)", saving ? "Saving" : "Exporting",
+                    (saving ? m_saving_to : m_exporting_to).filename().c_str(), t);
         ImGui::ProgressBar(float(0.5 + 0.5 * std::sin(t * 3.0)), ImVec2(240, 0), "");
     }
     ImGui::End();
@@ -365,19 +369,42 @@ void App::draw_save_progress() {
 void App::export_to(const std::filesystem::path& path) {
     if (!m_document)
         return;
-    const double started = glfwGetTime();
+    // The copy is made here, between strokes; the file is written on another thread.
+    std::shared_ptr<const DocumentSnapshot> snapshot;
     try {
-        export_document(*m_document, path, {.bits = m_ui.export_bits});
-    } catch (const Error& e) {
-        show_file_error("Could not export", e.what(), "The document is unchanged.");
-        return;
+        snapshot = std::make_shared<const DocumentSnapshot>(snapshot_document(*m_document));
     } catch (const std::bad_alloc&) {
-        show_file_error("Could not export", "out of memory", "The document is unchanged.");
+        show_file_error("Could not export", "out of memory for the copy an export writes",
+                        "The document is unchanged.");
         return;
     }
-    set_status(fmt::format("Exported {} ({}x{}) in {:.2f} s", path.filename().string(),
-                           m_document->canvas().width(), m_document->canvas().height(),
-                           glfwGetTime() - started),
+    m_exporting_to = path;
+    m_export_started = glfwGetTime();
+    m_export_job.start([snapshot, path, options = ExportOptions{.bits = m_ui.export_bits}] {
+        export_document(*snapshot, path, options);
+    });
+    set_status("Exporting " + path.filename().string() + "...", false);
+}
+
+void App::poll_export() {
+    if (!m_export_job.ready())
+        return;
+    std::string failure;
+    try {
+        m_export_job.take();
+    } catch (const Error& e) {
+        failure = e.what();
+    } catch (const std::bad_alloc&) {
+        failure = "out of memory";
+    } catch (const std::exception& e) {
+        failure = std::string("unexpected error: ") + e.what();
+    }
+    if (!failure.empty()) {
+        show_file_error("Could not export", failure, "The document is unchanged.");
+        return;
+    }
+    set_status(fmt::format("Exported {} in {:.2f} s", m_exporting_to.filename().string(),
+                           glfwGetTime() - m_export_started),
                false);
 }
 

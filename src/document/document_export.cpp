@@ -121,7 +121,7 @@ std::string xml_escaped(const std::string& s) {
 
 /// OpenRaster: the painting on top (visible), the checkpoints under it (hidden), the input
 /// render at the bottom (hidden), each an 8-bit sRGB PNG with alpha.
-void write_openraster(const Document& d, const std::filesystem::path& path,
+void write_openraster(const DocumentSnapshot& d, const std::filesystem::path& path,
                       const ExportOptions& o) {
     static std::atomic<int> counter{0};
     const std::filesystem::path scratch = std::filesystem::temp_directory_path() /
@@ -132,19 +132,19 @@ void write_openraster(const Document& d, const std::filesystem::path& path,
         const Plane<Rgba>* colour;
         bool visible;
     };
-    std::vector<Layer> layers{{"Painting", "data/painting.png", &d.canvas(), true}};
+    std::vector<Layer> layers{{"Painting", "data/painting.png", &d.canvas, true}};
     int i = 0;
-    for (const std::string& name : d.checkpoint_names())
+    for (const auto& [name, picture] : d.checkpoints)
         layers.push_back({"Checkpoint: " + name, fmt::format("data/checkpoint{}.png", i++),
-                          d.checkpoint(name), false});
-    layers.push_back({"Input render", "data/input.png", &d.input().colour, false});
+                          picture.get(), false});
+    layers.push_back({"Input render", "data/input.png", &d.input->colour, false});
     const ExportOptions png{.bits = 8, .dpi = o.dpi};
     const std::filesystem::path temporary = temporary_sibling(path);
     try {
         std::string stack = fmt::format(
             "<?xml version='1.0' encoding='UTF-8'?>\n<image version=\"0.0.3\" w=\"{}\" h=\"{}\" "
             "xres=\"{}\" yres=\"{}\">\n <stack>\n",
-            d.canvas().width(), d.canvas().height(), std::lround(o.dpi), std::lround(o.dpi));
+            d.canvas.width(), d.canvas.height(), std::lround(o.dpi), std::lround(o.dpi));
         for (const Layer& l : layers) {
             write_display(*l.colour, "png", scratch / std::filesystem::path(l.file).filename(), png,
                           true);
@@ -153,8 +153,8 @@ void write_openraster(const Document& d, const std::filesystem::path& path,
                                  xml_escaped(l.name), l.file, l.visible ? "visible" : "hidden");
         }
         stack += " </stack>\n</image>\n";
-        write_display(d.canvas(), "png", scratch / "mergedimage.png", png, true);
-        write_display(shrunk(d.canvas(), 256), "png", scratch / "thumbnail.png", png, true);
+        write_display(d.canvas, "png", scratch / "mergedimage.png", png, true);
+        write_display(shrunk(d.canvas, 256), "png", scratch / "thumbnail.png", png, true);
         io::ZipWriter zip(temporary);
         zip.add("mimetype", std::string("image/openraster")); // first and stored (the spec)
         zip.add("stack.xml", stack);
@@ -175,7 +175,8 @@ void write_openraster(const Document& d, const std::filesystem::path& path,
 
 } // namespace
 
-void export_document(const Document& d, const std::filesystem::path& path, const ExportOptions& o) {
+void export_document(const DocumentSnapshot& d, const std::filesystem::path& path,
+                     const ExportOptions& o) {
     if (o.bits != 8 && o.bits != 16)
         throw ParameterError(fmt::format("export: bits must be 8 or 16, not {}", o.bits));
     if (!(o.dpi > 0 && o.dpi < 1e6))
@@ -184,7 +185,7 @@ void export_document(const Document& d, const std::filesystem::path& path, const
         throw ParameterError("export: JPEG quality must be in [1, 100]");
     const std::string ext = lower_extension(path);
     if (ext == ".exr") {
-        save_epix(d.model_epix(true), path);
+        save_epix(current_epix(d), path);
         return;
     }
     if (ext == ".ora") {
@@ -205,7 +206,7 @@ void export_document(const Document& d, const std::filesystem::path& path, const
         throw ParameterError("export: JPEG is 8 bits per channel only");
     const std::filesystem::path temporary = temporary_sibling(path);
     try {
-        write_display(d.canvas(), format, temporary, o, o.keep_alpha && format != "jpeg");
+        write_display(d.canvas, format, temporary, o, o.keep_alpha && format != "jpeg");
     } catch (const std::exception& e) {
         commit_temporary(temporary, path, false, "cannot export", e.what());
     }

@@ -1434,23 +1434,30 @@ TEST_F(FileTest, ExportWritesTheFormatItsExtensionNames) {
     const auto png = dir / "city.png";
     type(png.string());
     key(GLFW_KEY_ENTER, 0);
+    // The file is written on another thread: painting goes on, and the file holds the canvas
+    // as it was when the export was asked for.
+    app->ui().brush.colour = {0, 0, 1};
+    drag(GLFW_MOUSE_BUTTON_LEFT, {650, 300}, {900, 420}, 20);
     ASSERT_TRUE(app->run_until_idle());
     EXPECT_FALSE(app->status_is_error()) << app->status();
+    EXPECT_NE(app->status().find("Exported city.png"), std::string::npos) << app->status();
     const Png read = read_png(png);
     ASSERT_EQ(read.width, 960);
     ASSERT_EQ(read.height, 600);
     const glm::dvec2 q = glm::floor(app->view().screen_to_image({775, 360}));
     EXPECT_TRUE(near(read.at(int(q.x), int(q.y)), {255, 0, 0}));
+    EXPECT_TRUE(near(srgb8(app->document()->canvas().at(int(q.x), int(q.y))), {0, 0, 255}));
     EXPECT_TRUE(near(read.at(5, 590), srgb8(app->document()->canvas().at(5, 590))));
     EXPECT_TRUE(app->dirty()) << "an export is not a save";
     // An extension no format has: the message, no file.
     app->execute({.kind = CommandKind::Export, .argument = (dir / "city.xyz").string()});
-    app->frame();
+    ASSERT_TRUE(app->run_until_idle());
     EXPECT_EQ(app->ui().error_title, "Could not export");
     EXPECT_NE(app->status().find("xyz"), std::string::npos) << app->status();
     EXPECT_FALSE(std::filesystem::exists(dir / "city.xyz"));
     key(GLFW_KEY_ESCAPE, 0);
-    key(GLFW_KEY_Z, kModCtrl);
+    key(GLFW_KEY_Z, kModCtrl); // the blue stroke
+    key(GLFW_KEY_Z, kModCtrl); // the red one
 }
 
 TEST_F(FileTest, AKilledSessionIsRecoveredAsItWasOnScreenOrDiscarded) {

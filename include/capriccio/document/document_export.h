@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "capriccio/document/document.h"
+#include "capriccio/document/document_file.h"
 
 namespace capriccio {
 
@@ -16,10 +17,15 @@ struct ExportOptions {
     bool keep_alpha = false; ///< PNG/TIFF: keep the canvas alpha instead of white paper
 };
 
-/// Writes `document` to `path` in the format its extension names (.png, .tif/.tiff, .jpg/.jpeg,
+/// Writes `snapshot` to `path` in the format its extension names (.png, .tif/.tiff, .jpg/.jpeg,
 /// .exr, .ora), through a temporary file renamed into place. Throws ParameterError for an
-/// unknown extension or bad options, FileError when it cannot write.
-void export_document(const Document& document, const std::filesystem::path& path,
+/// unknown extension or bad options, FileError when it cannot write. A snapshot (the copy a
+/// background save writes) lets the application export on another thread while painting goes on.
+void export_document(const DocumentSnapshot& snapshot, const std::filesystem::path& path,
                      const ExportOptions& options = {});
+inline void export_document(const Document& document, const std::filesystem::path& path,
+                            const ExportOptions& options = {}) {
+    export_document(snapshot_document(document), path, options);
+}
 
 } // namespace capriccio
