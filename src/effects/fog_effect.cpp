@@ -1,4 +1,5 @@
 // Fog and aerial perspective: the current colour over the picture, more of it with distance.
+#include "core/simd_clones.h"
 #include "world_effect_support.h"
 
 namespace capriccio::effects {
@@ -11,6 +12,38 @@ struct FogSettings {
     float near = 0, far = 1, density = 0, strength = 1;
 };
 
+// Two loops rather than a branch per pixel, so that each vectorises (the settings are copied
+// to locals: `out` could alias them). The amounts are monotone in the distance; the
+// background's +inf distance gives the far value, 1, unless the sky is to stay clear.
+CAPRICCIO_SIMD_CLONES
+void fog_row(const FogSettings& s, float inv_span, Rgb c, const CameraRays& rays,
+             const float* depth_row, int y, int x0, int x1, Rgba* out) noexcept {
+    const float strength = s.strength, sky = s.clear_sky ? 0.0f : strength;
+    const float near = s.near, density = s.density;
+    float distance[k_row_chunk];
+    for (int c0 = x0; c0 < x1; c0 += k_row_chunk) {
+        const int n = std::min(k_row_chunk, x1 - c0);
+        const float* depth = depth_row + c0;
+        Rgba* o = out + (c0 - x0);
+        if (s.planar)
+            std::copy(depth, depth + n, distance);
+        else
+            eye_distances(rays, y, c0, n, depth, distance);
+        if (s.exponential) {
+            for (int i = 0; i < n; ++i) {
+                // exp_negative takes positive arguments as 0: no clamp of d − near needed.
+                const float a = strength - strength * exp_negative(density * (near - distance[i]));
+                o[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
+            }
+        } else {
+            for (int i = 0; i < n; ++i) {
+                const float a = strength * clamp01((distance[i] - near) * inv_span);
+                o[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
+            }
+        }
+    }
+}
+
 class FogEffect final : public paint::ColourSource {
 public:
     FogEffect(const EffectContext& context, const FogSettings& s)
@@ -18,47 +51,10 @@ public:
           m_inv_span(1.0f / (s.far - s.near)) {}
 
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
-        const float* depth_row = m_depth.row(y).data();
-        float distance[k_row_chunk];
-        for (int c0 = x0; c0 < x1; c0 += k_row_chunk) {
-            const int n = std::min(k_row_chunk, x1 - c0);
-            const float* depth = depth_row + c0;
-            if (m_s.planar)
-                std::copy(depth, depth + n, distance);
-            else
-                eye_distances(m_rays, y, c0, n, depth, distance);
-            if (m_s.exponential)
-                exponential_row(depth, distance, n, out + (c0 - x0));
-            else
-                linear_row(depth, distance, n, out + (c0 - x0));
-        }
+        fog_row(m_s, m_inv_span, m_colour, m_rays, m_depth.row(y).data(), y, x0, x1, out);
     }
 
 private:
-    // Two loops rather than a branch per pixel, so that each vectorises (the settings are
-    // copied to locals: `out` could alias them). The amounts are monotone in the distance; the
-    // background's +inf distance gives the far value, 1, unless the sky is to stay clear.
-    void linear_row(const float* depth, const float* distance, int n, Rgba* out) const noexcept {
-        const float strength = m_s.strength, sky = m_s.clear_sky ? 0.0f : strength;
-        const float near = m_s.near, inv_span = m_inv_span;
-        const Rgb c = m_colour;
-        for (int i = 0; i < n; ++i) {
-            const float a = strength * clamp01((distance[i] - near) * inv_span);
-            out[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
-        }
-    }
-    void exponential_row(const float* depth, const float* distance, int n,
-                         Rgba* out) const noexcept {
-        const float strength = m_s.strength, sky = m_s.clear_sky ? 0.0f : strength;
-        const float near = m_s.near, density = m_s.density;
-        const Rgb c = m_colour;
-        for (int i = 0; i < n; ++i) {
-            // exp_negative takes positive arguments as 0: no clamp of d − near needed.
-            const float a = strength - strength * exp_negative(density * (near - distance[i]));
-            out[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
-        }
-    }
-
     const Plane<float>& m_depth;
     CameraRays m_rays;
     Rgb m_colour;
