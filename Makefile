@@ -26,11 +26,11 @@ run: build $(SAMPLE)
 	@if [ -n "$$DISPLAY$$WAYLAND_DISPLAY" ]; then $(BUILD_DIR)/capriccio-app $(SAMPLE); \
 	else echo "no display: run $(BUILD_DIR)/capriccio-app $(SAMPLE) on a desktop"; fi
 
-# SANITIZE=1 adds the sanitizer pass and a short fuzz run (not yet in CI: the whole suite has
-# not yet run clean under the sanitizers; see docs/reliability.md).
+# In CI (CI set), or with SANITIZE=1, the suite runs once more under the sanitizers, and each
+# fuzz target briefly (see docs/reliability.md).
 test: build
 	ctest --preset $(PRESET) -j2
-	$(if $(SANITIZE),$(MAKE) --no-print-directory test-asan fuzz-smoke)
+	$(if $(or $(SANITIZE),$(CI)),$(MAKE) --no-print-directory test-asan fuzz-smoke)
 
 # A second pass of the suite: AddressSanitizer + UndefinedBehaviorSanitizer, zero reports
 # (options in CMakePresets.json, leak suppressions in tests/sanitizers/lsan.supp).

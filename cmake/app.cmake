@@ -66,7 +66,12 @@ if(CAPRICCIO_TESTS)
     add_executable(capriccio_app_tests ${CAPRICCIO_APP_TEST_SOURCES})
     target_link_libraries(capriccio_app_tests PRIVATE capriccio_app_lib capriccio_options
                                                       GTest::gtest_main)
-    gtest_discover_tests(capriccio_app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+    if(CAPRICCIO_SANITIZE) # whole, as the unit binary (tests/CMakeLists.txt)
+        add_test(NAME app COMMAND capriccio_app_tests --gtest_brief=1)
+        set_tests_properties(app PROPERTIES LABELS unit TIMEOUT 3600)
+    else()
+        gtest_discover_tests(capriccio_app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+    endif()
 
     # The real window under Xvfb with Mesa's software OpenGL.
     add_executable(capriccio_gui_tests ${CAPRICCIO_GUI_TEST_SOURCES})

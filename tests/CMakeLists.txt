@@ -13,7 +13,18 @@ target_compile_definitions(capriccio_tests PRIVATE
     CAPRICCIO_CLI="$<TARGET_FILE:capriccio>")
 add_dependencies(capriccio_tests capriccio)
 target_link_libraries(capriccio_tests PRIVATE capriccio_tablet)
-gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+# The sanitizer pass runs the binary in two processes (a shard for each core) rather than one per
+# test: under AddressSanitizer a process costs seconds to start and to set up its sample scenes,
+# and one per test made the pass last most of an hour.
+if(CAPRICCIO_SANITIZE)
+    foreach(shard 0 1)
+        add_test(NAME unit.${shard} COMMAND capriccio_tests --gtest_brief=1)
+        set_tests_properties(unit.${shard} PROPERTIES LABELS unit TIMEOUT 3600
+            ENVIRONMENT "GTEST_TOTAL_SHARDS=2;GTEST_SHARD_INDEX=${shard}")
+    endforeach()
+else()
+    gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
 
 # The renderer's tests (render_*_test.cpp) need OpenGL: without a display they skip with a
 # message, so the suite also runs them under Xvfb with Mesa's software renderer (with-xvfb.sh:
