@@ -18,6 +18,14 @@ if(CAPRICCIO_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                         -fno-omit-frame-pointer)
     add_link_options(-fsanitize=address,undefined)
+    # Mesa's software driver is opened with dlopen and closed at exit, so LeakSanitizer, which
+    # reports after that, cannot name the library of the two blocks it keeps and lsan.supp
+    # cannot suppress them. Preloaded for the tests that open OpenGL, it stays mapped.
+    find_file(CAPRICCIO_MESA_GLX libGLX_mesa.so.0 PATHS /usr/lib/x86_64-linux-gnu)
+    find_file(CAPRICCIO_MESA_DRI swrast_dri.so PATHS /usr/lib/x86_64-linux-gnu/dri)
+    if(CAPRICCIO_MESA_GLX AND CAPRICCIO_MESA_DRI)
+        set(CAPRICCIO_GL_TEST_ENVIRONMENT "LD_PRELOAD=${CAPRICCIO_MESA_GLX}:${CAPRICCIO_MESA_DRI}")
+    endif()
 endif()
 if(CAPRICCIO_FUZZ)
     add_compile_options(-fsanitize=fuzzer-no-link)

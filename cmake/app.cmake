@@ -77,6 +77,7 @@ if(CAPRICCIO_TESTS)
     add_executable(capriccio_gui_tests ${CAPRICCIO_GUI_TEST_SOURCES})
     target_link_libraries(capriccio_gui_tests PRIVATE capriccio_app_lib capriccio_options
                                                       GTest::gtest_main OpenImageIO::OpenImageIO)
+    target_include_directories(capriccio_gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
     target_compile_definitions(capriccio_gui_tests PRIVATE
         CAPRICCIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
         CAPRICCIO_APP="$<TARGET_FILE:capriccio-app>")
@@ -98,6 +99,10 @@ if(CAPRICCIO_TESTS)
     # One at a time: software OpenGL is slow, and the tests' input timing wants the cores.
     set_tests_properties(gui.app gui.script_smoke PROPERTIES
         LABELS gui RESOURCE_LOCK xvfb TIMEOUT 300)
+    if(CAPRICCIO_GL_TEST_ENVIRONMENT) # the sanitizer build (CMakeLists.txt says why)
+        set_tests_properties(gui.app gui.script_smoke PROPERTIES
+            ENVIRONMENT "${CAPRICCIO_GL_TEST_ENVIRONMENT}" TIMEOUT 1800)
+    endif()
 
     # The frame time while painting, in a real window (`make bench` runs it on an Xvfb of its own).
     if(NOT CAPRICCIO_SANITIZE)

@@ -5,7 +5,8 @@ include(GoogleTest)
 file(GLOB CAPRICCIO_UNIT_TESTS CONFIGURE_DEPENDS unit/*.cpp)
 # The fuzz targets' entry functions, so that tests/fuzz/regressions is replayed by the unit tests.
 add_executable(capriccio_tests ${CAPRICCIO_UNIT_TESTS} fuzz/fuzz_entries.cpp)
-target_include_directories(capriccio_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(capriccio_tests PRIVATE ${PROJECT_SOURCE_DIR}/src
+                                                  ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(capriccio_tests PRIVATE capriccio_core capriccio_options GTest::gtest_main
                                               OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_compile_definitions(capriccio_tests PRIVATE
@@ -20,7 +21,7 @@ if(CAPRICCIO_SANITIZE)
     foreach(shard 0 1)
         add_test(NAME unit.${shard} COMMAND capriccio_tests --gtest_brief=1)
         set_tests_properties(unit.${shard} PROPERTIES LABELS unit TIMEOUT 3600
-            ENVIRONMENT "GTEST_TOTAL_SHARDS=2;GTEST_SHARD_INDEX=${shard}")
+            ENVIRONMENT "GTEST_TOTAL_SHARDS=2;GTEST_SHARD_INDEX=${shard};${CAPRICCIO_GL_TEST_ENVIRONMENT}")
     endforeach()
 else()
     gtest_discover_tests(capriccio_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -39,10 +40,16 @@ add_test(NAME render.samples
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/render-samples.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(render.xvfb render.samples PROPERTIES
     LABELS gui RESOURCE_LOCK xvfb TIMEOUT 600)
+if(CAPRICCIO_GL_TEST_ENVIRONMENT) # the sanitizer build (CMakeLists.txt says why)
+    set_tests_properties(render.xvfb render.samples PROPERTIES
+        ENVIRONMENT "${CAPRICCIO_GL_TEST_ENVIRONMENT}" TIMEOUT 1800)
+endif()
 
-# Formatting is part of the suite, as STYLE.md asks of CI.
-add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
-set_tests_properties(format PROPERTIES LABELS lint)
+# Formatting is part of the suite, as STYLE.md asks of CI (once: not again in the sanitizer pass).
+if(NOT CAPRICCIO_SANITIZE)
+    add_test(NAME format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh)
+    set_tests_properties(format PROPERTIES LABELS lint)
+endif()
 
 # The sanitizer build leaves the benchmarks out: ctest does not run them, and they take long to build.
 if(NOT CAPRICCIO_SANITIZE)

@@ -9,6 +9,7 @@
 #include "io/exr_reader.h"
 #include "io/zip_archive.h"
 #include "json_codec.h"
+#include "model_epix.h"
 #include "operation_json.h"
 
 #include <atomic>
@@ -155,18 +156,11 @@ DocumentSnapshot snapshot_document(const Document& d, JournalMark journal) {
 }
 
 EPix current_epix(const DocumentSnapshot& s) {
-    EPix e = *s.input;
-    e.colour = s.canvas;
-    if (s.depth)
-        e.depth = *s.depth;
-    if (s.material)
-        e.material = *s.material;
-    if (s.normal)
-        e.normal = *s.normal;
-    if (s.materials != e.materials) // the coverage no longer describes the materials
-        e.material_coverage.reset();
-    e.materials = s.materials;
-    return e;
+    return document_detail::model_epix(*s.input, {.colour = &s.canvas,
+                                                  .depth = s.depth ? &*s.depth : nullptr,
+                                                  .material = s.material ? &*s.material : nullptr,
+                                                  .normal = s.normal ? &*s.normal : nullptr,
+                                                  .materials = &s.materials});
 }
 
 std::string save_document(const DocumentSnapshot& s, const std::filesystem::path& path) {

@@ -5,6 +5,7 @@
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/model/cutout.h"
 #include "capriccio/model/depth_brush.h"
+#include "model_epix.h"
 
 #include <algorithm>
 
@@ -21,16 +22,11 @@ std::size_t geometry_bytes(const Geometry& g) noexcept {
 } // namespace
 
 EPix Document::model_epix(bool with_canvas) const {
-    EPix e = *m_input;
-    if (with_canvas)
-        e.colour = m_canvas;
-    e.depth = m_depth;
-    e.material = m_material;
-    e.materials = m_materials;
-    e.normal = m_normal;
-    if (m_materials != m_input->materials) // the coverage no longer describes the materials
-        e.material_coverage.reset();
-    return e;
+    return document_detail::model_epix(*m_input, {.colour = with_canvas ? &m_canvas : nullptr,
+                                                  .depth = &m_depth,
+                                                  .material = &m_material,
+                                                  .normal = m_normal ? &*m_normal : nullptr,
+                                                  .materials = &m_materials});
 }
 
 void Document::adopt_geometry(std::shared_ptr<const Geometry> geometry) {

@@ -7,6 +7,7 @@
 #include "capriccio/tablet/pen_settings_file.h"
 #include "curve_editor.h"
 #include "glfw_callbacks.h"
+#include "mock_pen.h"
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
@@ -72,25 +73,10 @@ private:
     std::shared_ptr<ReportFeed> m_feed;
 };
 
-/// Report 1: byte 1 bit 0 tip, bit 1 in range, bit 2 side button 1; X (0..1600), Y (0..1000)
-/// and pressure (0..1000) 16-bit little-endian: the tablet has the window's 16:10 shape.
+/// The mock tablet (tests/support/mock_pen.h), X in 0..1600 and Y in 0..1000: the tablet has
+/// the window's 16:10 shape.
 tablet::PenReportLayout layout() {
-    tablet::PenReportLayout l{.report_id = 1, .size_bytes = 8};
-    auto field = [](std::uint32_t at, std::uint8_t size, std::int64_t max) {
-        tablet::PenField f;
-        f.pieces[0] = {.offset = at, .size = size};
-        f.piece_count = 1;
-        f.logical_max = max;
-        return f;
-    };
-    using U = tablet::PenUsage;
-    l.field(U::TipSwitch) = field(8, 1, 1);
-    l.field(U::InRange) = field(9, 1, 1);
-    l.field(U::Barrel1) = field(10, 1, 1);
-    l.field(U::X) = field(16, 16, 1600);
-    l.field(U::Y) = field(32, 16, 1000);
-    l.field(U::TipPressure) = field(48, 16, 1000);
-    return l;
+    return test::mock_pen_layout(1600, 1000, 1000);
 }
 
 constexpr double kPressureMax = 1000;
@@ -98,14 +84,7 @@ constexpr double kPressureMax = 1000;
 /// The report of the pen at window point `at` (the tablet covers the 1280 x 800 window).
 std::vector<std::uint8_t> report(glm::dvec2 at, bool tip, int pressure) {
     const int x = int(std::lround(at.x / 1280 * 1600)), y = int(std::lround(at.y / 800 * 1000));
-    return {0x01,
-            std::uint8_t((tip ? 1 : 0) | 2),
-            std::uint8_t(x & 0xFF),
-            std::uint8_t(x >> 8),
-            std::uint8_t(y & 0xFF),
-            std::uint8_t(y >> 8),
-            std::uint8_t(pressure & 0xFF),
-            std::uint8_t(pressure >> 8)};
+    return test::mock_pen_report(tip, true, x, y, pressure);
 }
 
 class FedBus final : public tablet::TabletBus {

@@ -21,6 +21,7 @@
 #include <iterator>
 #include <optional>
 #include <random>
+#include <string_view>
 #include <thread>
 
 #include <fcntl.h>
@@ -118,8 +119,12 @@ pid_t spawn_self(const std::string& filter, const std::vector<std::string>& env)
         argv.push_back(a.data());
     argv.push_back(nullptr);
     std::vector<std::string> envs(env);
-    for (char** e = environ; *e; ++e)
-        envs.emplace_back(*e);
+    for (char** e = environ; *e; ++e) {
+        // A sharded run (the sanitizer pass) would leave the child's one test to another shard.
+        const std::string_view v(*e);
+        if (!v.starts_with("GTEST_TOTAL_SHARDS=") && !v.starts_with("GTEST_SHARD_INDEX="))
+            envs.emplace_back(*e);
+    }
     std::vector<char*> envp;
     for (auto& e : envs)
         envp.push_back(e.data());

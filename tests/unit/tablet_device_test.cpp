@@ -3,6 +3,7 @@
 // the udev rule), hot-plug arrival.
 #include "capriccio/tablet/tablet_reader.h"
 #include "capriccio/tablet/tablet_service.h"
+#include "mock_pen.h"
 
 #include <condition_variable>
 #include <deque>
@@ -14,33 +15,12 @@
 namespace capriccio::tablet {
 namespace {
 
-/// A layout of report 1: tip bit 0, in range bit 1 of byte 1; X, Y, pressure 16-bit LE.
 PenReportLayout simple_layout() {
-    PenReportLayout l{.report_id = 1, .size_bytes = 8};
-    auto field = [](std::uint32_t at, std::uint8_t size, std::int64_t max) {
-        PenField f;
-        f.pieces[0] = {.offset = at, .size = size};
-        f.piece_count = 1;
-        f.logical_max = max;
-        return f;
-    };
-    l.field(PenUsage::TipSwitch) = field(8, 1, 1);
-    l.field(PenUsage::InRange) = field(9, 1, 1);
-    l.field(PenUsage::X) = field(16, 16, 1000);
-    l.field(PenUsage::Y) = field(32, 16, 1000);
-    l.field(PenUsage::TipPressure) = field(48, 16, 1000);
-    return l;
+    return test::mock_pen_layout(1000, 1000, 1000);
 }
 
 std::vector<std::uint8_t> report(bool tip, bool near, int x, int y, int p) {
-    return {0x01,
-            std::uint8_t((tip ? 1 : 0) | (near ? 2 : 0)),
-            std::uint8_t(x & 0xFF),
-            std::uint8_t(x >> 8),
-            std::uint8_t(y & 0xFF),
-            std::uint8_t(y >> 8),
-            std::uint8_t(p & 0xFF),
-            std::uint8_t(p >> 8)};
+    return test::mock_pen_report(tip, near, x, y, p);
 }
 
 /// Plays a script of reads: reports, timeouts and finally Disconnected (or timeouts forever).
