@@ -48,6 +48,8 @@ elif [ ! -d "$data" ]; then
     echo "fuzz: ../shared/data is absent; the targets start from the library's own seeds"
 fi
 
+# The same leak suppressions as the sanitizer pass of the suite (third-party libraries only).
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0}"
 status=0
 printf '%-22s %12s %10s %12s %s\n' target executions corpus corpus_kb result | tee -a "$report"
 for fuzzer in "$bin_dir"/*_fuzz; do

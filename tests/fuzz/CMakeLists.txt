@@ -8,8 +8,10 @@ endif()
 add_library(capriccio_fuzz_entries STATIC fuzz_entries.cpp)
 target_include_directories(capriccio_fuzz_entries PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                                                   PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(capriccio_fuzz_entries PUBLIC capriccio_core
+target_link_libraries(capriccio_fuzz_entries PUBLIC capriccio_core capriccio_render
                                              PRIVATE capriccio_options OpenImageIO::OpenImageIO)
+target_compile_definitions(capriccio_fuzz_entries PRIVATE
+    CAPRICCIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}") # the model seed: samples/models/interior.obj
 
 file(GLOB CAPRICCIO_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
 set(CAPRICCIO_FUZZERS "")

@@ -2,10 +2,12 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/core/pixel_budget.h"
+#include "capriccio/document/document_file.h"
 #include "capriccio/document/palette.h"
 #include "capriccio/document/recipe.h"
 #include "capriccio/io/epix_file.h"
 #include "capriccio/io/load.h"
+#include "capriccio/render/model.h"
 #include "capriccio/samples/sample_scenes.h"
 #include "io/cryptomatte.h"
 #include "io/intrinsics_json.h"
@@ -305,6 +307,18 @@ bool recipe(Bytes data) {
     });
 }
 
+bool document(Bytes data) {
+    prepare();
+    const fs::path p = write_file("input.capriccio", data);
+    return refusing_cleanly([&] { (void)open_document(p, {.verify = true}); });
+}
+
+bool model(Bytes data) {
+    prepare();
+    const fs::path p = write_file("input.obj", data);
+    return refusing_cleanly([&] { (void)render::load_model(p); });
+}
+
 namespace {
 
 std::vector<std::uint8_t> file_bytes(const fs::path& p) {
@@ -386,6 +400,29 @@ std::vector<std::vector<std::uint8_t>> seeds(std::string_view target) {
         fill.colour.effect = "fog";
         document.apply(fill);
         out.push_back(text_bytes(recipe_json(record_recipe(document))));
+    } else if (target == "document") {
+        // A stroke, a checkpoint and an undone stroke: every part of the format once.
+        Document d(render_sample_scene("boxes", {.width = 24, .height = 16}));
+        Operation stroke;
+        stroke.samples = {{.x = 2, .y = 3}, {.x = 20, .y = 12, .pressure = 0.5f}};
+        stroke.colour.flat = {0.9f, 0.2f, 0.1f, 1};
+        d.apply(stroke);
+        Operation checkpoint;
+        checkpoint.kind = OperationKind::Checkpoint;
+        checkpoint.name = "first";
+        d.apply(checkpoint);
+        d.apply(stroke);
+        d.undo();
+        const fs::path p = scratch() / "seed.capriccio";
+        save_document(d, p);
+        out.push_back(file_bytes(p));
+    } else if (target == "model") {
+        // A unit box with a material, and the project's interior model.
+        out.push_back(text_bytes("mtllib none.mtl\no box\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                 "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nvn 0 0 1\nusemtl Brick\n"
+                                 "f 1 2 3 4\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\n"
+                                 "f 4 1 5 8\n"));
+        out.push_back(file_bytes(fs::path(CAPRICCIO_SOURCE_DIR) / "samples/models/interior.obj"));
     }
     return out;
 }
@@ -398,7 +435,9 @@ std::span<const Target> targets() {
                                      {"blender_sidecar", blender_sidecar},
                                      {"intrinsics", intrinsics_json},
                                      {"palette", palette},
-                                     {"recipe", recipe}};
+                                     {"recipe", recipe},
+                                     {"document", document},
+                                     {"model", model}};
     return all;
 }
 

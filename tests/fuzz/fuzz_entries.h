@@ -48,6 +48,12 @@ bool palette(Bytes data);
 /// The bytes as recipe JSON; a recipe read is written and read back unchanged, then applied to
 /// a small document.
 bool recipe(Bytes data);
+/// The bytes as a document (`input.capriccio`, a zip of EXRs and JSON), opened with its history
+/// replayed and checked against the saved canvas and checkpoints.
+bool document(Bytes data);
+/// The bytes as `input.obj`, read by the model loader (Assimp behind Capriccio's checks of
+/// units, axes, materials and sizes).
+bool model(Bytes data);
 
 struct Target {
     std::string_view name; ///< the target's folder under tests/fuzz/regressions and its binary
