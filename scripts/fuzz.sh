@@ -15,8 +15,13 @@ report="$corpus_root/../fuzz-report.txt"
 mkdir -p "$corpus_root" "$artifacts"
 : > "$report"
 
-# Seeds from the library (EPix files, palettes, recipes, sidecars), once.
-if [ -x "$bin_dir/capriccio_fuzz_seeds" ] && [ ! -e "$corpus_root/.seeded" ]; then
+# Seeds from the library (EPix files, palettes, recipes, sidecars), once, and again when a
+# target is new (its corpus folder is missing).
+unseeded=""
+for fuzzer in "$bin_dir"/*_fuzz; do
+    [ -d "$corpus_root/$(basename "$fuzzer" _fuzz)" ] || unseeded=yes
+done
+if [ -x "$bin_dir/capriccio_fuzz_seeds" ] && { [ ! -e "$corpus_root/.seeded" ] || [ -n "$unseeded" ]; }; then
     "$bin_dir/capriccio_fuzz_seeds" "$corpus_root" && touch "$corpus_root/.seeded"
 fi
 # Seeds from ../shared/data (never copied into the project: they live under build-*).
