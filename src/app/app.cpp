@@ -20,21 +20,6 @@
 namespace capriccio::app {
 namespace {
 
-/// The one line a failure shows, whatever was thrown.
-template <class F>
-std::optional<std::string> error_of(F&& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return std::string(e.what());
-    } catch (const std::bad_alloc&) {
-        return std::string("out of memory");
-    } catch (const std::exception& e) {
-        return std::string("unexpected error: ") + e.what();
-    }
-    return std::nullopt;
-}
-
 Operation release_operation() {
     Operation op;
     op.kind = OperationKind::ReleaseAccumulation;

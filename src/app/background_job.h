@@ -2,7 +2,13 @@
 /// A value computed on another thread while the UI keeps drawing.
 #include <chrono>
 #include <future>
+#include <new>
+#include <optional>
+#include <stdexcept>
+#include <string>
 #include <utility>
+
+#include "capriccio/core/error.h"
 
 namespace capriccio::app {
 
@@ -30,5 +36,20 @@ public:
 private:
     std::future<T> m_future;
 };
+
+/// The one line a failure shows, whatever `f` (typically a job's take()) threw.
+template <class F>
+std::optional<std::string> error_of(F&& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return std::string(e.what());
+    } catch (const std::bad_alloc&) {
+        return std::string("out of memory");
+    } catch (const std::exception& e) {
+        return std::string("unexpected error: ") + e.what();
+    }
+    return std::nullopt;
+}
 
 } // namespace capriccio::app

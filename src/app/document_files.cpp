@@ -305,21 +305,13 @@ void App::start_save(const std::filesystem::path& path) {
 void App::poll_save() {
     if (!m_save_job.ready())
         return;
-    std::string generation, failure;
-    try {
-        generation = m_save_job.take();
-    } catch (const Error& e) {
-        failure = e.what();
-    } catch (const std::bad_alloc&) {
-        failure = "out of memory";
-    } catch (const std::exception& e) {
-        failure = std::string("unexpected error: ") + e.what();
-    }
+    std::string generation;
+    const auto failure = error_of([&] { generation = m_save_job.take(); });
     const std::shared_ptr<Document> saved = std::exchange(m_saving_document, nullptr);
     const std::string name = m_saving_to.filename().string();
-    if (!failure.empty()) {
+    if (failure) {
         m_after_unsaved.reset();
-        show_file_error("Could not save", failure,
+        show_file_error("Could not save", *failure,
                         "Nothing was written over " + name + "; the document keeps its changes.");
         return;
     }
@@ -389,18 +381,8 @@ void App::export_to(const std::filesystem::path& path) {
 void App::poll_export() {
     if (!m_export_job.ready())
         return;
-    std::string failure;
-    try {
-        m_export_job.take();
-    } catch (const Error& e) {
-        failure = e.what();
-    } catch (const std::bad_alloc&) {
-        failure = "out of memory";
-    } catch (const std::exception& e) {
-        failure = std::string("unexpected error: ") + e.what();
-    }
-    if (!failure.empty()) {
-        show_file_error("Could not export", failure, "The document is unchanged.");
+    if (const auto failure = error_of([&] { m_export_job.take(); })) {
+        show_file_error("Could not export", *failure, "The document is unchanged.");
         return;
     }
     set_status(fmt::format("Exported {} in {:.2f} s", m_exporting_to.filename().string(),

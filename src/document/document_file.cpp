@@ -263,9 +263,7 @@ std::unique_ptr<Document> open_document(const std::filesystem::path& path,
             if (!span)
                 return load_epix(scratch / entry);
             io::ExrReader exr(path, span->offset, span->size);
-            if (!exr.number_attribute("epix/version"))
-                throw FormatError(file, "not an EPix file");
-            return io::read_epix_file(exr).epix;
+            return io::read_epix_file(exr).epix; // refuses a file without epix/version
         } catch (const Error& e) {
             const std::string m = e.what();
             const std::size_t colon = m.find(": ");

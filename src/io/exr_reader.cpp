@@ -200,16 +200,14 @@ void ExrReader::read_into(const std::vector<ChannelTarget>& targets) {
         if (chend < 0)
             continue;
         const OIIO::ImageSpec& s = spec(part);
-        if (part < int(m_decoded.size()) && m_decoded[std::size_t(part)]) {
+        // A part decoded already is read from memory; tiled parts (rare in renders) are decoded
+        // whole.
+        const bool in_memory = part < int(m_decoded.size()) && m_decoded[std::size_t(part)];
+        if (in_memory || s.tile_width > 0) {
+            const std::byte* data = decoded(part);
             for (const ChannelTarget& t : targets)
                 if (t.channel.part == part)
-                    scatter(t, m_decoded[std::size_t(part)].get(), 0, s.height, 0, s.nchannels);
-            continue;
-        }
-        if (s.tile_width > 0) { // tiled parts are rare in renders: decoded whole
-            for (const ChannelTarget& t : targets)
-                if (t.channel.part == part)
-                    scatter(t, decoded(part), 0, s.height, 0, s.nchannels);
+                    scatter(t, data, 0, s.height, 0, s.nchannels);
             continue;
         }
         // Bands of 64 rows, a whole number of the compression's blocks (DWAB's hold 256): a
