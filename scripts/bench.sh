@@ -11,7 +11,7 @@ xvfb=(bash scripts/with-xvfb.sh)
 "${xvfb[@]}" "$build/tests/benchmarks/capriccio_bench" \
     --benchmark_filter="${BENCH_FILTER:-.}" --benchmark_min_time="${BENCH_MIN_TIME:-0.2}" \
     --benchmark_out="$out/core.json" --benchmark_out_format=json
-"${xvfb[@]}" "$build/capriccio_app_bench" \
+"${xvfb[@]}" --screen 1920x1080x24 "$build/capriccio_app_bench" \
     --benchmark_out="$out/app.json" --benchmark_out_format=json
 BENCH_MIN_TIME="${BENCH_MIN_TIME:-0.2}" python3 scripts/bench-report.py docs/performance.md docs/performance/scaling.png \
     "$out/core.json" "$out/app.json"

@@ -149,8 +149,6 @@ void App::run_frame(bool capture) {
         update_inspection();
     const bool inspecting = m_ui.view_mode != ViewMode::Colour && m_inspection_shown;
     CanvasTexture& shown = inspecting ? m_inspection_texture : m_canvas_texture;
-    if (m_view.zoom() < 1.0)
-        shown.update_mipmaps();
     m_canvas_view.draw(shown, m_view, window, framebuffer, inspecting);
     m_imgui.end_frame();
     if (capture)

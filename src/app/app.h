@@ -82,6 +82,10 @@ public:
     UiState& ui() noexcept { return m_ui; }
     const ToolController& tools() const noexcept { return m_tools; }
     const CanvasTexture& canvas_texture() const noexcept { return m_canvas_texture; }
+    const CanvasView& canvas_view() const noexcept { return m_canvas_view; }
+    /// Draws the whole canvas again on the next frame instead of what changed (tests compare
+    /// the two).
+    void redraw_canvas() noexcept { m_canvas_view.invalidate(); }
     const CutoutTool& cutout_tool() const noexcept { return m_cutout; }
     const HistoryList& history() const noexcept { return m_history; }
     /// The info bar's text about the pixel under the cursor (empty off the image).

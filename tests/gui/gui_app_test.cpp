@@ -25,6 +25,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -383,6 +384,85 @@ TEST_F(AppTest, AStrokePaintsUnderTheCursorAndUndoRedoRestore) {
     EXPECT_TRUE(near(pixel(shot(), int(mid.x), int(mid.y)), {255, 0, 0}));
     key(GLFW_KEY_Z, kModCtrl);
     EXPECT_EQ(d.canvas(), d.input().colour);
+}
+
+/// The window pixels of `vp` that differ between `a` and `b`, described ("" when none).
+std::string screen_difference(const Screenshot& a, const Screenshot& b, const ScreenRect& vp) {
+    int n = 0;
+    for (int y = int(vp.y); y < int(vp.y + vp.height); ++y)
+        for (int x = int(vp.x); x < int(vp.x + vp.width); ++x)
+            n += std::memcmp(a.at(x, y), b.at(x, y), 3) != 0;
+    return n ? std::to_string(n) + " window pixels differ" : "";
+}
+
+TEST_F(AppTest, ThePartlyRedrawnViewShowsWhatAWholeRedrawShowsAtEveryZoom) {
+    app->ui().brush.colour = {0.1f, 0.5f, 1};
+    app->ui().brush.brush.radius = 5;
+    key(GLFW_KEY_B, 0);
+    const ScreenRect vp = app->view().viewport();
+    const double viewport_px = vp.width * vp.height;
+    // Fitted, reduced (from the mipmaps) and enlarged (nearest).
+    for (const double steps : {0.0, -6.0, 5.0}) {
+        SCOPED_TRACE("zoom steps " + std::to_string(steps));
+        key(GLFW_KEY_0, kModCtrl);
+        move(vp.centre());
+        on_scroll(window, 0, steps);
+        app->frame();
+        app->frame();
+        const std::uint64_t drawn = app->canvas_view().drawn_pixels();
+        drag(GLFW_MOUSE_BUTTON_LEFT, vp.centre() - glm::dvec2(120, 40),
+             vp.centre() + glm::dvec2(90, 60), 16);
+        // The 18 frames of the stroke redrew the tiles of their dabs: less than a quarter of
+        // the view each, where drawing it all would redraw all of it each frame.
+        const double redrawn = double(app->canvas_view().drawn_pixels() - drawn);
+        EXPECT_GT(redrawn, 0.0);
+        EXPECT_LT(redrawn, 18 * viewport_px / 4);
+        const Screenshot cached = shot();
+        app->redraw_canvas();
+        const Screenshot whole = shot();
+        EXPECT_EQ(screen_difference(cached, whole, vp), "");
+        if (steps > 0) {
+            ASSERT_GT(app->view().zoom(), 1.0);
+            expect_framebuffer_shows_canvas(whole, 7);
+        }
+    }
+    key(GLFW_KEY_Z, kModCtrl);
+    key(GLFW_KEY_Z, kModCtrl);
+    key(GLFW_KEY_Z, kModCtrl);
+    EXPECT_EQ(app->document()->canvas(), app->document()->input().colour);
+}
+
+TEST_F(AppTest, TheMipmapsOfTheCanvasFollowEachStroke) {
+    app->ui().brush.colour = {1, 0.8f, 0};
+    app->ui().brush.brush.radius = 9;
+    key(GLFW_KEY_B, 0);
+    const ScreenRect vp = app->view().viewport();
+    move(vp.centre());
+    on_scroll(window, 0, -5);
+    app->frame();
+    drag(GLFW_MOUSE_BUTTON_LEFT, vp.centre() - glm::dvec2(60, 20),
+         vp.centre() + glm::dvec2(70, 30));
+    // Each level must be the 2 × 2 mean of the one below it, from the canvas up.
+    Plane<Rgba> below = app->document()->canvas();
+    const CanvasTexture& texture = app->canvas_texture();
+    glBindTexture(GL_TEXTURE_2D, texture.id());
+    for (int level = 1; level <= 4; ++level) {
+        Plane<Rgba> expected(std::max(1, below.width() / 2), std::max(1, below.height() / 2));
+        for (int y = 0; y < expected.height(); ++y)
+            for (int x = 0; x < expected.width(); ++x) {
+                const Rgba a = below.at(2 * x, 2 * y), b = below.at(2 * x + 1, 2 * y);
+                const Rgba c = below.at(2 * x, 2 * y + 1), d = below.at(2 * x + 1, 2 * y + 1);
+                expected.at(x,
+                            y) = {0.25f * (a.r + b.r + c.r + d.r), 0.25f * (a.g + b.g + c.g + d.g),
+                                  0.25f * (a.b + b.b + c.b + d.b), 0.25f * (a.a + b.a + c.a + d.a)};
+            }
+        Plane<Rgba> shown(expected.width(), expected.height());
+        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        glGetTexImage(GL_TEXTURE_2D, level, GL_RGBA, GL_FLOAT, shown.data());
+        EXPECT_EQ(difference(shown, expected), "") << "level " << level;
+        below = std::move(expected);
+    }
+    key(GLFW_KEY_Z, kModCtrl);
 }
 
 TEST_F(AppTest, TheEraserBringsBackTheInput) {

@@ -1,6 +1,6 @@
-// The application's frame time while painting: a real window (under xvfb-run with Mesa's
-// software OpenGL in `make bench`), a 1920 × 1080 or 3840 × 2160 document fitted to it, and a
-// long stroke fed one cursor sample per frame through the same GLFW callbacks as a mouse. Each
+// The application's frame time while painting: a real 1920 × 1080 window (under xvfb-run with
+// Mesa's software OpenGL in `make bench`), a 1920 × 1080 or 3840 × 2160 document fitted to it, and
+// a long stroke fed one cursor sample per frame through the same GLFW callbacks as a mouse. Each
 // iteration is one frame (input, painting the new dabs, upload, UI, draw). Idle frames are the
 // comparison: what drawing the window costs with nothing painted.
 #include "app.h"
@@ -25,34 +25,53 @@ using namespace capriccio::app;
 
 namespace {
 
-/// The app on the `city` sample at `width × height`, saved to a scratch file and opened.
-std::unique_ptr<App> open_app(benchmark::State& state, int width, int height) {
-    const auto file = std::filesystem::temp_directory_path() /
-                      ("capriccio-app-bench-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(width) + ".epix.exr");
-    save_epix(render_sample_scene("city", {.width = width, .height = height}), file);
-    std::unique_ptr<App> app;
-    try {
-        app = std::make_unique<App>(AppOptions{.file = file, .vsync = false});
-    } catch (const Error& e) {
-        state.SkipWithError((std::string("no window (run under xvfb-run): ") + e.what()).c_str());
-        return nullptr;
+/// The app on the `city` sample at `width × height`, saved to a scratch folder of its own and
+/// opened. The folder (with the autosave journal the app keeps beside the file) goes with it:
+/// a journal left from an earlier run would greet the next app with the recovery question.
+class BenchApp {
+public:
+    BenchApp(benchmark::State& state, int width, int height)
+        : m_dir(std::filesystem::temp_directory_path() /
+                ("capriccio-app-bench-" + std::to_string(::getpid()) + "-" +
+                 std::to_string(++s_count))) {
+        std::filesystem::create_directories(m_dir);
+        const auto file = m_dir / "city.epix.exr";
+        save_epix(render_sample_scene("city", {.width = width, .height = height}), file);
+        try {
+            m_app = std::make_unique<App>(
+                AppOptions{.file = file, .width = 1920, .height = 1080, .vsync = false});
+        } catch (const Error& e) {
+            state.SkipWithError(
+                (std::string("no window (run under xvfb-run): ") + e.what()).c_str());
+            return;
+        }
+        // Opening and deriving the geometry of 4K take seconds on a loaded machine.
+        if (!m_app->run_until_idle(100000) || !m_app->document()) {
+            state.SkipWithError("the document did not open");
+            m_app.reset();
+        }
     }
-    // Opening and deriving the geometry of 4K take seconds on a loaded machine.
-    const bool opened = app->run_until_idle(100000) && app->document();
-    std::filesystem::remove(file);
-    if (!opened) {
-        state.SkipWithError("the document did not open");
-        return nullptr;
+    ~BenchApp() {
+        m_app.reset();
+        std::error_code ec;
+        std::filesystem::remove_all(m_dir, ec);
     }
-    return app;
-}
+    BenchApp(const BenchApp&) = delete;
+    BenchApp& operator=(const BenchApp&) = delete;
+    App* get() const noexcept { return m_app.get(); }
+
+private:
+    static inline int s_count = 0;
+    std::filesystem::path m_dir;
+    std::unique_ptr<App> m_app;
+};
 
 /// Times each frame; counters: the median and 95th percentile frame, in milliseconds.
 template <class Step>
 void time_frames(benchmark::State& state, App& app, Step&& step) {
     std::vector<double> ms;
     int i = 0;
+    const std::uint64_t drawn = app.canvas_view().drawn_pixels();
     for (auto _ : state) {
         step(i++);
         const auto t0 = std::chrono::steady_clock::now();
@@ -65,10 +84,14 @@ void time_frames(benchmark::State& state, App& app, Step&& step) {
     std::sort(ms.begin(), ms.end());
     state.counters["median_ms"] = ms[ms.size() / 2];
     state.counters["p95_ms"] = ms[ms.size() * 95 / 100];
+    // Canvas pixels filtered from the texture per frame (the rest comes from the view cache).
+    state.counters["redrawn_px"] = double(app.canvas_view().drawn_pixels() - drawn) /
+                                   double(std::max<std::size_t>(ms.size(), 1));
 }
 
 void BM_AppFramePainting(benchmark::State& state) {
-    auto app = open_app(state, int(state.range(0)), int(state.range(1)));
+    const BenchApp bench(state, int(state.range(0)), int(state.range(1)));
+    App* app = bench.get();
     if (!app)
         return;
     GLFWwindow* window = app->window_handle();
@@ -95,7 +118,8 @@ BENCHMARK(BM_AppFramePainting)
     ->Unit(benchmark::kMillisecond);
 
 void BM_AppFrameIdle(benchmark::State& state) {
-    auto app = open_app(state, int(state.range(0)), int(state.range(1)));
+    const BenchApp bench(state, int(state.range(0)), int(state.range(1)));
+    App* app = bench.get();
     if (!app)
         return;
     time_frames(state, *app, [](int) {});
