@@ -19,9 +19,9 @@ namespace capriccio::app {
 /// A stroke in progress is the document's pending operation: once per frame (`flush`) the samples
 /// received since the last frame extend it, which paints only their new dabs, so a frame costs
 /// the same at the end of a long stroke as at its start; ending the stroke commits it as one
-/// history entry. (The z-buffer brush's DepthStroke is re-applied whole each frame instead:
-/// undo the partial stroke, apply the longer one.) Every change is reported as rectangles of the
-/// canvas, so that only those tiles are uploaded.
+/// history entry. The z-buffer brush's DepthStroke grows the same way (the pixels near the new
+/// samples); its geometry is derived again once, when it ends. Every change is reported as
+/// rectangles of the canvas, so that only those tiles are uploaded.
 class DocumentPainter final : public StrokeSink {
 public:
     /// `brush` must outlive the painter; it is read when a stroke is applied.
@@ -59,7 +59,6 @@ public:
     std::optional<std::string> take_error();
 
 private:
-    void reapply();
     void extend();
     void note_changed(const Rect& rect);
     void note_changed(const std::vector<Rect>& rects);
@@ -67,16 +66,15 @@ private:
     const BrushState& m_brush;
     Document* m_document = nullptr;
     bool m_stroking = false;
-    bool m_live = false;    ///< the stroke is the document's pending operation (not a DepthStroke)
     bool m_applied = false; ///< the partial stroke is in the document
     bool m_pending = false; ///< samples arrived since it was applied
     std::vector<paint::StrokeSample> m_samples;
     BrushState m_stroke_brush; ///< the brush when the stroke began: it stays for the stroke
     std::uint64_t m_seed = 0;
     std::uint64_t m_revision = 0;
-    /// Samples the document has (live), or whose dabs the last reapply already reported (the
-    /// next one reports only the pixels of newer dabs).
+    /// Samples the document has.
     std::size_t m_reported = 0;
+    Rect m_stroke_changed; ///< what the stroke in progress changed, all of it
     Rect m_changed;
     std::vector<Rect> m_changed_rects;
     std::optional<std::string> m_error;

@@ -6,6 +6,7 @@
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/paint/canvas_surface.h"
 #include "capriccio/paint/colour_source.h"
+#include "model_painting.h"
 
 #include <algorithm>
 #include <atomic>
@@ -397,6 +398,9 @@ std::vector<Rect> Document::written_rects(const Entry& entry) const {
     return rects;
 }
 
+Document::Pending::Pending() = default;
+Document::Pending::~Pending() = default;
+
 std::vector<Rect> Document::begin(const Operation& op) {
     if (m_pending)
         commit();
@@ -408,6 +412,12 @@ std::vector<Rect> Document::begin(const Operation& op) {
         pending->live = start_painting(pending->entry.op, true);
         paint_samples(*pending->live, op.samples);
         written = pending->live->marks.take();
+    } else if (op.kind == OperationKind::DepthStroke) {
+        // Written a piece at a time; the geometry is derived again once, when it is committed.
+        pending->live_model = start_model(pending->entry.op);
+        const Rect r = write_model(*pending->live_model, pending->entry.op, op.samples);
+        if (!r.empty())
+            written.push_back(r);
     } else {
         run(pending->entry.op, pending->entry);
         written = written_rects(pending->entry);
@@ -417,10 +427,20 @@ std::vector<Rect> Document::begin(const Operation& op) {
 }
 
 std::vector<Rect> Document::extend_stroke(std::span<const paint::StrokeSample> samples) {
-    if (!m_pending || !m_pending->live)
+    if (!m_pending || (!m_pending->live && !m_pending->live_model))
         throw ParameterError("no stroke is under way to extend");
-    Painting& p = *m_pending->live;
     std::vector<paint::StrokeSample>& all = m_pending->entry.op.samples;
+    if (m_pending->live_model) {
+        if (samples.empty())
+            return {};
+        // The new segments start at the last sample painted.
+        std::vector<paint::StrokeSample> piece{all.back()};
+        piece.insert(piece.end(), samples.begin(), samples.end());
+        const Rect r = write_model(*m_pending->live_model, m_pending->entry.op, piece);
+        all.insert(all.end(), samples.begin(), samples.end());
+        return r.empty() ? std::vector<Rect>{} : std::vector<Rect>{r};
+    }
+    Painting& p = *m_pending->live;
     all.insert(all.end(), samples.begin(), samples.end());
     paint_samples(p, samples);
     return p.marks.take();
@@ -434,6 +454,10 @@ void Document::commit() {
         finish_painting(*pending->live, pending->entry);
         pending->live.reset();
     }
+    if (pending->live_model) {
+        finish_model(*pending->live_model, pending->entry, true);
+        pending->live_model.reset();
+    }
     discard_redo();
     push_entry(std::move(pending->entry));
 }
@@ -446,6 +470,10 @@ std::vector<Rect> Document::cancel() {
     if (pending->live) {
         finish_painting(*pending->live, entry); // zeroes the scratch alpha it wrote
         pending->live.reset();
+    }
+    if (pending->live_model) { // its geometry was never derived: there is nothing to undo there
+        finish_model(*pending->live_model, entry, false);
+        pending->live_model.reset();
     }
     std::vector<Rect> written = written_rects(entry);
     swap_entry(entry); // as undo does: every byte as it was

@@ -118,35 +118,46 @@ WorldPlane depth_stroke_plane(const ModelView& target, const DepthStrokeSpec& sp
     return {normal, glm::dot(normal, a)};
 }
 
-Rect depth_stroke(ModelTarget& target, const EPix& input, const DepthStrokeSpec& spec,
-                  std::span<const paint::StrokeSample> samples, std::uint32_t material_id) {
+DepthStrokeFill resolve_depth_stroke(const ModelTarget& target, const EPix& input,
+                                     const DepthStrokeSpec& spec,
+                                     std::span<const paint::StrokeSample> samples,
+                                     std::uint32_t material_id) {
     if (samples.empty())
         throw ParameterError("z-buffer brush: the stroke has no samples");
     if (!(spec.radius > 0 && std::isfinite(spec.radius)))
         throw ParameterError(
             fmt::format("z-buffer brush: radius must be positive, not {}", spec.radius));
+    if (!std::isfinite(samples.front().x) || !std::isfinite(samples.front().y))
+        throw ParameterError("z-buffer brush: a stroke sample is not finite");
+    DepthStrokeFill fill;
+    fill.demolish = spec.mode == DepthBrushMode::Background;
+    fill.material = material_id;
+    if (!fill.demolish) {
+        fill.plane = depth_stroke_plane(target.view(), spec, samples);
+        if (fill.material == 0 && spec.mode == DepthBrushMode::ExtendPlane)
+            fill.material = target.material.at(int(std::floor(samples.front().x)),
+                                               int(std::floor(samples.front().y)));
+    }
+    if (fill.demolish && spec.exposed == ExposedColour::Background)
+        fill.sky = background_colours(input);
+    return fill;
+}
+
+Rect depth_stroke_piece(ModelTarget& target, const DepthStrokeSpec& spec,
+                        const DepthStrokeFill& fill, std::span<const paint::StrokeSample> samples) {
+    if (samples.empty())
+        throw ParameterError("z-buffer brush: the stroke has no samples");
     for (const paint::StrokeSample& s : samples)
         if (!std::isfinite(s.x) || !std::isfinite(s.y))
             throw ParameterError("z-buffer brush: a stroke sample is not finite");
-    const bool demolish = spec.mode == DepthBrushMode::Background;
-    WorldPlane plane;
-    std::uint32_t material = material_id;
-    if (!demolish) {
-        plane = depth_stroke_plane(target.view(), spec, samples);
-        if (material == 0 && spec.mode == DepthBrushMode::ExtendPlane)
-            material = target.material.at(int(std::floor(samples.front().x)),
-                                          int(std::floor(samples.front().y)));
-    }
-    const std::vector<Rgba> sky = demolish && spec.exposed == ExposedColour::Background
-                                      ? background_colours(input)
-                                      : std::vector<Rgba>{};
-
+    const bool demolish = fill.demolish;
     const double r = spec.radius;
     Rect bounds{};
     for (const paint::StrokeSample& s : samples)
         bounds = bounds.united({int(std::floor(s.x - r)), int(std::floor(s.y - r)),
                                 int(std::ceil(s.x + r)) + 1, int(std::ceil(s.y + r)) + 1});
     bounds = bounds.intersected(Rect::of_size(target.depth.width(), target.depth.height()));
+    const WorldPlane& plane = fill.plane;
     const glm::vec3 normal{float(plane.normal.x), float(plane.normal.y), float(plane.normal.z)};
     const glm::vec3 none{0, 0, 0};
     constexpr float inf = std::numeric_limits<float>::infinity();
@@ -180,15 +191,21 @@ Rect depth_stroke(ModelTarget& target, const EPix& input, const DepthStrokeSpec&
             if (std::isnan(z))
                 continue;
             target.depth.at(x, y) = z;
-            target.material.at(x, y) = demolish ? 0u : material;
+            target.material.at(x, y) = demolish ? 0u : fill.material;
             if (target.normal)
                 target.normal->at(x, y) = demolish ? none : normal;
-            if (!sky.empty())
-                target.canvas.at(x, y) = sky[std::size_t(y)];
+            if (!fill.sky.empty())
+                target.canvas.at(x, y) = fill.sky[std::size_t(y)];
         }
         changed = changed.united({first, y, last + 1, y + 1});
     }
     return changed;
+}
+
+Rect depth_stroke(ModelTarget& target, const EPix& input, const DepthStrokeSpec& spec,
+                  std::span<const paint::StrokeSample> samples, std::uint32_t material_id) {
+    const DepthStrokeFill fill = resolve_depth_stroke(target, input, spec, samples, material_id);
+    return depth_stroke_piece(target, spec, fill, samples);
 }
 
 } // namespace capriccio::model

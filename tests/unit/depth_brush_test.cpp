@@ -188,3 +188,79 @@ TEST(DepthBrush, BadStrokesAreRefusedWithoutATrace) {
     EXPECT_FALSE(doc->can_undo());
     EXPECT_EQ(doc->materials(), doc->input().materials);
 }
+
+TEST(DepthBrush, AStrokeGrownPieceByPieceEqualsTheStrokeAppliedAtOnce) {
+    // A wavy stroke over the city, each mode: begun with two samples and extended a few at a
+    // time (as the app does each frame), then committed; against apply with every sample.
+    std::vector<paint::StrokeSample> samples;
+    for (int i = 0; i < 40; ++i)
+        samples.push_back(
+            {.x = 60.0f + 5.0f * float(i), .y = 110.0f + 18.0f * std::sin(float(i) * 0.4f)});
+    for (const auto mode :
+         {model::DepthBrushMode::ExtendPlane, model::DepthBrushMode::Background}) {
+        SCOPED_TRACE(int(mode));
+        const Operation op = depth_stroke(mode, samples, 7);
+        auto once = sample_document("city", 320, 200);
+        once->apply(op);
+        auto grown = sample_document("city", 320, 200);
+        const Plane<float> depth = grown->depth();
+        const Plane<Rgba> canvas = grown->canvas();
+        const Geometry geometry = *grown->geometry();
+        Operation first = op;
+        first.samples.assign(samples.begin(), samples.begin() + 2);
+        Rect reported;
+        for (const Rect& r : grown->begin(first))
+            reported = reported.united(r);
+        for (std::size_t i = 2; i < samples.size(); i += 3) {
+            const std::size_t n = std::min<std::size_t>(3, samples.size() - i);
+            for (const Rect& r : grown->extend_stroke(std::span(samples).subspan(i, n)))
+                reported = reported.united(r);
+        }
+        // While it grows, the geometry is the one it began on.
+        EXPECT_TRUE(*grown->geometry() == geometry);
+        grown->commit();
+        EXPECT_EQ(grown->operations().size(), 1u);
+        EXPECT_EQ(grown->operations().back(), op);
+        EXPECT_EQ(grown->depth(), once->depth());
+        EXPECT_EQ(grown->material(), once->material());
+        EXPECT_EQ(grown->canvas(), once->canvas());
+        EXPECT_EQ(grown->materials(), once->materials());
+        EXPECT_TRUE(*grown->geometry() == *once->geometry());
+        // Derived again only where the stroke wrote, it equals a derivation from scratch.
+        EXPECT_TRUE(*grown->geometry() ==
+                    derive_geometry(grown->model_epix(), grown->geometry()->options));
+        EXPECT_NE(grown->depth(), depth);
+        // Every pixel that changed was reported.
+        for (int y = 0; y < depth.height(); ++y)
+            for (int x = 0; x < depth.width(); ++x)
+                if (!reported.contains(x, y)) {
+                    const float a = grown->depth().at(x, y), b = depth.at(x, y);
+                    ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << x << "," << y;
+                }
+        ASSERT_TRUE(grown->undo());
+        EXPECT_EQ(grown->depth(), depth);
+        EXPECT_EQ(grown->canvas(), canvas);
+        EXPECT_TRUE(*grown->geometry() == geometry);
+    }
+}
+
+TEST(DepthBrush, ACancelledStrokeInProgressLeavesNoTrace) {
+    auto doc = sample_document("city", 320, 200);
+    const Plane<float> depth = doc->depth();
+    const Plane<std::uint32_t> material = doc->material();
+    const auto materials = doc->materials();
+    const Geometry geometry = *doc->geometry();
+    Operation op = depth_stroke(model::DepthBrushMode::NewPlane, {{.x = 100, .y = 120}}, 9);
+    op.depth_stroke.plane_points = {{60, 150}, {250, 160}};
+    doc->begin(op);
+    const std::vector<paint::StrokeSample> more{{.x = 140, .y = 125}, {.x = 200, .y = 130}};
+    doc->extend_stroke(more);
+    EXPECT_NE(doc->depth(), depth);
+    EXPECT_NE(doc->materials(), materials); // "New plane" was added
+    doc->cancel();
+    EXPECT_EQ(doc->depth(), depth);
+    EXPECT_EQ(doc->material(), material);
+    EXPECT_EQ(doc->materials(), materials);
+    EXPECT_TRUE(*doc->geometry() == geometry);
+    EXPECT_FALSE(doc->can_undo());
+}

@@ -150,10 +150,14 @@ private:
         std::optional<std::pair<IdTable, std::shared_ptr<const Geometry>>> model_other;
         std::size_t bytes = 0;
     };
-    struct Painting; ///< a stroke or fill under way: its colour, surface and undo tiles
+    struct Painting;      ///< a stroke or fill under way: its colour, surface and undo tiles
+    struct ModelPainting; ///< a modelling operation under way (model_painting.h)
     struct Pending {
+        Pending();
+        ~Pending();
         Entry entry;
         std::unique_ptr<Painting> live; ///< a stroke still growing; null once the entry is whole
+        std::unique_ptr<ModelPainting> live_model; ///< a z-buffer stroke still growing
     };
     void run(const Operation& op, Entry& entry);
     std::unique_ptr<paint::ColourSource> colour_of(const Operation& op);
@@ -164,7 +168,15 @@ private:
     void push_entry(Entry entry);
     void recycle(TileSnapshot& tiles);
     std::vector<Rect> written_rects(const Entry& entry) const;
-    void run_model(const Operation& op, Entry& entry); ///< document_model.cpp
+    // Modelling operations (document_model.cpp): checked and resolved (throwing before anything
+    // is written), written whole or a piece of a z-buffer stroke at a time, then finished into
+    // the entry, with the geometry derived again where they wrote (unless cancelled).
+    void run_model(const Operation& op, Entry& entry);
+    std::unique_ptr<ModelPainting> start_model(const Operation& op);
+    Rect write_model(ModelPainting& painting, const Operation& op,
+                     std::span<const paint::StrokeSample> samples);
+    void finish_model(ModelPainting& painting, Entry& entry, bool derive_geometry);
+    model::ModelTarget model_target(paint::WriteObserver* observer);
     void adopt_geometry(std::shared_ptr<const Geometry> geometry);
     void swap_entry(Entry& entry);
     std::vector<PlaneBytes> planes_of(const std::vector<int>& ids);

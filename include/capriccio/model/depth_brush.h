@@ -47,10 +47,33 @@ std::string depth_stroke_material(const DepthStrokeSpec& spec);
 WorldPlane depth_stroke_plane(const ModelView& target, const DepthStrokeSpec& spec,
                               std::span<const paint::StrokeSample> samples);
 
-/// Applies the stroke along `samples` (image pixels): depth, normal and material (`material_id`;
-/// 0 takes the material under the first pixel for ExtendPlane). `input` gives the background
-/// colour for ExposedColour::Background. Returns the rectangle changed. Throws ParameterError
-/// (before writing) for a bad spec or no samples.
+/// What a depth stroke writes into every pixel it covers, resolved from its first sample before
+/// any pixel changes. Coverage is a union of segments and a covered pixel receives the same
+/// values whichever segment covers it, so a stroke applied a piece at a time as its samples
+/// arrive (the app's z-buffer brush) writes what the whole stroke writes at once.
+struct DepthStrokeFill {
+    bool demolish = false;
+    WorldPlane plane;
+    std::uint32_t material = 0;
+    std::vector<Rgba> sky; ///< per row, the colour of exposed background; empty: kept
+};
+
+/// Resolves the stroke along `samples` (only its first sample is read): the plane, the material
+/// (`material_id`; 0 takes the material under the first pixel for ExtendPlane) and, for
+/// ExposedColour::Background, the input's background colours. Throws ParameterError (before
+/// anything is written) for a bad spec or no samples.
+DepthStrokeFill resolve_depth_stroke(const ModelTarget& target, const EPix& input,
+                                     const DepthStrokeSpec& spec,
+                                     std::span<const paint::StrokeSample> samples,
+                                     std::uint32_t material_id);
+
+/// Writes `fill` into the pixels within the spec's radius of the polyline `samples` (image
+/// pixels; one sample is a dot): depth, normal, material and the exposed colour. Returns the
+/// rectangle changed. Throws ParameterError (before writing) for no samples or one not finite.
+Rect depth_stroke_piece(ModelTarget& target, const DepthStrokeSpec& spec,
+                        const DepthStrokeFill& fill, std::span<const paint::StrokeSample> samples);
+
+/// The whole stroke along `samples` at once: resolve_depth_stroke, then depth_stroke_piece.
 Rect depth_stroke(ModelTarget& target, const EPix& input, const DepthStrokeSpec& spec,
                   std::span<const paint::StrokeSample> samples, std::uint32_t material_id);
 

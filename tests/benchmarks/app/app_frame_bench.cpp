@@ -89,14 +89,16 @@ void time_frames(benchmark::State& state, App& app, Step&& step) {
                                    double(std::max<std::size_t>(ms.size(), 1));
 }
 
-void BM_AppFramePainting(benchmark::State& state) {
+/// A stroke of `tool` back and forth across the middle of the canvas, 4 screen pixels a frame.
+void paint_frames(benchmark::State& state, Tool tool) {
     const BenchApp bench(state, int(state.range(0)), int(state.range(1)));
     App* app = bench.get();
     if (!app)
         return;
     GLFWwindow* window = app->window_handle();
+    app->ui().brush.tool = tool;
     app->ui().brush.brush.radius = 24;
-    // Back and forth across the middle of the canvas, 4 screen pixels a frame.
+    app->ui().brush.depth.radius = 24;
     const double x0 = 420, x1 = 1180, y = 420;
     on_cursor_pos(window, x0, y);
     app->frame();
@@ -106,12 +108,30 @@ void BM_AppFramePainting(benchmark::State& state) {
         on_cursor_pos(window, t < x1 - x0 ? x0 + t : x1 - (t - (x1 - x0)),
                       y + 30 * std::sin(i * 0.05));
     });
+    // The frame that ends the stroke commits it (a z-buffer stroke derives its geometry then).
     on_mouse_button(window, GLFW_MOUSE_BUTTON_LEFT, GLFW_RELEASE, 0);
+    const auto t0 = std::chrono::steady_clock::now();
     app->frame();
+    state.counters["release_ms"] =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     state.SetLabel("one cursor sample per frame, brush radius 24 screen px");
+}
+
+void BM_AppFramePainting(benchmark::State& state) {
+    paint_frames(state, Tool::Brush);
 }
 BENCHMARK(BM_AppFramePainting)
     ->Args({1920, 1080})
+    ->Args({3840, 2160})
+    ->Iterations(300)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+/// The z-buffer brush: its stroke changes the depth (and the geometry derived from it).
+void BM_AppFrameDepthBrush(benchmark::State& state) {
+    paint_frames(state, Tool::DepthBrush);
+}
+BENCHMARK(BM_AppFrameDepthBrush)
     ->Args({3840, 2160})
     ->Iterations(300)
     ->UseManualTime()
