@@ -22,6 +22,9 @@ def load_rows(paths):
         with open(path) as f:
             data = json.load(f)
         context = context or data.get("context", {})
+        # Each suite's own date: a report can be rewritten after one suite ran again.
+        context.setdefault("dates", []).append(
+            f"{data.get('context', {}).get('date', 'unknown')} ({os.path.basename(path)})")
         for b in data.get("benchmarks", []):
             if b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
                 continue
@@ -95,6 +98,7 @@ TARGETS = [
     (5, "z-buffer edges ÷ OpenCV Sobel dx+dy (one thread)", ("ratio", "BM_OursEdgesEffect/1", "BM_OpenCVSobelDxDy/1"), "<=", 1.0, "×"),
     (7, "open a 3840×2160 document ÷ OIIO reading its pixels", ("ratio", "BM_OpenDocument4K", "BM_OiioReadSamePixels4K"), "<=", 1.5, "×"),
     (8, "app frame while painting 3840×2160 (median)", ("median", "BM_AppFramePainting/3840/2160"), "<=", 16, "ms"),
+    (8, "app frame while painting depth (z-buffer brush) 3840×2160 (median)", ("median", "BM_AppFrameDepthBrush/3840/2160"), "<=", 16, "ms"),
     (10, "Sponza 1920×1080 with shadows", ("s", "BM_RenderSponza/1920/1080/1"), "<=", 3, "s"),
 ]
 
@@ -215,7 +219,7 @@ def main():
           "Written by `make bench` (scripts/bench-report.py) from the Google Benchmark suite in",
           "`tests/benchmarks/`; do not edit by hand. Every peer ran in the same process, on the same",
           "data, in the same loop as our operation, so both saw the same load.", "",
-          f"- Date: {context.get('date', 'unknown')}",
+          f"- Date: {', '.join(context.get('dates', [context.get('date', 'unknown')]))}",
           f"- Machine: {machine(context)}",
           f"- Benchmark library build: {context.get('library_build_type', '?')} "
           "(Debian's libbenchmark; our code is built RelWithDebInfo, -O2)",
