@@ -1,15 +1,11 @@
 #include "document_painter.h"
 
 #include "capriccio/core/error.h"
-#include "capriccio/paint/dab_footprint.h"
 
-#include <algorithm>
-#include <cmath>
 #include <span>
 #include <utility>
 
 namespace capriccio::app {
-namespace {} // namespace
 
 void DocumentPainter::set_document(Document* document) {
     if (document != m_document) {
