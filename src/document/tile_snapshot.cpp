@@ -1,10 +1,19 @@
 #include "capriccio/document/tile_snapshot.h"
 
+#include "capriccio/core/parallel_for.h"
+
 #include <algorithm>
 #include <cassert>
 #include <cstring>
 
 namespace capriccio {
+namespace {
+
+/// Fewer tiles than this per thread are swapped on one: starting a thread costs about as much
+/// as swapping a few dozen tiles.
+constexpr int kMinTilesPerThread = 32;
+
+} // namespace
 
 void copy_tile(std::span<const PlaneBytes> planes, const Rect& rect, std::byte* buffer,
                bool swap) noexcept {
@@ -35,13 +44,20 @@ void TileSnapshot::swap_with(std::span<const PlaneBytes> planes) noexcept {
         return;
     const int w = planes.front().width, h = planes.front().height;
     const int tiles_x = (w + kTileSize - 1) / kTileSize;
-    for (std::size_t i = 0; i < tiles.size(); ++i) {
-        const int tx = tiles[i] % tiles_x, ty = tiles[i] / tiles_x;
-        const Rect r =
-            Rect{tx * kTileSize, ty * kTileSize, (tx + 1) * kTileSize, (ty + 1) * kTileSize}
-                .intersected({0, 0, w, h});
-        copy_tile(planes, r, data[i].data(), true);
-    }
+    // The tiles are disjoint, so bands of them swap on threads of their own: an undo is a
+    // memory-bound copy both ways, which one core does not carry at full speed here.
+    parallel_for(
+        0, int(tiles.size()),
+        [&](int i0, int i1) {
+            for (std::size_t i = std::size_t(i0); i < std::size_t(i1); ++i) {
+                const int tx = tiles[i] % tiles_x, ty = tiles[i] / tiles_x;
+                const Rect r =
+                    Rect{tx * kTileSize, ty * kTileSize, (tx + 1) * kTileSize, (ty + 1) * kTileSize}
+                        .intersected({0, 0, w, h});
+                copy_tile(planes, r, data[i].data(), true);
+            }
+        },
+        0, kMinTilesPerThread);
 }
 
 TileRecorder::TileRecorder(std::vector<PlaneBytes> planes, std::vector<int> plane_ids,
