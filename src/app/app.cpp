@@ -139,9 +139,6 @@ void App::run_frame(bool capture) {
             changed = changed.united(r);
             m_canvas_texture.mark_dirty(r);
         }
-        // A modelling operation changes depth and materials too: inspection views are remade.
-        if (!changed.empty() && !m_painter.stroking())
-            m_inspection_shown.reset();
         m_canvas_texture.mark_dirty(update_cutout_preview(changed));
         m_canvas_texture.upload(m_cutout.active() ? m_cutout.preview() : m_document->canvas());
     }
@@ -386,7 +383,10 @@ void App::update_pixel_text() {
 
 void App::update_inspection() {
     const ViewMode mode = m_ui.view_mode;
-    if (mode == ViewMode::Colour || !m_document || m_inspection_shown == mode)
+    // A step of the history (a modelling operation changes depth, materials and geometry; undo
+    // takes one back) remakes the view.
+    if (mode == ViewMode::Colour || !m_document ||
+        (m_inspection_shown == mode && m_inspection_revision == m_painter.revision()))
         return;
     if (needs_geometry(mode) && !m_document->geometry()) {
         m_inspection_shown.reset();
@@ -401,6 +401,7 @@ void App::update_inspection() {
         m_inspection_texture.mark_all_dirty();
         m_inspection_texture.upload(image);
         m_inspection_shown = mode;
+        m_inspection_revision = m_painter.revision();
     });
     if (failure) {
         set_status(*failure, true);

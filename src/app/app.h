@@ -189,6 +189,7 @@ private:
     CanvasTexture m_canvas_texture;
     CanvasTexture m_inspection_texture;
     std::optional<ViewMode> m_inspection_shown; ///< what m_inspection_texture holds
+    std::uint64_t m_inspection_revision = 0;    ///< the painter's revision it was made at
 
     UiState m_ui;
     ViewTransform m_view;

@@ -38,7 +38,6 @@ void DocumentPainter::begin_stroke(const paint::StrokeSample& first) {
     m_samples = {first};
     m_reported = 0;
     m_stroke_brush = m_brush;
-    m_stroke_changed = {};
     ++m_seed;
 }
 
@@ -53,17 +52,12 @@ void DocumentPainter::end_stroke() {
     if (!m_stroking)
         return;
     flush();
-    const bool committed = m_applied;
     if (m_applied) {
         m_document->commit();
         ++m_revision;
     }
     m_stroking = m_applied = m_pending = false;
     m_samples.clear();
-    // A z-buffer stroke's geometry (plane ids and all) is derived again as it is committed:
-    // what it changed is reported once more, now that the stroke is over.
-    if (committed && m_stroke_brush.tool == Tool::DepthBrush)
-        note_changed(m_stroke_changed);
 }
 
 void DocumentPainter::cancel_stroke() {
@@ -78,10 +72,6 @@ void DocumentPainter::cancel_stroke() {
 void DocumentPainter::flush() {
     if (!m_stroking || !m_pending)
         return;
-    extend();
-}
-
-void DocumentPainter::extend() {
     m_pending = false;
     try {
         if (!m_applied) {
@@ -102,8 +92,6 @@ void DocumentPainter::extend() {
 void DocumentPainter::note_changed(const Rect& rect) {
     if (rect.empty())
         return;
-    if (m_stroking)
-        m_stroke_changed = m_stroke_changed.united(rect);
     m_changed = m_changed.united(rect);
     m_changed_rects.push_back(rect);
 }

@@ -59,7 +59,6 @@ public:
     std::optional<std::string> take_error();
 
 private:
-    void extend();
     void note_changed(const Rect& rect);
     void note_changed(const std::vector<Rect>& rects);
 
@@ -74,7 +73,6 @@ private:
     std::uint64_t m_revision = 0;
     /// Samples the document has.
     std::size_t m_reported = 0;
-    Rect m_stroke_changed; ///< what the stroke in progress changed, all of it
     Rect m_changed;
     std::vector<Rect> m_changed_rects;
     std::optional<std::string> m_error;

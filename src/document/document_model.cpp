@@ -93,29 +93,22 @@ std::unique_ptr<Document::ModelPainting> Document::start_model(const Operation& 
         ids.push_back(int(DocumentPlane::Normal));
     auto painting = std::make_unique<ModelPainting>(*this, ids);
     const model::ModelTarget target = model_target(nullptr);
-    // Everything that can fail is checked before anything is written or named.
+    // Everything that can fail is checked (a z-buffer stroke: resolved) before anything is
+    // written or named.
     std::string material_name;
     if (op.kind == OperationKind::PlaceCutout) {
         (void)model::cutout_frame(target.view(), op.cutout, op.placement);
         material_name = op.cutout.name.empty() ? std::string("Cut-out") : op.cutout.name;
     } else {
-        if (op.depth_stroke.mode != model::DepthBrushMode::Background)
-            (void)model::depth_stroke_plane(target.view(), op.depth_stroke, op.samples);
+        painting->fill =
+            model::resolve_depth_stroke(target, *m_input, op.depth_stroke, op.samples, 0);
         material_name = model::depth_stroke_material(op.depth_stroke);
     }
     if (!material_name.empty()) {
         painting->material = m_materials.find(material_name);
         if (painting->material == 0)
             painting->material = m_materials.add(material_name);
-    }
-    if (op.kind == OperationKind::DepthStroke) {
-        try {
-            painting->fill = model::resolve_depth_stroke(target, *m_input, op.depth_stroke,
-                                                         op.samples, painting->material);
-        } catch (...) {
-            m_materials = painting->materials_before;
-            throw;
-        }
+        painting->fill.material = painting->material; // else the one under the first pixel
     }
     return painting;
 }

@@ -15,7 +15,7 @@ struct Document::ModelPainting {
 
     IdTable materials_before;
     TileRecorder recorder;
-    std::uint32_t material = 0;  ///< the id written (0: none, or the one under the first pixel)
+    std::uint32_t material = 0;  ///< the material id the operation names (0: none)
     model::DepthStrokeFill fill; ///< z-buffer strokes
     Rect changed;                ///< the union of what the pieces wrote
 };

@@ -90,12 +90,15 @@ public:
     /// as its samples arrive, and a fill that may still be cancelled. `begin` paints `op` (a
     /// stroke: the samples it has so far) and keeps the before-images of the tiles it writes;
     /// `extend_stroke` paints the dabs that more samples add to a pending stroke, and only those
-    /// (the spacing runs on from the last dab); `commit` records the operation as one step with
+    /// (the spacing runs on from the last dab), or writes the pixels near the new segments of a
+    /// pending z-buffer stroke (DepthStroke, whose geometry is derived again only at commit);
+    /// `commit` records the operation as one step with
     /// every sample, byte for byte what apply would have made of it, and drops the redo steps;
-    /// `cancel` restores every byte and leaves the undo and redo lists as they were. Both return
-    /// the canvas rectangles they wrote, one per 64 × 64 tile (the whole image for modelling
-    /// operations). `begin` throws as apply does, leaving nothing pending; it commits an earlier
-    /// pending operation first. The document must stay where it is while one is pending.
+    /// `cancel` restores every byte and leaves the undo and redo lists as they were. They return
+    /// the canvas rectangles they wrote, one per 64 × 64 tile (a z-buffer stroke's: the rectangle
+    /// each piece wrote; the whole image for other modelling operations and for cancelling one).
+    /// `begin` throws as apply does, leaving nothing pending; it commits an earlier pending
+    /// operation first. The document must stay where it is while one is pending.
     std::vector<Rect> begin(const Operation& op);
     /// Throws ParameterError when no stroke is pending.
     std::vector<Rect> extend_stroke(std::span<const paint::StrokeSample> samples);
