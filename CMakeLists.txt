@@ -34,13 +34,15 @@ endif()
 # -fno-math-errno lets per-pixel loops vectorise (see ARCHITECTURE.md, "Kernels the compiler
 # can vectorise"); GCC's -O2 cost model ("very cheap") refuses row loops of unknown length, so
 # the dynamic model is asked for everywhere (GCC only: clang has no such flag). Measured on the
-# paint kernels: a locked dab went from 44 to 15 us. The shipped binary keeps the x86-64 baseline (no -march).
+# paint kernels: a locked dab went from 44 to 15 us. The shipped binary keeps the x86-64 baseline (no -march);
+# its hot loops carry AVX2 and AVX-512 copies chosen at load time (src/core/simd_clones.h), and
+# -ffp-contract=off keeps those copies from fusing multiplies and adds, so all give the same bytes.
 # Designated initialisers that leave members at their defaults are the style (effect and
 # parameter declarations), so -Wextra's missing-field-initializers is turned off.
 add_library(capriccio_options INTERFACE)
 target_compile_options(capriccio_options INTERFACE
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-    -Wno-missing-field-initializers -fno-math-errno
+    -Wno-missing-field-initializers -fno-math-errno -ffp-contract=off
     -ftree-vectorize $<$<CXX_COMPILER_ID:GNU>:-fvect-cost-model=dynamic>
     $<$<BOOL:${CAPRICCIO_WERROR}>:-Werror>)
 target_compile_definitions(capriccio_options INTERFACE CAPRICCIO_VERSION="${PROJECT_VERSION}")
@@ -71,6 +73,11 @@ target_link_libraries(capriccio_core
     PRIVATE capriccio_options OpenImageIO::OpenImageIO OpenEXR::OpenEXR Imath::Imath
             nlohmann_json::nlohmann_json fmt::fmt ZLIB::ZLIB)
 target_compile_definitions(capriccio_core PUBLIC GLM_FORCE_XYZW_ONLY)
+# The texture sampler's taps are loads at computed indices: GCC 12's tuning builds a vector of
+# them from scalar loads; the AVX2 and AVX-512 copies are asked to use the gather instructions.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set_source_files_properties(src/effects/texture.cpp PROPERTIES COMPILE_OPTIONS -mtune-ctrl=use_gather)
+endif()
 # The geometry's pixel kernels select between values that may be NaN or a division by zero; without
 # trapping maths GCC may compute both sides and vectorise them (results are unchanged).
 set_source_files_properties(src/geometry/derive_pixels.cpp src/geometry/derive_geometry.cpp

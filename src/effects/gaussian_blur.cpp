@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "capriccio/core/parallel_for.h"
+#include "core/simd_clones.h"
 
 namespace capriccio::effects {
 namespace {
@@ -156,6 +157,46 @@ void half_size(const Plane<Rgba>& src, Plane<Rgba>& dst, int threads) {
         threads, 8);
 }
 
+/// One row of the binomial blur of sigma 1 (below): the vertical pass of the five rows a … e
+/// into `mid` (2 mirrored pixels of padding on each side, filled here), then the horizontal
+/// pass into `out`. Plain loops over the floats of the row, so they vectorise.
+CAPRICCIO_SIMD_CLONES
+void binomial_row(const float* a, const float* b, const float* c, const float* d, const float* e,
+                  float* __restrict mid, float* __restrict out, int w) noexcept {
+    const int n = 4 * w;
+    float* m = mid + 8;
+    for (int i = 0; i < n; ++i)
+        m[i] = (a[i] + e[i]) + 4.0f * (b[i] + d[i]) + 6.0f * c[i];
+    for (int k = 0; k < 4; ++k) { // pixels −1, −2, w, w + 1 mirror 0, 1, w − 1, w − 2
+        m[k - 4] = m[mirror(0, w) * 4 + k];
+        m[k - 8] = m[mirror(1, w) * 4 + k];
+        m[n + k] = m[mirror(w, w) * 4 + k];
+        m[n + 4 + k] = m[mirror(w + 1, w) * 4 + k];
+    }
+    constexpr float kNorm = 1.0f / 256.0f; // (1 + 4 + 6 + 4 + 1)², both passes at once
+    for (int i = 0; i < n; ++i)
+        out[i] = ((m[i - 8] + m[i + 8]) + 4.0f * (m[i - 4] + m[i + 4]) + 6.0f * m[i]) * kNorm;
+}
+
+/// The blur of sigma 1 exactly: the binomial kernel (1 4 6 4 1) / 16, whose variance is 1,
+/// along both axes, with mirrored borders as elsewhere here. A third of the time of the three
+/// extended boxes at this size, which carry a row or column strip in and out of scratch.
+void binomial_blur(const Plane<Rgba>& src, Plane<Rgba>& dst, int threads) {
+    const int w = src.width(), h = src.height();
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            std::vector<float> mid(std::size_t(w + 4) * 4);
+            auto row = [&](int y) {
+                return reinterpret_cast<const float*>(src.row(mirror(y, h)).data());
+            };
+            for (int y = y0; y < y1; ++y)
+                binomial_row(row(y - 2), row(y - 1), row(y), row(y + 1), row(y + 2), mid.data(),
+                             reinterpret_cast<float*>(dst.row(y).data()), w);
+        },
+        threads, 8);
+}
+
 /// Where full-resolution pixel i samples a level `scale` times smaller of n pixels.
 struct Tap {
     int i0 = 0, i1 = 0;
@@ -226,9 +267,7 @@ void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rg
     // Level 1 is blurred in `out` itself, which each pixel then reads only at its own place.
     // Variances (in full-size pixels²) are tracked so each level gets exactly the blur that
     // brings it to its sigma, counting the 2 × 2 means and the bilinear reading back.
-    const ExtendedBox k1 = extended_box(1.0); // blurred from the image straight into `out`
-    blur_rows(image, out, k1, threads);
-    blur_columns(out, k1, threads);
+    binomial_blur(image, out, threads);               // level 1, from the image straight into `out`
     std::vector<Plane<Rgba>>& coarse = levels.coarse; // levels 2, 3, ...
     std::size_t used = 0;
     std::vector<float> level_sigma{0.0f, 1.0f};

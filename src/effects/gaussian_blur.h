@@ -15,10 +15,10 @@ namespace capriccio::effects {
 void gaussian_blur(Plane<Rgba>& image, double sigma, int threads = 1);
 
 /// Blurs each pixel of `image` by its own `sigma` (pixels, same size; ≤ 0 keeps the pixel):
-/// a pyramid of uniform blurs at sigma 1, 2, 4, ... (the coarse ones computed at reduced
-/// resolution, so the whole pyramid costs about 1.4 uniform blurs), blended per pixel.
+/// a pyramid of uniform blurs at sigma 1 (the binomial kernel 1 4 6 4 1, whose variance is 1),
+/// 2, 4, ... (the coarse ones computed at reduced resolution), blended per pixel.
 Plane<Rgba> variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, int threads = 1);
-/// The same into `out`, whose memory is reused when it has the image's size.
+/// The same into `out` (not `image`), whose memory is reused when it has the image's size.
 void variable_blur(const Plane<Rgba>& image, const Plane<float>& sigma, Plane<Rgba>& out,
                    int threads = 1);
 

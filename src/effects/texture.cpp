@@ -14,6 +14,7 @@
 
 #include "capriccio/core/error.h"
 #include "capriccio/io/load.h"
+#include "core/simd_clones.h"
 #include "texture_builtins.h"
 #include "texture_span.h"
 
@@ -183,6 +184,11 @@ void Texture::build_levels() {
             m_colour_levels.push_back(halve(m_colour_levels.back()));
     }
     m_mean = m_grey_levels.back().at(0, 0);
+    // At most 2048² · 4/3 floats: the offsets fit the 32-bit indices of a vector gather.
+    for (const Plane<float>& level : m_grey_levels) {
+        m_grey_offsets.push_back(std::int32_t(m_grey_pyramid.size()));
+        m_grey_pyramid.insert(m_grey_pyramid.end(), level.pixels().begin(), level.pixels().end());
+    }
 }
 
 float Texture::sample_grey(float u, float v, float footprint) const noexcept {
@@ -281,6 +287,7 @@ inline std::int32_t floor_bits(float x) noexcept {
 
 } // namespace
 
+CAPRICCIO_SIMD_CLONES
 void sample_grey_span(const Texture& t, int n, const float* u, const float* v, const float* minor,
                       const float* au, const float* av, float* out) noexcept {
     constexpr int kMaxSamples = kSpanPixels * Texture::kMaxAnisotropy;
@@ -326,26 +333,29 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
         tx1[j] = fu1 - float(x1[j]), ty1[j] = fv1 - float(y1[j]);
     }
     // Stage 3, per sample: the taps, wrapped. The coarser level is always read (the top level
-    // again at the top, where the blend is 0): a + (b − a)·0 is a, so no branch is needed.
-    constexpr int kLevels = 32;
-    const float* data[kLevels];
-    int mask_x[kLevels], mask_y[kLevels];
-    for (int l = 0; l < levels && l < kLevels; ++l) {
-        const Plane<float>& p = t.grey_level(l);
-        data[l] = p.data(), mask_x[l] = p.width() - 1, mask_y[l] = p.height() - 1;
-    }
+    // again at the top, where the blend is 0): a + (b − a)·0 is a, so no branch is needed. Every
+    // index is integer arithmetic on the sample's level (a level is 2^(log2 size − l) texels
+    // across, at least 1) into the one pyramid array, so the loop vectorises with gathers.
+    const float* pyramid = t.grey_pyramid();
+    const std::int32_t* offsets = t.grey_level_offsets();
+    const int w_log2 = std::countr_zero(unsigned(width)),
+              h_log2 = std::countr_zero(unsigned(height));
+    const int top = levels - 1;
     auto bilinear_at = [&](int l, std::int32_t xi, std::int32_t yi, float tx, float ty) {
-        const int mx = mask_x[l], my = mask_y[l], stride = mx + 1;
-        const float* ra = data[l] + std::ptrdiff_t(yi & my) * stride;
-        const float* rb = data[l] + std::ptrdiff_t((yi + 1) & my) * stride;
+        const int stride = 1 << std::max(w_log2 - l, 0), mx = stride - 1;
+        const int my = (1 << std::max(h_log2 - l, 0)) - 1;
+        const int ra = offsets[l] + (yi & my) * stride;
+        const int rb = offsets[l] + ((yi + 1) & my) * stride;
         const int xa = xi & mx, xb = (xi + 1) & mx;
-        const float top = ra[xa] + (ra[xb] - ra[xa]) * tx;
-        const float bottom = rb[xa] + (rb[xb] - rb[xa]) * tx;
-        return top + (bottom - top) * ty;
+        const float a = pyramid[ra + xa], b = pyramid[ra + xb];
+        const float c = pyramid[rb + xa], d = pyramid[rb + xb];
+        const float upper = a + (b - a) * tx;
+        const float lower = c + (d - c) * tx;
+        return upper + (lower - upper) * ty;
     };
     float value[kMaxSamples];
     for (int j = 0; j < m; ++j) {
-        const int l0 = level[j], l1 = std::min(l0 + 1, levels - 1);
+        const int l0 = level[j], l1 = std::min(l0 + 1, top);
         const float a = bilinear_at(l0, x0[j], y0[j], tx0[j], ty0[j]);
         const float b = bilinear_at(l1, x1[j], y1[j], tx1[j], ty1[j]);
         value[j] = a + (b - a) * towards[j];

@@ -8,6 +8,7 @@
 // arrays) that the compiler vectorises. Each stored value is the same function of the depth
 // wherever a band starts, so the result does not depend on the thread count or on `out`.
 #include "capriccio/core/parallel_for.h"
+#include "core/simd_clones.h"
 #include "geometry/geometry_internal.h"
 
 #include <algorithm>
@@ -137,7 +138,7 @@ template <bool Persp>
 /// The outputs are restrict parameters (kept by not inlining): GCC then vectorises without
 /// run-time alias checks.
 template <bool Imported, bool Persp>
-[[gnu::noinline]] void
+[[gnu::noinline]] CAPRICCIO_SIMD_CLONES void
 normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const float* sv0,
              const float* sv1, const float* s0, const float* sv3, const float* sv4, const float* r,
              const float* dv0, const float* dv1, const float* dv2, const float* dv3,
@@ -208,8 +209,9 @@ struct StoredRows {
 /// continuous (strength j), else p's; 1 / (cont ? s_q : s_p) taken as cont ? 1 / s_q : 1 / s_p
 /// (the same value) in a loop of its own, where it vectorises.
 template <bool Persp>
-[[gnu::noinline]] void neighbour_depths(int x0, int x1, const float* s0, const float* sq,
-                                        const float* j, float* __restrict zq) noexcept {
+[[gnu::noinline]] CAPRICCIO_SIMD_CLONES void neighbour_depths(int x0, int x1, const float* s0,
+                                                              const float* sq, const float* j,
+                                                              float* __restrict zq) noexcept {
     for (int x = x0; x < x1; ++x) {
         const float zin = Persp ? 1.0f / sq[x] : sq[x];
         const float zp = Persp ? 1.0f / s0[x] : s0[x];
@@ -221,9 +223,9 @@ template <bool Persp>
 /// holds the depth of each neighbour (+x, −x, +y, −y). The outputs are restrict parameters (kept
 /// by not inlining), so GCC vectorises without run-time alias checks.
 template <bool Persp>
-[[gnu::noinline]] void stored_span(int x0, int x1, const StoredRows in, const float* const zq[4],
-                                   const Frame f, float* __restrict curv, float* __restrict silf,
-                                   float* __restrict crf) noexcept {
+[[gnu::noinline]] CAPRICCIO_SIMD_CLONES void
+stored_span(int x0, int x1, const StoredRows in, const float* const zq[4], const Frame f,
+            float* __restrict curv, float* __restrict silf, float* __restrict crf) noexcept {
     constexpr bool persp = Persp;
     const float *s0 = in.s0, *r = in.r, *d0 = in.d0, *du = in.du;
     const float *n0x = in.n0x, *n0y = in.n0y, *n0z = in.n0z;
@@ -329,7 +331,8 @@ public:
             rx[x] = (float(x) + 0.5f - st.cx) / st.fx; // as camera_point computes it
     }
 
-    void run(int b0, int b1) {
+    // The row stages are inlined into each copy; the span kernels dispatch on their own.
+    CAPRICCIO_SIMD_CLONES void run(int b0, int b1) {
         m_next_h = std::max(m_r.h.y0, b0 - 4 - m_st.radius);
         m_next_s = std::max(m_r.s.y0, b0 - 4);
         m_next_j = std::max(m_r.a.y0, b0 - 3);

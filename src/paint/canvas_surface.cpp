@@ -2,6 +2,7 @@
 
 #include "capriccio/core/parallel_for.h"
 #include "capriccio/paint/dab_footprint.h"
+#include "core/simd_clones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +10,12 @@
 namespace capriccio::paint {
 namespace {
 
-constexpr int kFillTile = 64; // fills work in the history's 64 × 64 tiles
+constexpr int kFillTile = 64;  // fills work in the history's 64 × 64 tiles
+constexpr int kSpanGroup = 16; // pixels in the widest vector (AVX-512 floats)
 
 /// Updates the effect each pixel has received and gives what this dab or fill adds (see
 /// CanvasSurface). `mask` in, `effect` out; branch-free.
+CAPRICCIO_SIMD_CLONES
 void stroke_alpha_row(float* received, const float* coverage, const float* mask, float opacity,
                       float flow, float* effect, int n) noexcept {
     for (int i = 0; i < n; ++i) {
@@ -70,7 +73,7 @@ void CanvasSurface::draw_dab(const Dab& dab) {
     if (m_observer)
         m_observer->before_write(b);
     m_touched = m_touched.united(b);
-    const std::size_t n = std::size_t(b.width());
+    const std::size_t n = std::size_t(b.width()) + 2 * kSpanGroup;
     if (m_row_a.size() < n) {
         m_row_a.resize(n);
         m_row_b.resize(n);
@@ -94,6 +97,11 @@ void CanvasSurface::draw_dab(const Dab& dab) {
             x1 = std::min(x1, int(std::ceil(f.cx + half)));
             if (x0 >= x1)
                 continue;
+            // Whole groups of pixels where the image allows: the added pixels have coverage 0
+            // too, and the row loops then have no scalar remainder (a third of a small dab's
+            // time before).
+            x0 &= ~(kSpanGroup - 1);
+            x1 = std::min(m_canvas.width(), (x1 + kSpanGroup - 1) & ~(kSpanGroup - 1));
         }
         dab_coverage_row(f, y, x0, x1, m_row_a.data());
         composite_span(y, x0, x1, m_row_a.data(), dab.opacity, dab.flow, m_row_b.data(),

@@ -9,6 +9,8 @@
 #include <glm/mat3x3.hpp>
 #include <glm/vec4.hpp>
 
+#include "core/simd_clones.h"
+
 namespace capriccio::paint {
 namespace {
 
@@ -159,6 +161,7 @@ DabFootprint dab_footprint(const Dab& dab, const Camera& camera, const Plane<flo
     return f;
 }
 
+CAPRICCIO_SIMD_CLONES
 void dab_coverage_row(const DabFootprint& f, int y, int x0, int x1, float* out) noexcept {
     const int n = x1 - x0;
     const float v = float(y) + 0.5f;

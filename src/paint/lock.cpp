@@ -1,6 +1,7 @@
 #include "capriccio/paint/lock.h"
 
 #include "capriccio/core/error.h"
+#include "core/simd_clones.h"
 
 #include <algorithm>
 #include <bit>
@@ -108,6 +109,7 @@ void mask_equal(const std::uint32_t* ids, std::uint32_t key, int n, float* out) 
 
 } // namespace
 
+CAPRICCIO_SIMD_CLONES
 void lock_mask_row(const CapturedLock& lock, const LockSources& s, int y, int x0, int x1,
                    float* out) noexcept {
     const int n = x1 - x0;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/simd_clones.h"
+
 namespace capriccio::paint {
 
 std::string_view paint_mode_name(PaintMode mode) noexcept {
@@ -100,6 +102,7 @@ void composite(Rgba* canvas_px, const Rgba* colour_px, const float* __restrict e
 
 } // namespace
 
+CAPRICCIO_SIMD_CLONES
 void composite_row(PaintMode mode, Rgba* canvas, const Rgba* colour, const float* effect,
                    int count) noexcept {
     switch (mode) {

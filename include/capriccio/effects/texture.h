@@ -54,6 +54,10 @@ public:
     const Plane<Rgba>& colour_level(int level) const noexcept {
         return m_colour_levels[std::size_t(level)];
     }
+    /// The grey levels again, one after the other in one array, level l from
+    /// grey_level_offsets()[l]: one base address for the row sampler's gathered loads.
+    const float* grey_pyramid() const noexcept { return m_grey_pyramid.data(); }
+    const std::int32_t* grey_level_offsets() const noexcept { return m_grey_offsets.data(); }
 
 private:
     Texture() = default;
@@ -65,6 +69,8 @@ private:
     float m_mean = 0;
     std::vector<Plane<float>> m_grey_levels;  ///< always present (luminance for colour)
     std::vector<Plane<Rgba>> m_colour_levels; ///< colour textures only
+    std::vector<float> m_grey_pyramid;        ///< the grey levels concatenated
+    std::vector<std::int32_t> m_grey_offsets; ///< where each starts in it
 };
 
 /// The names of the built-in textures, in the order `capriccio textures` writes them.
