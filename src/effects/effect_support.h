@@ -1,6 +1,7 @@
 #pragma once
 // Small helpers shared by the effects' own files (internal to src/effects).
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -20,6 +21,14 @@ inline Rgb straight(const Rgba& p) noexcept {
 /// Rec.709 luminance of straight linear RGB.
 inline float luminance(const Rgb& c) noexcept {
     return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
+
+/// c ? a : b on the bits. GCC moves floating-point work that only one arm of a plain select uses
+/// under a branch, where (it may trap) the loop can no longer be vectorised.
+inline float pick(bool c, float a, float b) noexcept {
+    const std::int32_t m = -std::int32_t(c);
+    return std::bit_cast<float>((std::bit_cast<std::int32_t>(a) & m) |
+                                (std::bit_cast<std::int32_t>(b) & ~m));
 }
 
 inline float lerp(float a, float b, float t) noexcept {

@@ -15,6 +15,7 @@
 #include "capriccio/core/error.h"
 #include "capriccio/io/load.h"
 #include "core/simd_clones.h"
+#include "effect_support.h"
 #include "texture_builtins.h"
 #include "texture_span.h"
 
@@ -290,57 +291,45 @@ inline std::int32_t floor_bits(float x) noexcept {
 CAPRICCIO_SIMD_CLONES
 void sample_grey_span(const Texture& t, int n, const float* u, const float* v, const float* minor,
                       const float* au, const float* av, float* out) noexcept {
-    constexpr int kMaxSamples = kSpanPixels * Texture::kMaxAnisotropy;
-    const int levels = t.levels(), width = t.width(), height = t.height();
-    // Stage 1, per pixel: its samples along the major axis, with their level and blend.
-    float su[kMaxSamples], sv[kMaxSamples], towards[kMaxSamples];
-    std::int32_t level[kMaxSamples];
-    int count[kSpanPixels];
-    int m = 0;
+    const int levels = t.levels(), width = t.width(), height = t.height(), top = levels - 1;
+    // Stage 1, per pixel: its number of samples along the major axis (0: no surface), the
+    // level they read and the blend towards the next; anisotropy() without its branches.
+    std::int32_t count[kSpanPixels], level[kSpanPixels];
+    float towards[kSpanPixels], step[kSpanPixels];
+    std::int32_t most = 0;
     for (int i = 0; i < n; ++i) {
-        if (minor[i] < 0.0f) {
-            count[i] = 0;
-            continue;
-        }
-        const Anisotropy a = anisotropy(minor[i], au[i], av[i]);
-        const float lod = level_of_detail(a.footprint, levels);
-        const int l0 = int(lod);
-        const float frac = lod - float(l0);
-        count[i] = a.samples;
-        if (a.samples == 1) {
-            su[m] = reduce(u[i], width), sv[m] = reduce(v[i], height);
-            level[m] = l0, towards[m] = frac, ++m;
-            continue;
-        }
-        const float step = 1.0f / float(a.samples);
-        for (int s = 0; s < a.samples; ++s, ++m) {
-            const float k = (float(s) + 0.5f) * step - 0.5f;
-            su[m] = reduce(u[i] + au[i] * k, width), sv[m] = reduce(v[i] + av[i] * k, height);
-            level[m] = l0, towards[m] = frac;
-        }
+        const float mi = minor[i];
+        const float major = std::sqrt(au[i] * au[i] + av[i] * av[i]);
+        const bool single = !(major > mi) | (major <= 1.0f); // bitwise: no branch to vectorise
+        constexpr float kMost = float(Texture::kMaxAnisotropy);
+        const float ratio = major / std::max(mi, 1e-6f);
+        // min(ratio, 4) on the bits (ratio ≥ 0 or NaN, which gives 4), then rounded up.
+        const std::int32_t ratio_bits = std::bit_cast<std::int32_t>(ratio);
+        const std::int32_t most_bits = std::bit_cast<std::int32_t>(kMost);
+        const float capped = std::bit_cast<float>(std::min(ratio_bits, most_bits));
+        const auto many = std::int32_t(capped + 0.999f);
+        const float footprint = std::max(mi, pick(single, major, major / float(many)));
+        const std::int32_t samples = single ? 1 : many;
+        const float lod = std::min(pick(footprint > 1.0f, fast_log2(footprint), 0.0f), float(top));
+        level[i] = std::int32_t(lod);
+        towards[i] = lod - float(level[i]);
+        step[i] = 1.0f / float(samples);
+        count[i] = mi < 0.0f ? 0 : samples;
+        most = std::max(most, count[i]);
     }
-    // Stage 2, per sample (vectorised): the bilinear cells and weights in both levels.
-    std::int32_t x0[kMaxSamples], y0[kMaxSamples], x1[kMaxSamples], y1[kMaxSamples];
-    float tx0[kMaxSamples], ty0[kMaxSamples], tx1[kMaxSamples], ty1[kMaxSamples];
-    for (int j = 0; j < m; ++j) {
-        const float k0 = float_of_bits((127 - level[j]) << 23); // level_scale
-        const float k1 = float_of_bits((126 - level[j]) << 23);
-        const float fu0 = su[j] * k0 - 0.5f, fv0 = sv[j] * k0 - 0.5f;
-        const float fu1 = su[j] * k1 - 0.5f, fv1 = sv[j] * k1 - 0.5f;
-        x0[j] = floor_bits(fu0), y0[j] = floor_bits(fv0);
-        x1[j] = floor_bits(fu1), y1[j] = floor_bits(fv1);
-        tx0[j] = fu0 - float(x0[j]), ty0[j] = fv0 - float(y0[j]);
-        tx1[j] = fu1 - float(x1[j]), ty1[j] = fv1 - float(y1[j]);
+    if (most == 0) {
+        std::fill(out, out + n, 0.0f);
+        return;
     }
-    // Stage 3, per sample: the taps, wrapped. The coarser level is always read (the top level
-    // again at the top, where the blend is 0): a + (b − a)·0 is a, so no branch is needed. Every
-    // index is integer arithmetic on the sample's level (a level is 2^(log2 size − l) texels
-    // across, at least 1) into the one pyramid array, so the loop vectorises with gathers.
+    // Then round by round, sample s of every pixel at once; a pixel with fewer samples computes
+    // one it does not add. Every index is integer arithmetic on the pixel's level (a level is
+    // 2^(log2 size − l) texels across, at least 1) into the one pyramid array, so the loops
+    // vectorise, with gathers. The coarser level is always read (the top level again at the top,
+    // where the blend is 0): a + (b − a)·0 is a, so no branch is needed.
     const float* pyramid = t.grey_pyramid();
     const std::int32_t* offsets = t.grey_level_offsets();
-    const int w_log2 = std::countr_zero(unsigned(width)),
-              h_log2 = std::countr_zero(unsigned(height));
-    const int top = levels - 1;
+    const int w_log2 = std::countr_zero(unsigned(width));
+    const int h_log2 = std::countr_zero(unsigned(height));
     auto bilinear_at = [&](int l, std::int32_t xi, std::int32_t yi, float tx, float ty) {
         const int stride = 1 << std::max(w_log2 - l, 0), mx = stride - 1;
         const int my = (1 << std::max(h_log2 - l, 0)) - 1;
@@ -353,25 +342,43 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
         const float lower = c + (d - c) * tx;
         return upper + (lower - upper) * ty;
     };
-    float value[kMaxSamples];
-    for (int j = 0; j < m; ++j) {
-        const int l0 = level[j], l1 = std::min(l0 + 1, top);
-        const float a = bilinear_at(l0, x0[j], y0[j], tx0[j], ty0[j]);
-        const float b = bilinear_at(l1, x1[j], y1[j], tx1[j], ty1[j]);
-        value[j] = a + (b - a) * towards[j];
-    }
-    // Stage 4, per pixel: the mean of its samples, summed in order.
-    for (int i = 0, j = 0; i < n; ++i) {
-        const int c = count[i];
-        if (c == 1) {
-            out[i] = value[j++];
-        } else if (c > 1) {
-            const float step = 1.0f / float(c);
-            float sum = 0.0f;
-            for (int s = 0; s < c; ++s)
-                sum += value[j++];
-            out[i] = sum * step;
+    float su[kSpanPixels], sv[kSpanPixels], first[kSpanPixels], sum[kSpanPixels];
+    std::fill(first, first + n, 0.0f);
+    std::fill(sum, sum + n, 0.0f);
+    for (int s = 0; s < most; ++s) {
+        std::int32_t far = 0;
+        for (int i = 0; i < n; ++i) {
+            const float k = (float(s) + 0.5f) * step[i] - 0.5f;
+            const bool one = count[i] <= 1;
+            su[i] = pick(one, u[i], u[i] + au[i] * k);
+            sv[i] = pick(one, v[i], v[i] + av[i] * k);
+            far |= std::int32_t(!(std::fabs(su[i]) < 1.0e6f)) |
+                   std::int32_t(!(std::fabs(sv[i]) < 1.0e6f));
         }
+        if (far) // rare: huge or non-finite coordinates
+            for (int i = 0; i < n; ++i)
+                su[i] = reduce(su[i], width), sv[i] = reduce(sv[i], height);
+        const float fs = float(s);
+        for (int i = 0; i < n; ++i) {
+            const std::int32_t l0 = level[i], l1 = std::min(l0 + 1, top);
+            const float k0 = float_of_bits((127 - l0) << 23); // level_scale
+            const float k1 = float_of_bits((126 - l0) << 23);
+            const float fu0 = su[i] * k0 - 0.5f, fv0 = sv[i] * k0 - 0.5f;
+            const float fu1 = su[i] * k1 - 0.5f, fv1 = sv[i] * k1 - 0.5f;
+            const std::int32_t x0 = floor_bits(fu0), y0 = floor_bits(fv0);
+            const std::int32_t x1 = floor_bits(fu1), y1 = floor_bits(fv1);
+            const float a = bilinear_at(l0, x0, y0, fu0 - float(x0), fv0 - float(y0));
+            const float b = bilinear_at(l1, x1, y1, fu1 - float(x1), fv1 - float(y1));
+            const float value = a + (b - a) * towards[i];
+            // The mean of the samples, summed in order from 0 as the one-pixel sampler sums.
+            first[i] = fs == 0.0f ? value : first[i];
+            sum[i] = fs < float(count[i]) ? sum[i] + value : sum[i];
+        }
+    }
+    for (int i = 0; i < n; ++i) {
+        const std::int32_t c = count[i];
+        const float mean = sum[i] * step[i];
+        out[i] = c == 1 ? first[i] : (c > 1 ? mean : 0.0f);
     }
 }
 

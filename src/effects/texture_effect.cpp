@@ -2,6 +2,7 @@
 // filtered by each pixel's footprint so that distant planes average instead of shimmering.
 #include "capriccio/core/error.h"
 #include "capriccio/effects/texture.h"
+#include "core/simd_clones.h"
 #include "effect_support.h"
 #include "texture_mapping.h"
 #include "texture_span.h"
@@ -21,6 +22,29 @@ enum class Tint {
 /// Pixels mapped at a time: the mapping's buffers live on the stack.
 constexpr int kChunk = TextureMapper::kMaxRow;
 static_assert(kChunk <= kSpanPixels);
+
+/// The paint of n grey texture values; where there is no surface (minor < 0) the colour with
+/// nothing of it. One loop per tint, each without branches, so that they vectorise.
+CAPRICCIO_SIMD_CLONES
+void tint_grey_row(Tint tint, bool invert, Rgb c, float strength, int n, const float* minor,
+                   const float* grey, Rgba* o) noexcept {
+    auto paint = [&](auto of_grey) {
+        for (int i = 0; i < n; ++i) {
+            const bool surface = !(minor[i] < 0.0f);
+            const Rgba p = of_grey(pick(invert, 1.0f - grey[i], grey[i]));
+            o[i] = {pick(surface, p.r, c.r), pick(surface, p.g, c.g), pick(surface, p.b, c.b),
+                    pick(surface, p.a, 0.0f)};
+        }
+    };
+    switch (tint) {
+    case Tint::Multiply:
+        return paint([&](float g) { return Rgba{c.r * g, c.g * g, c.b * g, strength}; });
+    case Tint::Own:
+        return paint([&](float g) { return Rgba{g, g, g, strength}; });
+    case Tint::Opacity:
+        return paint([&](float g) { return Rgba{c.r, c.g, c.b, strength * (1.0f - g)}; });
+    }
+}
 
 class TextureEffect final : public paint::ColourSource {
 public:
@@ -46,25 +70,7 @@ private:
     void grey_span(int n, const TextureMapper::Footprints& f, Rgba* o) const noexcept {
         float grey[kChunk];
         sample_grey_span(*m_texture, n, f.u, f.v, f.minor, f.au, f.av, grey);
-        for (int i = 0; i < n; ++i) {
-            if (f.minor[i] < 0.0f) {
-                o[i] = {m_colour.r, m_colour.g, m_colour.b, 0.0f};
-                continue;
-            }
-            float g = grey[i];
-            g = m_invert ? 1.0f - g : g;
-            switch (m_tint) {
-            case Tint::Multiply:
-                o[i] = {m_colour.r * g, m_colour.g * g, m_colour.b * g, m_strength};
-                break;
-            case Tint::Own:
-                o[i] = {g, g, g, m_strength};
-                break;
-            case Tint::Opacity:
-                o[i] = {m_colour.r, m_colour.g, m_colour.b, m_strength * (1.0f - g)};
-                break;
-            }
-        }
+        tint_grey_row(m_tint, m_invert, m_colour, m_strength, n, f.minor, grey, o);
     }
 
     void colour_span(int n, const TextureMapper::Footprints& f, Rgba* o) const noexcept {

@@ -13,6 +13,7 @@
 #include "capriccio/core/error.h"
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/geometry/positions.h"
+#include "core/simd_clones.h"
 
 namespace capriccio::effects {
 namespace {
@@ -262,6 +263,7 @@ inline void no_surface(TextureMapper::Footprints& f, int i) noexcept {
 
 } // namespace
 
+CAPRICCIO_SIMD_CLONES
 void TextureMapper::map_row(int y, int x0, int x1, Footprints& f) const noexcept {
     const float py = float(y) + 0.5f;
     if (m_settings.mapping == TextureMapping::Paper) {
