@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -185,10 +186,16 @@ void Texture::build_levels() {
             m_colour_levels.push_back(halve(m_colour_levels.back()));
     }
     m_mean = m_grey_levels.back().at(0, 0);
-    // At most 2048² · 4/3 floats: the offsets fit the 32-bit indices of a vector gather.
+    // Each row is followed by its first texel again, so that a texel and its right neighbour
+    // (wrapped) are always adjacent: one 64-bit load. At most about 2048² · 4/3 floats: the
+    // offsets fit the 32-bit indices of a vector gather.
     for (const Plane<float>& level : m_grey_levels) {
         m_grey_offsets.push_back(std::int32_t(m_grey_pyramid.size()));
-        m_grey_pyramid.insert(m_grey_pyramid.end(), level.pixels().begin(), level.pixels().end());
+        for (int y = 0; y < level.height(); ++y) {
+            const auto row = level.row(y);
+            m_grey_pyramid.insert(m_grey_pyramid.end(), row.begin(), row.end());
+            m_grey_pyramid.push_back(row[0]);
+        }
     }
 }
 
@@ -330,14 +337,21 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
     const std::int32_t* offsets = t.grey_level_offsets();
     const int w_log2 = std::countr_zero(unsigned(width));
     const int h_log2 = std::countr_zero(unsigned(height));
+    // Texel xa and its wrapped right neighbour, one 64-bit load (64-bit gathers: half the
+    // loads of gathering the four texels one by one).
+    auto pair_at = [&](int index, float& left, float& right) {
+        std::uint64_t bits;
+        std::memcpy(&bits, pyramid + index, sizeof(bits));
+        left = std::bit_cast<float>(std::uint32_t(bits));
+        right = std::bit_cast<float>(std::uint32_t(bits >> 32));
+    };
     auto bilinear_at = [&](int l, std::int32_t xi, std::int32_t yi, float tx, float ty) {
-        const int stride = 1 << std::max(w_log2 - l, 0), mx = stride - 1;
+        const int w = 1 << std::max(w_log2 - l, 0), mx = w - 1, stride = w + 1;
         const int my = (1 << std::max(h_log2 - l, 0)) - 1;
-        const int ra = offsets[l] + (yi & my) * stride;
-        const int rb = offsets[l] + ((yi + 1) & my) * stride;
-        const int xa = xi & mx, xb = (xi + 1) & mx;
-        const float a = pyramid[ra + xa], b = pyramid[ra + xb];
-        const float c = pyramid[rb + xa], d = pyramid[rb + xb];
+        const int xa = xi & mx;
+        float a, b, c, d;
+        pair_at(offsets[l] + (yi & my) * stride + xa, a, b);
+        pair_at(offsets[l] + ((yi + 1) & my) * stride + xa, c, d);
         const float upper = a + (b - a) * tx;
         const float lower = c + (d - c) * tx;
         return upper + (lower - upper) * ty;

@@ -272,22 +272,27 @@ void TextureMapper::map_row(int y, int x0, int x1, Footprints& f) const noexcept
     }
     const float* depth = m_depth->row(y).data();
     const std::uint32_t* ids = m_geometry->plane_id.row(y).data();
-    auto on_plane = [&](int x) {
+    // The plane whose map each pixel takes, 0 for none (background, curved surface), in a loop
+    // that vectorises; the runs of equal planes are then found on these alone.
+    std::uint32_t key[kMaxRow];
+    const auto planes = std::uint32_t(m_planes.size());
+    for (int x = x0; x < x1; ++x) {
         const float d = depth[x];
         const std::uint32_t id = ids[x];
-        return d > 0.0f && d < INFINITY && id != 0 && id < m_planes.size();
-    };
+        const bool mapped = (d > 0.0f) & (d < INFINITY) & (id != 0) & (id < planes);
+        key[x - x0] = mapped ? id : 0u;
+    }
     for (int x = x0; x < x1; ++x) {
         const int i = x - x0;
         const float d = depth[x];
-        const std::uint32_t id = ids[x];
-        if (on_plane(x)) {
+        const std::uint32_t id = key[i];
+        if (id != 0) {
             // The run of pixels on this plane, mapped at once.
-            int end = x + 1;
-            while (end < x1 && ids[end] == id && on_plane(end))
+            int end = i + 1;
+            while (end < x1 - x0 && key[end] == id)
                 ++end;
-            evaluate_run(m_planes[id], x0, py, f, i, end - x);
-            x = end - 1;
+            evaluate_run(m_planes[id], x0, py, f, i, end - i);
+            x = x0 + end - 1;
         } else if (!(d > 0.0f && d < INFINITY)) {
             no_surface(f, i);
         } else {

@@ -55,7 +55,8 @@ public:
         return m_colour_levels[std::size_t(level)];
     }
     /// The grey levels again, one after the other in one array, level l from
-    /// grey_level_offsets()[l]: one base address for the row sampler's gathered loads.
+    /// grey_level_offsets()[l], each row followed by its first texel (a row of a level w texels
+    /// wide takes w + 1): one base address for the row sampler's gathered loads.
     const float* grey_pyramid() const noexcept { return m_grey_pyramid.data(); }
     const std::int32_t* grey_level_offsets() const noexcept { return m_grey_offsets.data(); }
 
