@@ -200,8 +200,16 @@ def machine(context):
             mem = f"{int(f.readline().split()[1]) / 2**20:.0f} GiB memory, "
     except OSError:
         pass
+    copy = "baseline"
+    try:
+        with open("/proc/cpuinfo") as f:
+            flags = next(l for l in f if l.startswith("flags")).split()
+        copy = ("AVX-512" if {"avx512f", "avx512bw", "avx512dq", "avx512vl"} <= set(flags)
+                else "AVX2" if "avx2" in flags else "baseline")
+    except (OSError, StopIteration):
+        pass
     load = context.get("load_avg", [])
-    return (f"{model}, {context.get('num_cpus', os.cpu_count())} cores at "
+    return (f"{model} (runs the {copy} copies), {context.get('num_cpus', os.cpu_count())} cores at "
             f"{context.get('mhz_per_cpu', '?')} MHz, {mem}{platform.system()} "
             f"{platform.release()}; load average at the start "
             f"{', '.join(f'{x:.1f}' for x in load) or 'unknown'}")
@@ -222,7 +230,8 @@ def main():
           f"- Date: {', '.join(context.get('dates', [context.get('date', 'unknown')]))}",
           f"- Machine: {machine(context)}",
           f"- Benchmark library build: {context.get('library_build_type', '?')} "
-          "(Debian's libbenchmark; our code is built RelWithDebInfo, -O2)",
+          "(Debian's libbenchmark; our code is built RelWithDebInfo, -O2, for the x86-64 baseline, its "
+          "hot loops with AVX2 and AVX-512 copies chosen at load time)",
           f"- Each row ran for at least {os.environ.get('BENCH_MIN_TIME', '?')} s: a row slower "
           "than that ran once, after one untimed round where the benchmark has one "
           "(rows of `bench_support.h`'s time_against, the effect fills, the strokes), else with "

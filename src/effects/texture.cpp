@@ -345,13 +345,20 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
         left = std::bit_cast<float>(std::uint32_t(bits));
         right = std::bit_cast<float>(std::uint32_t(bits >> 32));
     };
-    auto bilinear_at = [&](int l, std::int32_t xi, std::int32_t yi, float tx, float ty) {
+    // Where each pixel's two levels start, looked up once per pixel rather than per sample.
+    std::int32_t start0[kSpanPixels], start1[kSpanPixels];
+    for (int i = 0; i < n; ++i) {
+        start0[i] = offsets[level[i]];
+        start1[i] = offsets[std::min(level[i] + 1, top)];
+    }
+    auto bilinear_at = [&](int l, std::int32_t start, std::int32_t xi, std::int32_t yi, float tx,
+                           float ty) {
         const int w = 1 << std::max(w_log2 - l, 0), mx = w - 1, stride = w + 1;
         const int my = (1 << std::max(h_log2 - l, 0)) - 1;
         const int xa = xi & mx;
         float a, b, c, d;
-        pair_at(offsets[l] + (yi & my) * stride + xa, a, b);
-        pair_at(offsets[l] + ((yi + 1) & my) * stride + xa, c, d);
+        pair_at(start + (yi & my) * stride + xa, a, b);
+        pair_at(start + ((yi + 1) & my) * stride + xa, c, d);
         const float upper = a + (b - a) * tx;
         const float lower = c + (d - c) * tx;
         return upper + (lower - upper) * ty;
@@ -381,8 +388,8 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
             const float fu1 = su[i] * k1 - 0.5f, fv1 = sv[i] * k1 - 0.5f;
             const std::int32_t x0 = floor_bits(fu0), y0 = floor_bits(fv0);
             const std::int32_t x1 = floor_bits(fu1), y1 = floor_bits(fv1);
-            const float a = bilinear_at(l0, x0, y0, fu0 - float(x0), fv0 - float(y0));
-            const float b = bilinear_at(l1, x1, y1, fu1 - float(x1), fv1 - float(y1));
+            const float a = bilinear_at(l0, start0[i], x0, y0, fu0 - float(x0), fv0 - float(y0));
+            const float b = bilinear_at(l1, start1[i], x1, y1, fu1 - float(x1), fv1 - float(y1));
             const float value = a + (b - a) * towards[i];
             // The mean of the samples, summed in order from 0 as the one-pixel sampler sums.
             first[i] = fs == 0.0f ? value : first[i];

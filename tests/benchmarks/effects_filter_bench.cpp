@@ -68,9 +68,12 @@ void BM_OursDepthBlur(benchmark::State& state) {
             std::isfinite(z) ? 8.0f * std::clamp((z - 20.0f) / 100.0f, 0.0f, 1.0f) : 8.0f;
     }
     const int threads = int(state.range(0));
-    // The output and the coarse levels are reused, as the uniform blur works in place.
+    // The output and the coarse levels are reused, as the uniform blur works in place; one
+    // untimed round first faults their memory in (176 MB at this size), as the uniform blur's
+    // image was before it.
     Plane<Rgba> out(image.width(), image.height());
     effects::VariableBlurLevels levels;
+    effects::variable_blur(image, sigma, out, levels, threads);
     for (auto _ : state) {
         effects::variable_blur(image, sigma, out, levels, threads);
         benchmark::DoNotOptimize(out.data());
