@@ -1,11 +1,13 @@
 // Image-sized planes come from mapped, 2 MiB-aligned blocks (huge pages); small ones from the
 // heap. Either way a plane behaves as a vector does: filled, copied, moved, freed.
+#include "capriccio/core/colour.h"
 #include "capriccio/core/large_allocator.h"
 #include "capriccio/core/plane.h"
 
 #include <cstdint>
 #include <utility>
 
+#include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 
 using namespace capriccio;
@@ -33,4 +35,38 @@ TEST(LargeAllocator, PlanesOfAnySizeFillCopyAndMove) {
         a = c;
         EXPECT_TRUE(a == c);
     }
+}
+
+namespace {
+
+template <class T>
+bool all_zero_bytes(const Plane<T>& p) {
+    const auto* bytes = reinterpret_cast<const unsigned char*>(p.data());
+    for (std::size_t i = 0; i < p.size() * sizeof(T); ++i)
+        if (bytes[i] != 0)
+            return false;
+    return true;
+}
+
+/// Planes of `w × 700` pixels made one after another where a plane of garbage was just freed:
+/// a zero-filled one reads zero whether its block is mapped (no fill pass) or from the heap.
+template <class T>
+void expect_zero_planes_are_zero(T garbage) {
+    for (const int w : {3, 64, 900, 3840}) {
+        { const Plane<T> dirty(w, 700, garbage); }
+        const Plane<T> clean(w, 700);
+        EXPECT_TRUE(all_zero_bytes(clean)) << w;
+        const Plane<T> filled(w, 700, garbage);
+        EXPECT_TRUE(filled.at(w - 1, 699) == garbage) << w;
+    }
+}
+
+} // namespace
+
+TEST(LargeAllocator, ZeroFilledPlanesReadZeroAtEverySize) {
+    expect_zero_planes_are_zero<float>(-3.5f);
+    expect_zero_planes_are_zero<std::uint8_t>(0xab);
+    expect_zero_planes_are_zero<std::uint32_t>(0xdeadbeefu);
+    expect_zero_planes_are_zero<glm::vec3>(glm::vec3(1, -2, 3));
+    expect_zero_planes_are_zero<Rgba>(Rgba{0.1f, 0.2f, 0.3f, 1.0f});
 }

@@ -5,6 +5,8 @@
 /// huge pages need 512 times fewer faults. Smaller blocks use the ordinary heap.
 #include <cstddef>
 #include <new>
+#include <type_traits>
+#include <utility>
 
 namespace capriccio {
 
@@ -47,6 +49,16 @@ struct LargeAllocator {
             large_allocator_detail::unmap_large(p, bytes);
         else
             ::operator delete (p, std::align_val_t{alignof(T)});
+    }
+    /// Default-initialises: a pixel type without a constructor of its own keeps the bytes it
+    /// finds, so that a container can take a mapped block as the kernel zeroed it (see Plane).
+    template <class U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
     }
     template <class U>
     bool operator==(const LargeAllocator<U>&) const noexcept {

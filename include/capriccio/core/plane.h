@@ -2,7 +2,9 @@
 /// A single-channel image buffer of one pixel type that carries its own size.
 #include <cassert>
 #include <cstddef>
+#include <cstring>
 #include <span>
+#include <type_traits>
 #include <vector>
 
 #include "capriccio/core/large_allocator.h"
@@ -18,7 +20,13 @@ public:
     /// Allocates a plane filled with `fill`; throws LimitError beyond the image limits.
     Plane(int width, int height, T fill = T{}) : m_width(width), m_height(height) {
         check_image_size(width, height, "image");
-        m_pixels.assign(std::size_t(width) * std::size_t(height), fill);
+        const std::size_t n = std::size_t(width) * std::size_t(height);
+        // A block this large is freshly mapped, zeroed by the kernel: a zero fill needs no pass
+        // (which would also fault in every page before the pixels are written).
+        if (n * sizeof(T) >= large_allocator_detail::kLargeBlockBytes && zero_bits(fill))
+            m_pixels.resize(n); // default-initialised by LargeAllocator: the bytes stay
+        else
+            m_pixels.assign(n, fill);
     }
 
     int width() const noexcept { return m_width; }
@@ -51,6 +59,19 @@ public:
     bool operator==(const Plane&) const = default;
 
 private:
+    static bool zero_bits(const T& v) noexcept {
+        if constexpr (std::is_trivially_copyable_v<T>) {
+            unsigned char bytes[sizeof(T)];
+            std::memcpy(bytes, &v, sizeof(T));
+            for (unsigned char b : bytes)
+                if (b != 0)
+                    return false;
+            return true;
+        } else {
+            return false;
+        }
+    }
+
     int m_width = 0;
     int m_height = 0;
     std::vector<T, LargeAllocator<T>> m_pixels; // image-sized: huge pages
