@@ -14,3 +14,12 @@
 #else
 #define CAPRICCIO_SIMD_CLONES
 #endif
+
+// The same for a function template that must stay a call of its own (its restrict parameters
+// then hold for the vectoriser). Clang multiversions neither templates nor noinline functions:
+// there (the sanitizer build) the kernel keeps the baseline only.
+#if defined(__clang__)
+#define CAPRICCIO_SIMD_CLONES_NOINLINE [[gnu::noinline]]
+#else
+#define CAPRICCIO_SIMD_CLONES_NOINLINE [[gnu::noinline]] CAPRICCIO_SIMD_CLONES
+#endif

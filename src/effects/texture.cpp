@@ -310,8 +310,8 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
         const bool single = !(major > mi) | (major <= 1.0f); // bitwise: no branch to vectorise
         constexpr float kMost = float(Texture::kMaxAnisotropy);
         const float ratio = major / std::max(mi, 1e-6f);
-        // min(ratio, 4) on the bits (ratio ≥ 0 or NaN, which gives 4), then rounded up.
-        const std::int32_t ratio_bits = std::bit_cast<std::int32_t>(ratio);
+        // min(ratio, 4) on the bits of |ratio| (a NaN gives 4), then rounded up.
+        const std::int32_t ratio_bits = std::bit_cast<std::int32_t>(ratio) & 0x7fffffff;
         const std::int32_t most_bits = std::bit_cast<std::int32_t>(kMost);
         const float capped = std::bit_cast<float>(std::min(ratio_bits, most_bits));
         const auto many = std::int32_t(capped + 0.999f);

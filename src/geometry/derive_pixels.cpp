@@ -138,7 +138,7 @@ template <bool Persp>
 /// The outputs are restrict parameters (kept by not inlining): GCC then vectorises without
 /// run-time alias checks.
 template <bool Imported, bool Persp>
-[[gnu::noinline]] CAPRICCIO_SIMD_CLONES void
+CAPRICCIO_SIMD_CLONES_NOINLINE void
 normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const float* sv0,
              const float* sv1, const float* s0, const float* sv3, const float* sv4, const float* r,
              const float* dv0, const float* dv1, const float* dv2, const float* dv3,
@@ -209,9 +209,9 @@ struct StoredRows {
 /// continuous (strength j), else p's; 1 / (cont ? s_q : s_p) taken as cont ? 1 / s_q : 1 / s_p
 /// (the same value) in a loop of its own, where it vectorises.
 template <bool Persp>
-[[gnu::noinline]] CAPRICCIO_SIMD_CLONES void neighbour_depths(int x0, int x1, const float* s0,
-                                                              const float* sq, const float* j,
-                                                              float* __restrict zq) noexcept {
+CAPRICCIO_SIMD_CLONES_NOINLINE void neighbour_depths(int x0, int x1, const float* s0,
+                                                     const float* sq, const float* j,
+                                                     float* __restrict zq) noexcept {
     for (int x = x0; x < x1; ++x) {
         const float zin = Persp ? 1.0f / sq[x] : sq[x];
         const float zp = Persp ? 1.0f / s0[x] : s0[x];
@@ -223,7 +223,7 @@ template <bool Persp>
 /// holds the depth of each neighbour (+x, −x, +y, −y). The outputs are restrict parameters (kept
 /// by not inlining), so GCC vectorises without run-time alias checks.
 template <bool Persp>
-[[gnu::noinline]] CAPRICCIO_SIMD_CLONES void
+CAPRICCIO_SIMD_CLONES_NOINLINE void
 stored_span(int x0, int x1, const StoredRows in, const float* const zq[4], const Frame f,
             float* __restrict curv, float* __restrict silf, float* __restrict crf) noexcept {
     constexpr bool persp = Persp;
