@@ -233,8 +233,9 @@ inline float select_bits(std::int32_t mask, float a, float b) noexcept {
 
 /// evaluate() for footprints [i0, i0 + n) of pixels x0 + i0, ... on one plane, in a loop that
 /// vectorises: the same operations in the same order, so the same values.
-inline void evaluate_run(const TextureMapper::Projective& h, int x0, float py,
-                         TextureMapper::Footprints& f, int i0, int n) noexcept {
+CAPRICCIO_SIMD_CLONES
+void evaluate_run(const TextureMapper::Projective& h, int x0, float py,
+                  TextureMapper::Footprints& f, int i0, int n) noexcept {
     const float hw0 = h.hw[0], hw1 = h.hw[1], hw2 = h.hw[2];
     const float hu0 = h.hu[0], hu1 = h.hu[1], hu2 = h.hu[2];
     const float hv0 = h.hv[0], hv1 = h.hv[1], hv2 = h.hv[2];
@@ -261,9 +262,23 @@ inline void no_surface(TextureMapper::Footprints& f, int i) noexcept {
     f.u[i] = f.v[i] = f.au[i] = f.av[i] = 0.0f, f.minor[i] = -1.0f;
 }
 
+/// key[x − x0] = the plane whose map pixel x takes, 0 for none (background, curved surface), in
+/// a loop that vectorises.
+CAPRICCIO_SIMD_CLONES
+void plane_keys(const float* depth, const std::uint32_t* ids, std::uint32_t planes, int x0, int x1,
+                std::uint32_t* key) noexcept {
+    for (int x = x0; x < x1; ++x) {
+        const float d = depth[x];
+        const std::uint32_t id = ids[x];
+        const bool mapped = (d > 0.0f) & (d < INFINITY) & (id != 0) & (id < planes);
+        key[x - x0] = mapped ? id : 0u;
+    }
+}
+
 } // namespace
 
-CAPRICCIO_SIMD_CLONES
+// (Not multiversioned itself: Clang cannot multiversion a member declared without the
+// attribute; the kernels it calls are.)
 void TextureMapper::map_row(int y, int x0, int x1, Footprints& f) const noexcept {
     const float py = float(y) + 0.5f;
     if (m_settings.mapping == TextureMapping::Paper) {
@@ -272,16 +287,9 @@ void TextureMapper::map_row(int y, int x0, int x1, Footprints& f) const noexcept
     }
     const float* depth = m_depth->row(y).data();
     const std::uint32_t* ids = m_geometry->plane_id.row(y).data();
-    // The plane whose map each pixel takes, 0 for none (background, curved surface), in a loop
-    // that vectorises; the runs of equal planes are then found on these alone.
+    // The runs of equal planes are found on the keys alone.
     std::uint32_t key[kMaxRow];
-    const auto planes = std::uint32_t(m_planes.size());
-    for (int x = x0; x < x1; ++x) {
-        const float d = depth[x];
-        const std::uint32_t id = ids[x];
-        const bool mapped = (d > 0.0f) & (d < INFINITY) & (id != 0) & (id < planes);
-        key[x - x0] = mapped ? id : 0u;
-    }
+    plane_keys(depth, ids, std::uint32_t(m_planes.size()), x0, x1, key);
     for (int x = x0; x < x1; ++x) {
         const int i = x - x0;
         const float d = depth[x];
