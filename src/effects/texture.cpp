@@ -117,8 +117,7 @@ inline float level_scale(int level) noexcept {
 
 /// The level of detail of a footprint, clamped to the pyramid.
 inline float level_of_detail(float footprint, int levels) noexcept {
-    const float lod = footprint > 1.0f ? fast_log2(footprint) : 0.0f;
-    return std::min(lod, float(levels - 1));
+    return std::min(pick(footprint > 1.0f, fast_log2(footprint), 0.0f), float(levels - 1));
 }
 
 /// Texel coordinates stay small: a wrapping texture does not care which repeat they are in,
@@ -242,14 +241,18 @@ struct Anisotropy {
     int samples;
     float footprint;
 };
+/// Without branches, so that the row sampler's per-pixel loop vectorises with it.
 inline Anisotropy anisotropy(float minor, float au, float av) noexcept {
     const float major = std::sqrt(au * au + av * av);
-    if (!(major > minor) || major <= 1.0f)
-        return {1, std::max(minor, major)};
+    const bool single = !(major > minor) | (major <= 1.0f); // bitwise: no branch
+    constexpr float kMost = float(Texture::kMaxAnisotropy);
     const float ratio = major / std::max(minor, 1e-6f);
-    const int n =
-        ratio >= float(Texture::kMaxAnisotropy) ? Texture::kMaxAnisotropy : int(ratio + 0.999f);
-    return {n, std::max(minor, major / float(n))};
+    // min(ratio, 4) on the bits of |ratio| (a NaN gives 4), then rounded up.
+    const std::int32_t ratio_bits = std::bit_cast<std::int32_t>(ratio) & 0x7fffffff;
+    const float capped =
+        std::bit_cast<float>(std::min(ratio_bits, std::bit_cast<std::int32_t>(kMost)));
+    const auto many = std::int32_t(capped + 0.999f);
+    return {single ? 1 : many, std::max(minor, pick(single, major, major / float(many)))};
 }
 
 } // namespace
@@ -300,28 +303,18 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
                       const float* au, const float* av, float* out) noexcept {
     const int levels = t.levels(), width = t.width(), height = t.height(), top = levels - 1;
     // Stage 1, per pixel: its number of samples along the major axis (0: no surface), the
-    // level they read and the blend towards the next; anisotropy() without its branches.
+    // level they read and the blend towards the next (anisotropy() and level_of_detail() are
+    // branch-free, so this loop vectorises).
     std::int32_t count[kSpanPixels], level[kSpanPixels];
     float towards[kSpanPixels], step[kSpanPixels];
     std::int32_t most = 0;
     for (int i = 0; i < n; ++i) {
-        const float mi = minor[i];
-        const float major = std::sqrt(au[i] * au[i] + av[i] * av[i]);
-        const bool single = !(major > mi) | (major <= 1.0f); // bitwise: no branch to vectorise
-        constexpr float kMost = float(Texture::kMaxAnisotropy);
-        const float ratio = major / std::max(mi, 1e-6f);
-        // min(ratio, 4) on the bits of |ratio| (a NaN gives 4), then rounded up.
-        const std::int32_t ratio_bits = std::bit_cast<std::int32_t>(ratio) & 0x7fffffff;
-        const std::int32_t most_bits = std::bit_cast<std::int32_t>(kMost);
-        const float capped = std::bit_cast<float>(std::min(ratio_bits, most_bits));
-        const auto many = std::int32_t(capped + 0.999f);
-        const float footprint = std::max(mi, pick(single, major, major / float(many)));
-        const std::int32_t samples = single ? 1 : many;
-        const float lod = std::min(pick(footprint > 1.0f, fast_log2(footprint), 0.0f), float(top));
+        const Anisotropy a = anisotropy(minor[i], au[i], av[i]);
+        const float lod = level_of_detail(a.footprint, levels);
         level[i] = std::int32_t(lod);
         towards[i] = lod - float(level[i]);
-        step[i] = 1.0f / float(samples);
-        count[i] = mi < 0.0f ? 0 : samples;
+        step[i] = 1.0f / float(a.samples);
+        count[i] = minor[i] < 0.0f ? 0 : a.samples;
         most = std::max(most, count[i]);
     }
     if (most == 0) {

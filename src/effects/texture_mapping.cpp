@@ -14,6 +14,7 @@
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/geometry/positions.h"
 #include "core/simd_clones.h"
+#include "effect_support.h"
 
 namespace capriccio::effects {
 namespace {
@@ -222,13 +223,10 @@ inline void evaluate(const TextureMapper::Projective& h, float px, float py,
     f.minor[i] = major > 0.0f ? std::fabs(ux * vy - uy * vx) / major : 0.0f;
 }
 
-/// The bits of a float, and a float of bits: selects written as integer operations, which GCC
-/// vectorises (it will not if-convert a float comparison that may trap).
+/// The bits of a float: comparisons written on integers, which GCC vectorises (it will not
+/// if-convert a float comparison that may trap).
 inline std::int32_t bits_of(float v) noexcept {
     return std::bit_cast<std::int32_t>(v);
-}
-inline float select_bits(std::int32_t mask, float a, float b) noexcept {
-    return std::bit_cast<float>((bits_of(a) & mask) | (bits_of(b) & ~mask));
 }
 
 /// evaluate() for footprints [i0, i0 + n) of pixels x0 + i0, ... on one plane, in a loop that
@@ -249,12 +247,12 @@ void evaluate_run(const TextureMapper::Projective& h, int x0, float py,
         const float vx = (hv0 - v * hw0) * inv, vy = (hv1 - v * hw1) * inv;
         const float lx = ux * ux + vx * vx, ly = uy * uy + vy * vy;
         // Both are sums of squares: as non-negative floats they order as their bits.
-        const std::int32_t along_x = -std::int32_t(bits_of(lx) >= bits_of(ly));
-        const float major = std::sqrt(select_bits(along_x, lx, ly));
+        const bool along_x = bits_of(lx) >= bits_of(ly);
+        const float major = std::sqrt(pick(along_x, lx, ly));
         f.u[i] = u, f.v[i] = v;
-        f.au[i] = select_bits(along_x, ux, uy), f.av[i] = select_bits(along_x, vx, vy);
+        f.au[i] = pick(along_x, ux, uy), f.av[i] = pick(along_x, vx, vy);
         const float minor = std::fabs(ux * vy - uy * vx) / major;
-        f.minor[i] = select_bits(-std::int32_t(bits_of(major) > 0), minor, 0.0f);
+        f.minor[i] = pick(bits_of(major) > 0, minor, 0.0f);
     }
 }
 
