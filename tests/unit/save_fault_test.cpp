@@ -323,9 +323,7 @@ void kill_during_saves(const std::string& kind, int rounds) {
     std::mt19937 random(20261214);
     std::uniform_real_distribution<double> moment(0.0, 3.0 * save_seconds);
     int mid_save = 0, was_b = 0, round = 0;
-    // Random moments may all miss the short writes of a fast save (a palette's file is written
-    // in a millisecond or two): then more rounds, until one lands in a write.
-    for (; round < rounds || (mid_save == 0 && round < 4 * rounds); ++round) {
+    for (; round < rounds; ++round) {
         const fs::path ready = path.string() + ".ready";
         fs::remove(ready);
         const pid_t pid = spawn_self("SaveFaultChild.SavesUntilKilled",
@@ -334,7 +332,17 @@ void kill_during_saves(const std::string& kind, int rounds) {
         for (int wait = 0; wait < 6000 && !fs::exists(ready); ++wait)
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         ASSERT_TRUE(fs::exists(ready)) << "the saver did not start";
-        std::this_thread::sleep_for(std::chrono::duration<double>(moment(random)));
+        if (round % 2 == 0) {
+            std::this_thread::sleep_for(std::chrono::duration<double>(moment(random)));
+        } else {
+            // Every other kill waits for a temporary to appear: a fast save's write is too short
+            // for random moments to hit reliably (under a sanitizer, 60 of them all missed).
+            const auto give_up = std::chrono::steady_clock::now() +
+                                 std::chrono::duration<double>(3.0 * save_seconds + 1.0);
+            while (others_in(dir, {path, ready}).empty() &&
+                   std::chrono::steady_clock::now() < give_up) {
+            }
+        }
         kill(pid, SIGKILL);
         int status = 0;
         waitpid(pid, &status, 0);
