@@ -185,34 +185,58 @@ void Texture::build_levels() {
             m_colour_levels.push_back(halve(m_colour_levels.back()));
     }
     m_mean = m_grey_levels.back().at(0, 0);
-    // Each row is followed by its first texel again, so that a texel and its right neighbour
-    // (wrapped) are always adjacent: one 64-bit load. At most about 2048² · 4/3 floats: the
-    // offsets fit the 32-bit indices of a vector gather.
+    // The quads: 16 bits a texel, in steps of the largest value over 65535 (mip levels are
+    // means, so level 0 holds the largest). A bilinear tap is then one 64-bit load, where four
+    // floats were two. 2048² · 4/3 entries at most: the offsets fit a gather's 32-bit indices.
+    float largest = 1.0f;
+    for (float g : m_grey_levels[0].pixels())
+        largest = std::max(largest, g);
+    m_grey_unit = largest / 65535.0f;
+    auto step_of = [&](float g) {
+        return std::uint64_t(std::lround(std::clamp(g / largest, 0.0f, 1.0f) * 65535.0f));
+    };
     for (const Plane<float>& level : m_grey_levels) {
-        m_grey_offsets.push_back(std::int32_t(m_grey_pyramid.size()));
-        for (int y = 0; y < level.height(); ++y) {
-            const auto row = level.row(y);
-            m_grey_pyramid.insert(m_grey_pyramid.end(), row.begin(), row.end());
-            m_grey_pyramid.push_back(row[0]);
-        }
+        m_grey_offsets.push_back(std::int32_t(m_grey_quads.size()));
+        const int mx = level.width() - 1, my = level.height() - 1;
+        for (int y = 0; y < level.height(); ++y)
+            for (int x = 0; x < level.width(); ++x) {
+                const int x1 = (x + 1) & mx, y1 = (y + 1) & my;
+                m_grey_quads.push_back(step_of(level.at(x, y)) | step_of(level.at(x1, y)) << 16 |
+                                       step_of(level.at(x, y1)) << 32 |
+                                       step_of(level.at(x1, y1)) << 48);
+            }
     }
 }
+
+namespace {
+
+/// Bilinear interpolation in a quad at (tx, ty), in 16-bit steps; both samplers call it, so
+/// they give the same values.
+inline float quad_bilinear(std::uint64_t quad, float tx, float ty) noexcept {
+    const float a = float(std::int32_t(quad & 0xffff));
+    const float b = float(std::int32_t((quad >> 16) & 0xffff));
+    const float c = float(std::int32_t((quad >> 32) & 0xffff));
+    const float d = float(std::int32_t(quad >> 48));
+    const float upper = a + (b - a) * tx;
+    const float lower = c + (d - c) * tx;
+    return upper + (lower - upper) * ty;
+}
+
+} // namespace
 
 float Texture::sample_grey(float u, float v, float footprint) const noexcept {
     const PyramidSpot s = pyramid_spot(u, v, footprint, levels(), m_width, m_height);
     auto at_level = [&](int l) {
         const Plane<float>& p = m_grey_levels[std::size_t(l)];
         const Bilinear b = level_taps(p, l, s.u, s.v);
-        const float* ra = p.row(b.ya).data();
-        const float* rb = p.row(b.yb).data();
-        const float top = ra[b.xa] + (ra[b.xb] - ra[b.xa]) * b.tx;
-        const float bottom = rb[b.xa] + (rb[b.xb] - rb[b.xa]) * b.tx;
-        return top + (bottom - top) * b.ty;
+        const std::size_t at = std::size_t(m_grey_offsets[std::size_t(l)]) +
+                               std::size_t(b.ya) * std::size_t(p.width()) + std::size_t(b.xa);
+        return quad_bilinear(m_grey_quads[at], b.tx, b.ty);
     };
+    // The coarser level is read even at the top, where the blend is 0: the row sampler does so.
     const float a = at_level(s.level);
-    return s.towards_next > 0.0f && s.level + 1 < levels()
-               ? a + (at_level(s.level + 1) - a) * s.towards_next
-               : a;
+    const float b = at_level(std::min(s.level + 1, levels() - 1));
+    return (a + (b - a) * s.towards_next) * m_grey_unit;
 }
 
 Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
@@ -236,23 +260,28 @@ Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
 
 namespace {
 
-/// The samples along the major axis of a footprint, and the footprint each one filters.
+/// The samples along the major axis of a footprint, one over their number, and the footprint
+/// each one filters.
 struct Anisotropy {
     int samples;
+    float step;
     float footprint;
 };
-/// Without branches, so that the row sampler's per-pixel loop vectorises with it.
+/// Without branches or divisions, so that the row sampler's per-pixel loop vectorises with it
+/// and stays short: the number of samples is how many whole multiples of the minor width the
+/// major axis exceeds, up to kMaxAnisotropy (a NaN compares false: one sample).
 inline Anisotropy anisotropy(float minor, float au, float av) noexcept {
+    static_assert(Texture::kMaxAnisotropy == 4);
     const float major = std::sqrt(au * au + av * av);
     const bool single = !(major > minor) | (major <= 1.0f); // bitwise: no branch
-    constexpr float kMost = float(Texture::kMaxAnisotropy);
-    const float ratio = major / std::max(minor, 1e-6f);
-    // min(ratio, 4) on the bits of |ratio| (a NaN gives 4), then rounded up.
-    const std::int32_t ratio_bits = std::bit_cast<std::int32_t>(ratio) & 0x7fffffff;
-    const float capped =
-        std::bit_cast<float>(std::min(ratio_bits, std::bit_cast<std::int32_t>(kMost)));
-    const auto many = std::int32_t(capped + 0.999f);
-    return {single ? 1 : many, std::max(minor, pick(single, major, major / float(many)))};
+    // Arithmetic, not a select: GCC would move the comparisons of the unselected arm under a
+    // branch (they may trap), and the loop would not vectorise.
+    const int more = 1 + int(major > 2.0f * minor) + int(major > 3.0f * minor);
+    const int samples = 1 + more * int(!single);
+    // 1 / samples, exactly as a division would give it.
+    const float step =
+        pick(samples == 1, 1.0f, pick(samples == 2, 0.5f, pick(samples == 3, 1.0f / 3.0f, 0.25f)));
+    return {samples, step, std::max(minor, major * step)};
 }
 
 } // namespace
@@ -261,7 +290,7 @@ float Texture::sample_grey(float u, float v, float minor, float au, float av) co
     const Anisotropy a = anisotropy(minor, au, av);
     if (a.samples == 1)
         return sample_grey(u, v, a.footprint);
-    const float step = 1.0f / float(a.samples);
+    const float step = a.step;
     float sum = 0.0f;
     for (int i = 0; i < a.samples; ++i) {
         const float t = (float(i) + 0.5f) * step - 0.5f;
@@ -274,7 +303,7 @@ Rgba Texture::sample_colour(float u, float v, float minor, float au, float av) c
     const Anisotropy a = anisotropy(minor, au, av);
     if (a.samples == 1)
         return sample_colour(u, v, a.footprint);
-    const float step = 1.0f / float(a.samples);
+    const float step = a.step;
     Rgba sum{0, 0, 0, 0};
     for (int i = 0; i < a.samples; ++i) {
         const float t = (float(i) + 0.5f) * step - 0.5f;
@@ -313,7 +342,7 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
         const float lod = level_of_detail(a.footprint, levels);
         level[i] = std::int32_t(lod);
         towards[i] = lod - float(level[i]);
-        step[i] = 1.0f / float(a.samples);
+        step[i] = a.step;
         count[i] = minor[i] < 0.0f ? 0 : a.samples;
         most = std::max(most, count[i]);
     }
@@ -323,41 +352,32 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
     }
     // Then round by round, sample s of every pixel at once; a pixel with fewer samples computes
     // one it does not add. Every index is integer arithmetic on the pixel's level (a level is
-    // 2^(log2 size − l) texels across, at least 1) into the one pyramid array, so the loops
-    // vectorise, with gathers. The coarser level is always read (the top level again at the top,
-    // where the blend is 0): a + (b − a)·0 is a, so no branch is needed.
-    const float* pyramid = t.grey_pyramid();
+    // 2^(log2 size − l) texels across, at least 1) into the one array of quads, so the loops
+    // vectorise, with 64-bit gathers. The coarser level is always read (the top level again at
+    // the top, where the blend is 0): a + (b − a)·0 is a, so no branch is needed.
+    const std::uint64_t* quads = t.grey_quads();
     const std::int32_t* offsets = t.grey_level_offsets();
+    const float unit = t.grey_unit();
     const int w_log2 = std::countr_zero(unsigned(width));
     const int h_log2 = std::countr_zero(unsigned(height));
-    // Texel xa and its wrapped right neighbour, one 64-bit load (64-bit gathers: half the
-    // loads of gathering the four texels one by one).
-    auto pair_at = [&](int index, float& left, float& right) {
-        std::uint64_t bits;
-        std::memcpy(&bits, pyramid + index, sizeof(bits));
-        left = std::bit_cast<float>(std::uint32_t(bits));
-        right = std::bit_cast<float>(std::uint32_t(bits >> 32));
-    };
-    // Where each pixel's two levels start, looked up once per pixel rather than per sample.
-    std::int32_t start0[kSpanPixels], start1[kSpanPixels];
+    // Per pixel, what its two levels' taps need: where each starts, its scale, and its wrap
+    // (a level is 2^(log2 size − l) texels across, at least 1).
+    std::int32_t start0[kSpanPixels], start1[kSpanPixels], shift0[kSpanPixels], shift1[kSpanPixels],
+        mx0[kSpanPixels], mx1[kSpanPixels], my0[kSpanPixels], my1[kSpanPixels];
+    float scale0[kSpanPixels];
     for (int i = 0; i < n; ++i) {
-        start0[i] = offsets[level[i]];
-        start1[i] = offsets[std::min(level[i] + 1, top)];
+        const std::int32_t l0 = level[i], l1 = std::min(l0 + 1, top);
+        start0[i] = offsets[l0];
+        start1[i] = offsets[l1];
+        scale0[i] = float_of_bits((127 - l0) << 23); // level_scale
+        shift0[i] = std::max(w_log2 - l0, 0);
+        shift1[i] = std::max(w_log2 - l0 - 1, 0);
+        mx0[i] = (1 << shift0[i]) - 1;
+        mx1[i] = (1 << shift1[i]) - 1;
+        my0[i] = (1 << std::max(h_log2 - l0, 0)) - 1;
+        my1[i] = (1 << std::max(h_log2 - l0 - 1, 0)) - 1;
     }
-    auto bilinear_at = [&](int l, std::int32_t start, std::int32_t xi, std::int32_t yi, float tx,
-                           float ty) {
-        const int w = 1 << std::max(w_log2 - l, 0), mx = w - 1, stride = w + 1;
-        const int my = (1 << std::max(h_log2 - l, 0)) - 1;
-        const int xa = xi & mx;
-        float a, b, c, d;
-        pair_at(start + (yi & my) * stride + xa, a, b);
-        pair_at(start + ((yi + 1) & my) * stride + xa, c, d);
-        const float upper = a + (b - a) * tx;
-        const float lower = c + (d - c) * tx;
-        return upper + (lower - upper) * ty;
-    };
-    float su[kSpanPixels], sv[kSpanPixels], first[kSpanPixels], sum[kSpanPixels];
-    std::fill(first, first + n, 0.0f);
+    float su[kSpanPixels], sv[kSpanPixels], sum[kSpanPixels];
     std::fill(sum, sum + n, 0.0f);
     for (int s = 0; s < most; ++s) {
         std::int32_t far = 0;
@@ -372,28 +392,26 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
         if (far) // rare: huge or non-finite coordinates
             for (int i = 0; i < n; ++i)
                 su[i] = reduce(su[i], width), sv[i] = reduce(sv[i], height);
-        const float fs = float(s);
         for (int i = 0; i < n; ++i) {
-            const std::int32_t l0 = level[i], l1 = std::min(l0 + 1, top);
-            const float k0 = float_of_bits((127 - l0) << 23); // level_scale
-            const float k1 = float_of_bits((126 - l0) << 23);
+            const float k0 = scale0[i], k1 = k0 * 0.5f;
             const float fu0 = su[i] * k0 - 0.5f, fv0 = sv[i] * k0 - 0.5f;
             const float fu1 = su[i] * k1 - 0.5f, fv1 = sv[i] * k1 - 0.5f;
             const std::int32_t x0 = floor_bits(fu0), y0 = floor_bits(fv0);
             const std::int32_t x1 = floor_bits(fu1), y1 = floor_bits(fv1);
-            const float a = bilinear_at(l0, start0[i], x0, y0, fu0 - float(x0), fv0 - float(y0));
-            const float b = bilinear_at(l1, start1[i], x1, y1, fu1 - float(x1), fv1 - float(y1));
-            const float value = a + (b - a) * towards[i];
-            // The mean of the samples, summed in order from 0 as the one-pixel sampler sums.
-            first[i] = fs == 0.0f ? value : first[i];
-            sum[i] = fs < float(count[i]) ? sum[i] + value : sum[i];
+            const std::uint64_t q0 =
+                quads[start0[i] + ((y0 & my0[i]) << shift0[i]) + (x0 & mx0[i])];
+            const std::uint64_t q1 =
+                quads[start1[i] + ((y1 & my1[i]) << shift1[i]) + (x1 & mx1[i])];
+            const float a = quad_bilinear(q0, fu0 - float(x0), fv0 - float(y0));
+            const float b = quad_bilinear(q1, fu1 - float(x1), fv1 - float(y1));
+            const float value = (a + (b - a) * towards[i]) * unit;
+            // Summed in order from 0 as the one-pixel sampler sums (a single sample: 0 + value
+            // is value, and its step is 1).
+            sum[i] = pick(s < count[i], sum[i] + value, sum[i]);
         }
     }
-    for (int i = 0; i < n; ++i) {
-        const std::int32_t c = count[i];
-        const float mean = sum[i] * step[i];
-        out[i] = c == 1 ? first[i] : (c > 1 ? mean : 0.0f);
-    }
+    for (int i = 0; i < n; ++i)
+        out[i] = sum[i] * step[i]; // 0 where there is no surface: nothing was added
 }
 
 const std::vector<std::string>& builtin_texture_names() {

@@ -96,3 +96,30 @@ TEST(TextureSpan, ShorterSpansGiveTheSameValues) {
             EXPECT_EQ(bits(part[i]), bits(all[i])) << "span of " << k << ", pixel " << i;
     }
 }
+
+TEST(TextureQuads, TexelCentresReadTheLevelToSixteenBits) {
+    // At a texel's centre, with a footprint of one texel, the sampler reads that texel of level
+    // 0 alone: its value to within half a 16-bit step, at every texel (the quads' neighbours
+    // wrap at both edges).
+    const auto t = random_texture(32, 8, 11);
+    for (int y = 0; y < t->height(); ++y)
+        for (int x = 0; x < t->width(); ++x)
+            ASSERT_NEAR(t->sample_grey(float(x) + 0.5f, float(y) + 0.5f, 1.0f),
+                        t->grey_level(0).at(x, y), 0.5f * t->grey_unit())
+                << x << "," << y;
+    // Halfway between the last texel and the first (wrapped), the mean of the two.
+    const float between = t->sample_grey(float(t->width()), 0.5f, 1.0f);
+    EXPECT_NEAR(between,
+                0.5f * (t->grey_level(0).at(t->width() - 1, 0) + t->grey_level(0).at(0, 0)),
+                t->grey_unit());
+}
+
+TEST(TextureQuads, BrightColourTexturesKeepTheirLuminance) {
+    // A scene-linear colour texture may be brighter than 1: its steps scale to its brightest
+    // texel instead of clipping (the opacity tint and thresholds read its luminance).
+    Plane<Rgba> p(4, 4, Rgba{4.0f, 4.0f, 4.0f, 1.0f});
+    p.at(1, 1) = {0.5f, 0.5f, 0.5f, 1.0f};
+    const auto t = Texture::colour("bright", p);
+    EXPECT_NEAR(t->sample_grey(0.5f, 0.5f, 1.0f), 4.0f, 4.0f / 65535.0f);
+    EXPECT_NEAR(t->sample_grey(1.5f, 1.5f, 1.0f), 0.5f, 4.0f / 65535.0f);
+}

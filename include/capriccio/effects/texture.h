@@ -32,9 +32,9 @@ public:
     /// Mean of the grey values (luminance for a colour texture).
     float mean() const noexcept { return m_mean; }
 
-    /// The grey value (a colour texture's luminance) at texel coordinates (u, v) of level 0
-    /// (texel centres at half-integers, wrapping), filtered over a footprint of `footprint`
-    /// texels per pixel.
+    /// The grey value (a colour texture's luminance, 0 where negative) at texel coordinates
+    /// (u, v) of level 0 (texel centres at half-integers, wrapping), filtered over a footprint
+    /// of `footprint` texels per pixel; the texels are read to 16 bits (grey_unit()).
     float sample_grey(float u, float v, float footprint) const noexcept;
     /// The straight colour at (u, v); a grey texture gives (g, g, g, 1).
     Rgba sample_colour(float u, float v, float footprint) const noexcept;
@@ -54,11 +54,15 @@ public:
     const Plane<Rgba>& colour_level(int level) const noexcept {
         return m_colour_levels[std::size_t(level)];
     }
-    /// The grey levels again, one after the other in one array, level l from
-    /// grey_level_offsets()[l], each row followed by its first texel (a row of a level w texels
-    /// wide takes w + 1): one base address for the row sampler's gathered loads.
-    const float* grey_pyramid() const noexcept { return m_grey_pyramid.data(); }
+    /// The grey levels again as the samplers read them, one after the other in one array,
+    /// level l from grey_level_offsets()[l]: texel (x, y) of a level w texels wide is entry
+    /// y·w + x, holding in 16-bit steps of grey_unit() the four texels a bilinear tap there
+    /// needs: (x, y), (x + 1, y), (x, y + 1) and (x + 1, y + 1), wrapped, from the low bits up.
+    /// One 64-bit load a tap: the row sampler gathers them.
+    const std::uint64_t* grey_quads() const noexcept { return m_grey_quads.data(); }
     const std::int32_t* grey_level_offsets() const noexcept { return m_grey_offsets.data(); }
+    /// The grey value of one 16-bit step: the largest grey value over 65535, at least 1/65535.
+    float grey_unit() const noexcept { return m_grey_unit; }
 
 private:
     Texture() = default;
@@ -70,8 +74,9 @@ private:
     float m_mean = 0;
     std::vector<Plane<float>> m_grey_levels;  ///< always present (luminance for colour)
     std::vector<Plane<Rgba>> m_colour_levels; ///< colour textures only
-    std::vector<float> m_grey_pyramid;        ///< the grey levels concatenated
-    std::vector<std::int32_t> m_grey_offsets; ///< where each starts in it
+    std::vector<std::uint64_t> m_grey_quads;  ///< the grey levels as bilinear quads
+    std::vector<std::int32_t> m_grey_offsets; ///< where each level starts in it
+    float m_grey_unit = 1.0f / 65535.0f;
 };
 
 /// The names of the built-in textures, in the order `capriccio textures` writes them.
