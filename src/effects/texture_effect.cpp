@@ -7,6 +7,9 @@
 #include "texture_mapping.h"
 #include "texture_span.h"
 
+#include <cstdint>
+#include <cstring>
+
 #include <fmt/format.h>
 
 namespace capriccio::effects {
@@ -23,26 +26,37 @@ enum class Tint {
 constexpr int kChunk = TextureMapper::kMaxRow;
 static_assert(kChunk <= kSpanPixels);
 
+/// One pixel's four channels in one register (GCC and Clang vector extensions), and a mask of
+/// them.
+using Lanes4 = float __attribute__((vector_size(16)));
+using Mask4 = std::int32_t __attribute__((vector_size(16)));
+
 /// The paint of n grey texture values; where there is no surface (minor < 0) the colour with
-/// nothing of it. One loop per tint, each without branches, so that they vectorise.
+/// nothing of it. Each tint is weight · scale + base, the weight being the grey value
+/// (multiply: c·g, strength; own: g, strength) or one minus it (opacity: c, strength·(1 − g)).
+/// The weights are found for the row in a loop that vectorises; then each pixel's paint is one
+/// multiply, add, select and store of four channels (left to the loop vectoriser, sixteen
+/// pixels' channels were stored one float at a time).
 CAPRICCIO_SIMD_CLONES
 void tint_grey_row(Tint tint, bool invert, Rgb c, float strength, int n, const float* minor,
                    const float* grey, Rgba* o) noexcept {
-    auto paint = [&](auto of_grey) {
-        for (int i = 0; i < n; ++i) {
-            const bool surface = !(minor[i] < 0.0f);
-            const Rgba p = of_grey(pick(invert, 1.0f - grey[i], grey[i]));
-            o[i] = {pick(surface, p.r, c.r), pick(surface, p.g, c.g), pick(surface, p.b, c.b),
-                    pick(surface, p.a, 0.0f)};
-        }
-    };
-    switch (tint) {
-    case Tint::Multiply:
-        return paint([&](float g) { return Rgba{c.r * g, c.g * g, c.b * g, strength}; });
-    case Tint::Own:
-        return paint([&](float g) { return Rgba{g, g, g, strength}; });
-    case Tint::Opacity:
-        return paint([&](float g) { return Rgba{c.r, c.g, c.b, strength * (1.0f - g)}; });
+    const bool opacity = tint == Tint::Opacity;
+    const Lanes4 scale = tint == Tint::Multiply ? Lanes4{c.r, c.g, c.b, 0.0f}
+                         : opacity              ? Lanes4{0.0f, 0.0f, 0.0f, strength}
+                                                : Lanes4{1.0f, 1.0f, 1.0f, 0.0f};
+    const Lanes4 base = opacity ? Lanes4{c.r, c.g, c.b, 0.0f} : Lanes4{0.0f, 0.0f, 0.0f, strength};
+    const Lanes4 none{c.r, c.g, c.b, 0.0f};
+    float weight[kChunk];
+    std::int32_t surface[kChunk];
+    for (int i = 0; i < n; ++i) {
+        const float g = pick(invert, 1.0f - grey[i], grey[i]);
+        weight[i] = pick(opacity, 1.0f - g, g);
+        surface[i] = -std::int32_t(!(minor[i] < 0.0f));
+    }
+    for (int i = 0; i < n; ++i) {
+        const Lanes4 paint = scale * weight[i] + base;
+        const Lanes4 p = (Mask4{} + surface[i]) ? paint : none;
+        std::memcpy(static_cast<void*>(&o[i]), &p, sizeof(Rgba));
     }
 }
 
