@@ -6,7 +6,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -268,8 +267,8 @@ struct Anisotropy {
     float footprint;
 };
 /// Without branches or divisions, so that the row sampler's per-pixel loop vectorises with it
-/// and stays short: the number of samples is how many whole multiples of the minor width the
-/// major axis exceeds, up to kMaxAnisotropy (a NaN compares false: one sample).
+/// and stays short: the number of samples is the major axis over the minor width rounded up, at
+/// most kMaxAnisotropy, found by comparisons (a NaN compares false: one sample).
 inline Anisotropy anisotropy(float minor, float au, float av) noexcept {
     static_assert(Texture::kMaxAnisotropy == 4);
     const float major = std::sqrt(au * au + av * av);
