@@ -82,10 +82,12 @@ float luminance_of(const Rgba& p) noexcept {
     return 0.2126f * p.r + 0.7152f * p.g + 0.0722f * p.b;
 }
 
-/// floor() as an integer without a libm call (baseline x86-64 has no rounding instruction).
-inline int floor_int(float x) noexcept {
-    const int i = int(x);
-    return i - (float(i) > x ? 1 : 0);
+/// floor(x) as an integer without a libm call (baseline x86-64 has no rounding instruction),
+/// by a comparison of bits, which vectorises (a float comparison may trap, and GCC then keeps
+/// the row sampler's loop scalar).
+inline std::int32_t floor_bits(float x) noexcept {
+    const std::int32_t i = std::int32_t(x);
+    return i - std::int32_t(std::bit_cast<std::int32_t>(float(i) - x) > 0);
 }
 
 /// Bilinear weights and wrapped texel indices of (u, v) on a level of `w × h`.
@@ -95,7 +97,7 @@ struct Bilinear {
 };
 inline Bilinear bilinear(float u, float v, int w, int h) noexcept {
     const float fu = u - 0.5f, fv = v - 0.5f;
-    const int xi = floor_int(fu), yi = floor_int(fv);
+    const int xi = floor_bits(fu), yi = floor_bits(fv);
     const int mx = w - 1, my = h - 1;
     return {xi & mx, (xi + 1) & mx, yi & my, (yi + 1) & my, fu - float(xi), fv - float(yi)};
 }
@@ -232,10 +234,11 @@ float Texture::sample_grey(float u, float v, float footprint) const noexcept {
                                std::size_t(b.ya) * std::size_t(p.width()) + std::size_t(b.xa);
         return quad_bilinear(m_grey_quads[at], b.tx, b.ty);
     };
-    // The coarser level is read even at the top, where the blend is 0: the row sampler does so.
+    // Without a blend, the finer level alone: a + (b − a)·0 is a, the row sampler's value.
     const float a = at_level(s.level);
-    const float b = at_level(std::min(s.level + 1, levels() - 1));
-    return (a + (b - a) * s.towards_next) * m_grey_unit;
+    if (!(s.towards_next > 0.0f && s.level + 1 < levels()))
+        return a * m_grey_unit;
+    return (a + (at_level(s.level + 1) - a) * s.towards_next) * m_grey_unit;
 }
 
 Rgba Texture::sample_colour(float u, float v, float footprint) const noexcept {
@@ -311,21 +314,6 @@ Rgba Texture::sample_colour(float u, float v, float minor, float au, float av) c
     return sum * step;
 }
 
-namespace {
-
-inline float float_of_bits(std::int32_t bits) noexcept {
-    return std::bit_cast<float>(bits);
-}
-
-/// floor(x) as an integer, by comparisons of bits that vectorise (a float comparison may trap
-/// and so keeps GCC from vectorising the loop); the same values as floor_int.
-inline std::int32_t floor_bits(float x) noexcept {
-    const std::int32_t i = std::int32_t(x);
-    return i - std::int32_t(std::bit_cast<std::int32_t>(float(i) - x) > 0);
-}
-
-} // namespace
-
 CAPRICCIO_SIMD_CLONES
 void sample_grey_span(const Texture& t, int n, const float* u, const float* v, const float* minor,
                       const float* au, const float* av, float* out) noexcept {
@@ -368,13 +356,13 @@ void sample_grey_span(const Texture& t, int n, const float* u, const float* v, c
         const std::int32_t l0 = level[i], l1 = std::min(l0 + 1, top);
         start0[i] = offsets[l0];
         start1[i] = offsets[l1];
-        scale0[i] = float_of_bits((127 - l0) << 23); // level_scale
+        scale0[i] = level_scale(l0);
         shift0[i] = std::max(w_log2 - l0, 0);
-        shift1[i] = std::max(w_log2 - l0 - 1, 0);
+        shift1[i] = std::max(w_log2 - l1, 0);
         mx0[i] = (1 << shift0[i]) - 1;
         mx1[i] = (1 << shift1[i]) - 1;
         my0[i] = (1 << std::max(h_log2 - l0, 0)) - 1;
-        my1[i] = (1 << std::max(h_log2 - l0 - 1, 0)) - 1;
+        my1[i] = (1 << std::max(h_log2 - l1, 0)) - 1;
     }
     float su[kSpanPixels], sv[kSpanPixels], sum[kSpanPixels];
     std::fill(sum, sum + n, 0.0f);
