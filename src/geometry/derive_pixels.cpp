@@ -54,7 +54,11 @@ inline float gradient(float m2, float m1, float s, float p1, float p2, bool c_mm
                       bool c_p, bool c_pp, float tol) noexcept {
     const float e_after = c_p && c_pp ? std::abs(s - 2.0f * p1 + p2) : kInf;
     const float e_before = c_m && c_mm ? std::abs(s - 2.0f * m1 + m2) : kInf;
-    const bool central = c_m && c_p && std::max(e_after, e_before) <= tol;
+    // A crease is where one side is straight (within the tolerance) and the other bends: there
+    // the difference is one-sided, towards the straight side. On a plane both sides are
+    // straight, on a smooth curve both bend: the central difference is exact, or second order.
+    const bool crease = std::min(e_after, e_before) <= tol && std::max(e_after, e_before) > tol;
+    const bool central = c_m && c_p && !crease;
     const bool after = c_p && (!c_m || e_after <= e_before);
     return central ? 0.5f * (p1 - m1) : after ? p1 - s : c_m ? s - m1 : 0.0f;
 }
@@ -507,7 +511,7 @@ private:
         float* nfy = m_nf.y.row(t);
         float* nfz = m_nf.z.row(t);
         const glm::vec3* imp = Imported ? m_e.normal->row(t).data() : nullptr;
-        const float tol_fp = 0.02f + st.quantum * 0.5f * (st.fx + st.fy);
+        const float tol_fp = 0.005f + st.quantum * 0.5f * (st.fx + st.fy);
         const float vterm = (float(t) + 0.5f) - st.cy;
         const int x0 = m_r.n.x0, x1 = m_r.n.x1;
         normals_span<Imported, Persp>(x0, x1, st, tol_fp, vterm, sv0, sv1, s0, sv3, sv4, r, dv0,

@@ -61,7 +61,9 @@ std::size_t expect_faces_are_planes(const EPix& e, const Geometry& g, std::size_
         for (int x = 0; x < e.width(); ++x) {
             const std::uint32_t o = e.object->at(x, y);
             const glm::vec3 n = e.normal->at(x, y);
-            if (o == 0 || !e.has_surface(x, y) || glm::dot(n, n) < 0.25f)
+            // Blender's pass averages the samples of a pixel: on an outline pixel the normal
+            // is a blend of two faces or is shortened by the background, and belongs to no face.
+            if (o == 0 || !e.has_surface(x, y) || std::abs(glm::dot(n, n) - 1.0f) > 0.02f)
                 continue;
             const auto key = std::tuple{o, int(std::lround(n.x * 20)), int(std::lround(n.y * 20)),
                                         int(std::lround(n.z * 20))};
@@ -89,15 +91,18 @@ std::size_t expect_faces_are_planes(const EPix& e, const Geometry& g, std::size_
     return checked;
 }
 
+/// Faces of 200 pixels or more that each view shows: the orthographic view looks straight at
+/// the court's front, so it sees no side faces.
+std::size_t visible_faces(const std::string& file) {
+    return file == "court_ortho.exr" ? 9 : 14;
+}
+
 class BlenderGeometry : public testing::TestWithParam<std::string> {};
 
 } // namespace
 
 TEST_P(BlenderGeometry, NormalsFromDepthAgreeWithTheNormalPass) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    if (GetParam() == "court_ortho.exr")
-        GTEST_SKIP() << "known gap (issue 3): the orthographic court reaches 91.7 % within 3 deg "
-                        "and some faces share a plane; not yet at the issue's thresholds";
     const EPix e = load_epix(data_root / "blender" / GetParam());
     GeometryOptions o;
     o.normal_source = NormalSource::Depth;
@@ -114,13 +119,11 @@ TEST_P(BlenderGeometry, NormalsFromDepthAgreeWithTheNormalPass) {
 
 TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    if (GetParam() == "court_ortho.exr")
-        GTEST_SKIP() << "known gap (issue 3): the orthographic court reaches 91.7 % within 3 deg "
-                        "and some faces share a plane; not yet at the issue's thresholds";
     const EPix e = load_epix(data_root / "blender" / GetParam());
     GeometryOptions o;
     o.normal_source = NormalSource::Depth;
-    EXPECT_GE(expect_faces_are_planes(e, derive_geometry(e, o), 200, 0.9), 10u);
+    EXPECT_EQ(expect_faces_are_planes(e, derive_geometry(e, o), 200, 0.9),
+              visible_faces(GetParam()));
 }
 
 // Known gap (issue 3): 16-bit reaches 93-94 % within 3 deg and loses some faces; 8-bit ~52 %.
@@ -134,7 +137,7 @@ TEST_P(BlenderGeometry, DISABLED_QuantisedTo16Bits) {
     const Geometry g = derive_geometry(e, o);
     const NormalAgreement a = compare_normals(e, g, 3.0);
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared;
-    EXPECT_GE(expect_faces_are_planes(e, g, 200, 0.9), 10u);
+    EXPECT_EQ(expect_faces_are_planes(e, g, 200, 0.9), visible_faces(GetParam()));
 }
 
 TEST_P(BlenderGeometry, DISABLED_QuantisedTo8Bits) {
@@ -147,7 +150,7 @@ TEST_P(BlenderGeometry, DISABLED_QuantisedTo8Bits) {
     RecordProperty("within_3deg", std::to_string(a.fraction()));
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared << ", smoothing radius "
                                   << g.options.smoothing_radius;
-    EXPECT_GE(expect_faces_are_planes(e, g, 200, 0.9), 10u);
+    EXPECT_EQ(expect_faces_are_planes(e, g, 200, 0.9), visible_faces(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Court, BlenderGeometry,

@@ -26,6 +26,14 @@ EPix render(const std::string& name, bool ortho, int w = 480, int h = 300) {
     return render_sample_scene(name, o);
 }
 
+/// The geometry from the depth alone: the samples carry an exact normal pass, which Auto would
+/// import, and the tests judge what the z-buffer gives.
+Geometry from_depth(const EPix& e) {
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    return derive_geometry(e, o);
+}
+
 double angle_deg(glm::dvec3 a, glm::dvec3 b) {
     return std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) *
            180.0 / M_PI;
@@ -75,7 +83,7 @@ class GeometryOnSample : public testing::TestWithParam<std::tuple<std::string, b
 protected:
     void SetUp() override {
         e = render(std::get<0>(GetParam()), std::get<1>(GetParam()));
-        g = derive_geometry(e);
+        g = from_depth(e);
     }
     EPix e;
     Geometry g;
@@ -171,15 +179,20 @@ TEST_P(GeometryOnSample, SilhouettesExactlyWhereTheDepthJumps) {
 }
 
 TEST_P(GeometryOnSample, NoCreaseOnAFlatFaceAndCreasesAtBoxEdges) {
-    std::size_t corners = 0, found = 0;
+    std::size_t corners = 0, found = 0, drawn = 0;
     for (int y = 1; y + 1 < e.height(); ++y)
         for (int x = 1; x + 1 < e.width(); ++x) {
             const long f = face_of(e, x, y);
             if (f < 0)
                 continue;
-            if (window_all(e, x, y, 1, [&](int qx, int qy) { return face_of(e, qx, qy) == f; })) {
+            // Away from the face's outline: a pixel on the outline lies on both faces, so its
+            // depth cannot tell which normal the normal pass gives it, and its neighbours'
+            // creases may see it either way.
+            if (window_all(e, x, y, 2, [&](int qx, int qy) { return face_of(e, qx, qy) == f; })) {
                 ASSERT_EQ(g.crease.at(x, y), 0) << x << "," << y;
-                ASSERT_EQ(g.curvature.at(x, y), 0.0f) << x << "," << y;
+                // Float depth's rounding leaves the differences a trace of curvature: a radius
+                // of curvature above 100 scene units is flat.
+                ASSERT_LT(std::abs(g.curvature.at(x, y)), 0.01f) << x << "," << y;
             }
             // A right neighbour on another face of the same box, at the same depth: a crease.
             const long r = face_of(e, x + 1, y);
@@ -187,9 +200,16 @@ TEST_P(GeometryOnSample, NoCreaseOnAFlatFaceAndCreasesAtBoxEdges) {
                 ++corners;
                 found +=
                     g.crease.at(x, y) >= kEdgeThreshold && g.crease.at(x + 1, y) >= kEdgeThreshold;
+                // The line is drawn: one pixel of the pair at least (an outline pixel's depth
+                // may give it the other face's normal, and then only its far side is a crease).
+                drawn +=
+                    g.crease.at(x, y) >= kEdgeThreshold || g.crease.at(x + 1, y) >= kEdgeThreshold;
             }
         }
-    EXPECT_GE(found, corners * 95 / 100) << found << " of " << corners;
+    // The normals come from the depth: faces one or two pixels wide (the city's far blocks in
+    // the orthographic view) have no difference that stays on the face.
+    EXPECT_GE(found, corners * 90 / 100) << found << " of " << corners;
+    EXPECT_GE(drawn, corners * 95 / 100) << drawn << " of " << corners;
 }
 
 TEST_P(GeometryOnSample, MaterialBoundaries) {
@@ -203,6 +223,7 @@ TEST_P(GeometryOnSample, MaterialBoundaries) {
 
 TEST_P(GeometryOnSample, SameResultForAnyThreadCount) {
     GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
     o.threads = 1;
     const Geometry one = derive_geometry(e, o);
     o.threads = 5;
@@ -264,13 +285,13 @@ TEST(GeometryPlanes, EachVisibleBoxFaceIsOnePlane) {
     for (bool ortho : {false, true}) {
         SCOPED_TRACE(ortho ? "ortho" : "persp");
         const EPix e = render("boxes", ortho);
-        expect_one_plane_per_face(e, derive_geometry(e));
+        expect_one_plane_per_face(e, from_depth(e));
     }
 }
 
 TEST(GeometryPlanes, CurvedSurfacesHaveNoPlaneAndPlaneTableIsConsistent) {
     const EPix e = render("boxes", false);
-    const Geometry g = derive_geometry(e);
+    const Geometry g = from_depth(e);
     const std::uint32_t sphere = e.objects.find("Sphere");
     std::size_t sphere_px = 0, in_plane = 0;
     std::vector<std::size_t> count(g.planes.size(), 0);
@@ -300,7 +321,7 @@ TEST(GeometryPlanes, CurvedSurfacesHaveNoPlaneAndPlaneTableIsConsistent) {
 
 TEST(GeometryPlanes, OrientationsGroupPlanesFacingTheSameWay) {
     const EPix e = render("city", false);
-    const Geometry g = derive_geometry(e);
+    const Geometry g = from_depth(e);
     ASSERT_GT(g.orientations.size(), 3u);
     for (std::size_t i = 1; i < g.planes.size(); ++i) {
         const auto& p = g.planes[i];
@@ -324,7 +345,7 @@ TEST(GeometryCurvature, SphereWithinTenPercentOfOneOverR) {
     for (bool ortho : {false, true}) {
         SCOPED_TRACE(ortho ? "ortho" : "persp");
         const EPix e = render("boxes", ortho, 960, 600);
-        const Geometry g = derive_geometry(e);
+        const Geometry g = from_depth(e);
         const std::uint32_t sphere = e.objects.find("Sphere");
         const double r = 1.1;
         std::size_t n = 0, within = 0;
