@@ -171,6 +171,8 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
         std::tie(g.normal_check.compared, g.normal_check.disagreeing) =
             normal_check_counts(g, Rect::of_size(w, h));
     segment_planes(g, e, st);
+    if (fits_planes(g, st))
+        fit_planes(g, e, st);
     return g;
 }
 
@@ -184,6 +186,11 @@ void update_geometry(Geometry& g, const EPix& e, Rect region) {
         return;
     }
     const Setup st = make_setup(e, g.options);
+    if (fits_planes(g, st)) {
+        // The fitted normals replaced the per-pixel ones that the segmentation reads.
+        g = derive_geometry(e, g.options);
+        return;
+    }
     // The counts change only where the pixels are derived again.
     const Rect changed =
         region.dilated(kHalo + st.radius).intersected(Rect::of_size(e.width(), e.height()));

@@ -1,6 +1,9 @@
 #pragma once
 // Internals shared by the geometry kernels: the tolerances that follow from the camera and the
 // depth's quantisation.
+#include <cstdint>
+#include <vector>
+
 #include <glm/mat3x3.hpp>
 
 #include "capriccio/core/rect.h"
@@ -31,7 +34,21 @@ Setup make_setup(const EPix& epix, const GeometryOptions& options);
 /// Recomputes normals, curvature and edges of `g` inside `out` (clipped to the image).
 void derive_pixels(Geometry& g, const EPix& epix, const Setup& setup, Rect out);
 
+/// Replaces g's plane and orientation tables with `planes` numbered by decreasing pixel count,
+/// each in the orientation of the first larger plane facing its way (or a new one); returns
+/// the new id of each entry of `planes`. Per-pixel ids are the caller's.
+std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane> planes);
+
 /// Redoes the plane and orientation segmentation of the whole image from g's per-pixel buffers.
 void segment_planes(Geometry& g, const EPix& epix, const Setup& setup);
+
+/// Whether the planes are fitted to the depth after the segmentation: for quantised depth
+/// (smoothed before differentiation), when the normals come from the depth.
+bool fits_planes(const Geometry& g, const Setup& setup);
+
+/// Fits each plane of g to the depth of its pixels, grows it over the neighbouring pixels
+/// that lie on it and gives its pixels its normal (fit_planes.cpp). A function of the whole
+/// image: `update_geometry` derives such a geometry again in full.
+void fit_planes(Geometry& g, const EPix& epix, const Setup& setup);
 
 } // namespace capriccio::geometry_detail

@@ -56,6 +56,36 @@ double rad(double deg) {
 
 } // namespace
 
+std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane> planes) {
+    std::vector<std::uint32_t> by_size(planes.size());
+    std::iota(by_size.begin(), by_size.end(), 0u);
+    std::stable_sort(by_size.begin(), by_size.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return planes[a].pixels > planes[b].pixels;
+    });
+    const double cos_orient = std::cos(rad(kOrientationToleranceDeg));
+    std::vector<std::uint32_t> id_of(planes.size());
+    g.planes.assign(1, GeometryPlane{});
+    g.orientations.assign(1, GeometryOrientation{});
+    for (std::uint32_t i : by_size) {
+        GeometryPlane p = planes[i];
+        p.orientation = 0;
+        std::size_t o = 1;
+        while (o < g.orientations.size() &&
+               glm::dot(g.orientations[o].normal, p.normal) < cos_orient)
+            ++o;
+        if (o == g.orientations.size() && o <= 0xffff)
+            g.orientations.push_back({p.normal, 0, 0});
+        if (o < g.orientations.size()) {
+            g.orientations[o].pixels += p.pixels;
+            g.orientations[o].planes += 1;
+            p.orientation = std::uint16_t(o);
+        }
+        id_of[i] = std::uint32_t(g.planes.size());
+        g.planes.push_back(p);
+    }
+    return id_of;
+}
+
 void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
     const int w = g.width(), h = g.height();
     const int threads = g.options.threads;
@@ -63,7 +93,6 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
     const float cos_merge = float(std::cos(rad(0.5 + 2.0 * noise)));
     const double cos_planar = std::cos(rad(2.0 + noise));
     const double cos_plane = std::cos(rad(kPlaneAngleToleranceDeg + noise));
-    const double cos_orient = std::cos(rad(kOrientationToleranceDeg));
     // A pixel whose normal turns by more than this per pixel is on a curved surface.
     const float curve_per_px = float(std::tan(rad(0.1 + noise)));
     const float footprint_scale = 2.0f / (st.fx + st.fy);
@@ -232,36 +261,16 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
         }
     }
 
-    // Plane ids by decreasing pixel count; orientations greedily in that order.
-    std::vector<std::uint32_t> by_size(seeds.size());
-    std::iota(by_size.begin(), by_size.end(), 0u);
-    std::stable_sort(by_size.begin(), by_size.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return seeds[a].total.pixels > seeds[b].total.pixels;
-    });
-    std::vector<std::uint32_t> plane_of_seed(seeds.size());
-    g.planes.assign(1, GeometryPlane{});
-    g.orientations.assign(1, GeometryOrientation{});
-    for (std::uint32_t s : by_size) {
+    std::vector<GeometryPlane> found_planes(seeds.size());
+    for (std::size_t s = 0; s < seeds.size(); ++s) {
         const Region& t = seeds[s].total;
-        GeometryPlane p;
+        GeometryPlane& p = found_planes[s];
         p.normal = glm::normalize(t.sum_n);
         p.distance = glm::dot(p.normal, t.sum_p) / double(t.pixels);
         p.pixels = t.pixels;
         p.bounds = t.bounds;
-        std::size_t o = 1;
-        while (o < g.orientations.size() &&
-               glm::dot(g.orientations[o].normal, p.normal) < cos_orient)
-            ++o;
-        if (o == g.orientations.size() && o <= 0xffff)
-            g.orientations.push_back({p.normal, 0, 0});
-        if (o < g.orientations.size()) {
-            g.orientations[o].pixels += p.pixels;
-            g.orientations[o].planes += 1;
-            p.orientation = std::uint16_t(o);
-        }
-        plane_of_seed[s] = std::uint32_t(g.planes.size());
-        g.planes.push_back(p);
     }
+    const std::vector<std::uint32_t> plane_of_seed = number_planes(g, std::move(found_planes));
 
     // Per-pixel ids, in parallel.
     std::vector<std::uint32_t> plane_of_region(regions.size(), 0);

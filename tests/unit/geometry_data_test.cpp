@@ -126,8 +126,54 @@ TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
               visible_faces(GetParam()));
 }
 
-// Known gap (issue 3): 16-bit reaches 93-94 % within 3 deg and loses some faces; 8-bit ~52 %.
-// Disabled until the quantised path meets the issue's thresholds; run with
+namespace {
+
+/// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
+/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.9 % (perspective) and
+/// 99.7 % (orthographic); 8-bit 95.0 % and 88.4 %.
+void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
+    std::size_t compared = 0, within = 0, surface = 0;
+    const double c = std::cos(3.0 * M_PI / 180.0);
+    for (int y = 0; y < e.height(); ++y)
+        for (int x = 0; x < e.width(); ++x) {
+            const glm::vec3 ref = e.normal->at(x, y);
+            surface += e.has_surface(x, y);
+            if (g.plane_id.at(x, y) == 0 || std::abs(glm::dot(ref, ref) - 1.0f) > 0.02f)
+                continue;
+            ++compared;
+            within += glm::dot(glm::dvec3(g.normal.at(x, y)), glm::dvec3(ref)) >= c;
+            // The pixel lies on its plane, to within the quantisation.
+            const GeometryPlane& p = g.planes[g.plane_id.at(x, y)];
+            const glm::dvec3 w = e.camera.pixel_centre_world(x, y, e.depth.at(x, y));
+            ASSERT_LE(std::abs(glm::dot(p.normal, w) - p.distance), g.options.depth_quantum)
+                << x << "," << y;
+        }
+    EXPECT_GT(compared, surface * 3 / 4) << "the planes cover " << compared << " of " << surface;
+    EXPECT_GE(double(within), share * double(compared)) << within << " of " << compared;
+}
+
+} // namespace
+
+TEST_P(BlenderGeometry, QuantisedTo16BitsPlanesHaveTheirFittedNormal) {
+    CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
+    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    expect_plane_pixels_agree(e, derive_geometry(e, o), 0.99);
+}
+
+TEST_P(BlenderGeometry, QuantisedTo8BitsPlanesHaveTheirFittedNormal) {
+    CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
+    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 8);
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    expect_plane_pixels_agree(e, derive_geometry(e, o), 0.85);
+}
+
+// Known gap (issue 3), at the issue's thresholds. Within 3° from 16-bit depth: 97.7 % of the
+// perspective court (met), 94.0 % of the orthographic one, whose columns fill more of the view
+// and whose rims the smoothing bends; thin faces (the roof's fascia, the wall tops, three
+// pixels high) find no plane of their own. From 8-bit depth: 81.7 % and 87.4 %. Run with
 // --gtest_also_run_disabled_tests to see the current figures.
 TEST_P(BlenderGeometry, DISABLED_QuantisedTo16Bits) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());

@@ -36,18 +36,23 @@ void paint(EPix& e, Rect r) {
 } // namespace
 
 TEST(GeometryUpdate, EqualsFullDerivationBitForBit) {
-    for (bool ortho : {false, true})
-        for (const char* name : {"boxes", "city"}) {
-            SCOPED_TRACE(std::string(name) + (ortho ? " ortho" : " persp"));
-            EPix e = sample(name, ortho);
-            Geometry g = derive_geometry(e);
-            for (Rect r : {Rect{100, 60, 164, 124}, Rect{0, 0, 40, 30}, Rect{290, 180, 320, 200}}) {
-                paint(e, r);
-                update_geometry(g, e, r);
-                const Geometry full = derive_geometry(e, g.options);
-                ASSERT_TRUE(g == full);
+    for (NormalSource source : {NormalSource::Auto, NormalSource::Depth})
+        for (bool ortho : {false, true})
+            for (const char* name : {"boxes", "city"}) {
+                SCOPED_TRACE(std::string(name) + (ortho ? " ortho" : " persp") +
+                             (source == NormalSource::Auto ? " imported" : " from depth"));
+                EPix e = sample(name, ortho);
+                GeometryOptions o;
+                o.normal_source = source;
+                Geometry g = derive_geometry(e, o);
+                for (Rect r :
+                     {Rect{100, 60, 164, 124}, Rect{0, 0, 40, 30}, Rect{290, 180, 320, 200}}) {
+                    paint(e, r);
+                    update_geometry(g, e, r);
+                    const Geometry full = derive_geometry(e, g.options);
+                    ASSERT_TRUE(g == full);
+                }
             }
-        }
 }
 
 TEST(GeometryUpdate, QuantisedDepthWithSmoothingToo) {
@@ -55,12 +60,18 @@ TEST(GeometryUpdate, QuantisedDepthWithSmoothingToo) {
     for (float& d : e.depth.pixels())
         if (std::isfinite(d))
             d = std::round(d * 100.0f) / 100.0f; // centimetres
-    Geometry g = derive_geometry(e);
-    ASSERT_GT(g.options.smoothing_radius, 0);
-    const Rect r{150, 90, 200, 140};
-    paint(e, r);
-    update_geometry(g, e, r);
-    EXPECT_TRUE(g == derive_geometry(e, g.options));
+    // From the depth the planes are fitted to it (a function of the whole image).
+    for (NormalSource source : {NormalSource::Auto, NormalSource::Depth}) {
+        EPix painted = e;
+        GeometryOptions o;
+        o.normal_source = source;
+        Geometry g = derive_geometry(painted, o);
+        ASSERT_GT(g.options.smoothing_radius, 0);
+        const Rect r{150, 90, 200, 140};
+        paint(painted, r);
+        update_geometry(g, painted, r);
+        EXPECT_TRUE(g == derive_geometry(painted, g.options));
+    }
 }
 
 TEST(GeometryRobustness, NanAndHolesAreBackground) {
