@@ -324,7 +324,7 @@ public:
           m_nopair(r.a.x0 - 3, r.a.x1 + 3, kNoPair), m_nd(4, r.n.x0 - 1, r.n.x1 + 1),
           m_nf(4, r.n.x0 - 1, r.n.x1 + 1), m_zero(r.n.x0 - 1, r.n.x1 + 1, 0.0f),
           m_line(r.h.x0 - st.radius, r.h.x1 + st.radius, kNaN), m_sum(r.s.x0, r.s.x1, 0.0f),
-          m_count(r.s.x0, r.s.x1, 0.0f), m_tol(r.s.x0, r.s.x1, 0.0f),
+          m_count(r.s.x0, r.s.x1, 0.0f), m_tol(r.s.x0, r.s.x1, 0.0f), m_slope(r.s.x0, r.s.x1, 0.0f),
           m_rx(r.out.x0 - 1, r.out.x1 + 1, 0.0f), m_zq{Row<float>(r.out.x0, r.out.x1, 0.0f),
                                                        Row<float>(r.out.x0, r.out.x1, 0.0f),
                                                        Row<float>(r.out.x0, r.out.x1, 0.0f),
@@ -388,8 +388,14 @@ private:
         }
     }
 
-    static float tolerance(float c, float q, bool persp) noexcept {
-        return persp ? 3.0f * q * c * c + 0.01f * c : 3.0f * q + 0.01f * std::abs(c);
+    /// The smoothing takes a neighbour k pixels away whose s is within noise(c) + |k|·slope(c)
+    /// of the centre's c: three quanta of noise (q·s² in s), and the change of s per pixel of
+    /// a surface inclined up to 70° from the view (tan 70° ≈ 2.75 footprints of depth).
+    static float noise_tolerance(float c, float q, bool persp) noexcept {
+        return persp ? 3.0f * q * c * c : 3.0f * q;
+    }
+    static float slope_tolerance(float c, float f, bool persp) noexcept {
+        return persp ? 2.75f * c / f : 2.75f / f;
     }
 
     /// Horizontal pass of the edge-aware smoothing: neighbours within the tolerance of the
@@ -407,15 +413,19 @@ private:
         float* sm = m_sum.at();
         float* cn = m_count.at();
         float* tl = m_tol.at();
+        float* sl = m_slope.at();
+        const float f = m_st.fx;
         for (int x = x0; x < x1; ++x) {
-            tl[x] = tolerance(l[x], q, persp);
+            tl[x] = noise_tolerance(l[x], q, persp);
+            sl[x] = slope_tolerance(l[x], f, persp);
             sm[x] = 0.0f;
             cn[x] = 0.0f;
         }
         for (int k = -r; k <= r; ++k)
             for (int x = x0; x < x1; ++x) {
                 const float v = l[x + k];
-                const bool in = std::abs(v - l[x]) <= tl[x]; // false for NaN
+                const float tk = tl[x] + float(std::abs(k)) * sl[x];
+                const bool in = std::abs(v - l[x]) <= tk; // false for NaN
                 sm[x] += in ? v : 0.0f;
                 cn[x] += in ? 1.0f : 0.0f;
             }
@@ -443,16 +453,20 @@ private:
         float* sm = m_sum.at();
         float* cn = m_count.at();
         float* tl = m_tol.at();
+        float* sl = m_slope.at();
+        const float f = m_st.fy;
         for (int x = x0; x < x1; ++x) {
-            tl[x] = tolerance(c[x], q, persp);
+            tl[x] = noise_tolerance(c[x], q, persp);
+            sl[x] = slope_tolerance(c[x], f, persp);
             sm[x] = 0.0f;
             cn[x] = 0.0f;
         }
         const int a = std::max(m_r.h.y0, t - r), b = std::min(m_r.h.y1 - 1, t + r);
         for (int k = a; k <= b; ++k) {
             const float* v = m_hs.row(k);
+            const float offset = float(std::abs(k - t));
             for (int x = x0; x < x1; ++x) {
-                const bool in = std::abs(v[x] - c[x]) <= tl[x];
+                const bool in = std::abs(v[x] - c[x]) <= tl[x] + offset * sl[x];
                 sm[x] += in ? v[x] : 0.0f;
                 cn[x] += in ? 1.0f : 0.0f;
             }
@@ -616,7 +630,7 @@ private:
     Row<float> m_nopair;
     NormalRing m_nd, m_nf;
     Row<float> m_zero;
-    Row<float> m_line, m_sum, m_count, m_tol, m_rx;
+    Row<float> m_line, m_sum, m_count, m_tol, m_slope, m_rx;
     Row<float> m_zq[4], m_silf, m_crf; // per output row: neighbour depths, edge strengths
     int m_next_h = 0, m_next_s = 0, m_next_j = 0, m_next_n = 0;
 };

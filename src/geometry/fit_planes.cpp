@@ -113,14 +113,14 @@ void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
         p.distance = glm::dot(nw, glm::dvec3(c2w * glm::dvec4(mean, 1.0)));
     }
 
-    // Pixels off their plane's fit leave it (the growth below takes back those that lie on a
-    // neighbouring plane).
+    // Pixels off their plane's fit leave it, and so do those of a segment that fixes no plane
+    // (a line of pixels); the growth below takes back those that lie on a neighbouring plane.
     const double tol = 0.75 * q;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             std::uint32_t& i = g.plane_id.at(x, y);
-            if (i != 0 && fitted[i] &&
-                !(std::abs(double(e.depth.at(x, y)) - plane_depth(i, rx_of(x), ry_of(y))) <= tol))
+            if (i != 0 && (!fitted[i] || !(std::abs(double(e.depth.at(x, y)) -
+                                                    plane_depth(i, rx_of(x), ry_of(y))) <= tol)))
                 i = 0;
         }
 
@@ -167,7 +167,18 @@ void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
                 ++planes[i - 1].pixels;
                 planes[i - 1].bounds = planes[i - 1].bounds.united(Rect{x, y, x + 1, y + 1});
             }
-    const std::vector<std::uint32_t> id_of = number_planes(g, std::move(planes));
+    // A segment that fixed no plane has no pixels left: it leaves the table.
+    std::vector<GeometryPlane> kept;
+    std::vector<std::uint32_t> kept_of(planes.size(), 0);
+    for (std::size_t i = 0; i < planes.size(); ++i)
+        if (planes[i].pixels > 0) {
+            kept_of[i] = std::uint32_t(kept.size());
+            kept.push_back(planes[i]);
+        }
+    const std::vector<std::uint32_t> kept_id = number_planes(g, std::move(kept));
+    std::vector<std::uint32_t> id_of(planes.size(), 0);
+    for (std::size_t i = 0; i < planes.size(); ++i)
+        id_of[i] = planes[i].pixels > 0 ? kept_id[kept_of[i]] : 0;
     parallel_for(
         0, h,
         [&](int y0, int y1) {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -129,10 +130,11 @@ TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
 namespace {
 
 /// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
-/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.9 % (perspective) and
-/// 99.7 % (orthographic); 8-bit 95.0 % and 88.4 %.
+/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.98 % (perspective) and
+/// 99.7 % (orthographic); 8-bit 95.3 % and 88.4 %.
 void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
     std::size_t compared = 0, within = 0, surface = 0;
+    std::vector<std::size_t> count(g.planes.size(), 0);
     const double c = std::cos(3.0 * M_PI / 180.0);
     for (int y = 0; y < e.height(); ++y)
         for (int x = 0; x < e.width(); ++x) {
@@ -141,6 +143,7 @@ void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
             if (g.plane_id.at(x, y) == 0 || std::abs(glm::dot(ref, ref) - 1.0f) > 0.02f)
                 continue;
             ++compared;
+            ++count[g.plane_id.at(x, y)];
             within += glm::dot(glm::dvec3(g.normal.at(x, y)), glm::dvec3(ref)) >= c;
             // The pixel lies on its plane, to within the quantisation.
             const GeometryPlane& p = g.planes[g.plane_id.at(x, y)];
@@ -149,6 +152,11 @@ void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
                 << x << "," << y;
         }
     EXPECT_GT(compared, surface * 3 / 4) << "the planes cover " << compared << " of " << surface;
+    // Every plane of the table has pixels (outline pixels Blender blends are not counted).
+    for (std::size_t i = 1; i < g.planes.size(); ++i) {
+        EXPECT_GT(g.planes[i].pixels, 0u) << "plane " << i;
+        EXPECT_LE(count[i], g.planes[i].pixels) << "plane " << i;
+    }
     EXPECT_GE(double(within), share * double(compared)) << within << " of " << compared;
 }
 
@@ -170,20 +178,29 @@ TEST_P(BlenderGeometry, QuantisedTo8BitsPlanesHaveTheirFittedNormal) {
     expect_plane_pixels_agree(e, derive_geometry(e, o), 0.85);
 }
 
-// Known gap (issue 3), at the issue's thresholds. Within 3° from 16-bit depth: 97.7 % of the
-// perspective court (met), 94.0 % of the orthographic one, whose columns fill more of the view
-// and whose rims the smoothing bends; thin faces (the roof's fascia, the wall tops, three
-// pixels high) find no plane of their own. From 8-bit depth: 81.7 % and 87.4 %. Run with
-// --gtest_also_run_disabled_tests to see the current figures.
-TEST_P(BlenderGeometry, DISABLED_QuantisedTo16Bits) {
+TEST_P(BlenderGeometry, QuantisedTo16BitsNormalsAgreeWithTheNormalPass) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
     const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
     GeometryOptions o;
     o.normal_source = NormalSource::Depth;
     const Geometry g = derive_geometry(e, o);
     const NormalAgreement a = compare_normals(e, g, 3.0);
+    EXPECT_GT(a.compared, std::size_t(e.width()) * std::size_t(e.height()) / 4);
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared;
-    EXPECT_EQ(expect_faces_are_planes(e, g, 200, 0.9), visible_faces(GetParam()));
+}
+
+// Known gap (issue 3), at the issue's thresholds. From 16-bit depth, faces three pixels high
+// (the roof's fascia, the wall tops) find no plane of their own. From 8-bit depth the normals
+// agree within 3° on 83.1 % (perspective) and 87.5 % (orthographic), and the ground splits
+// into bands of the depth's levels. Run with --gtest_also_run_disabled_tests to see the
+// current figures.
+TEST_P(BlenderGeometry, DISABLED_QuantisedTo16BitsFacesAreTheirOwnPlanes) {
+    CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
+    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    EXPECT_EQ(expect_faces_are_planes(e, derive_geometry(e, o), 200, 0.9),
+              visible_faces(GetParam()));
 }
 
 TEST_P(BlenderGeometry, DISABLED_QuantisedTo8Bits) {
