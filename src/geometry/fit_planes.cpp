@@ -1,8 +1,9 @@
 // Planes of quantised depth: the segmentation finds each plane from noisy normals; here each
 // plane is fitted to the depth of all its pixels by least squares (thousands of staircase
 // samples give its equation to a fraction of a quantum), grown over the neighbouring pixels
-// whose depth lies on it (the outline pixels the smoothing bent), and its normal is given to
-// every one of its pixels.
+// whose depth lies on it (the outline pixels the smoothing bent), joined by the planes found
+// among the pixels left over (faces too thin for the segmentation's normals), and its normal is
+// given to every one of its pixels.
 #include "capriccio/core/parallel_for.h"
 #include "geometry/geometry_internal.h"
 
@@ -26,14 +27,303 @@ struct FitSums {
     std::size_t pixels = 0;
 };
 
-/// The fitted function's coefficients (a, b, c), or false when the pixels do not fix them.
+/// The fitted function's coefficients (a, b, c), or false when the pixels do not fix them:
+/// fewer than three, or all on one line (a row of pixels), where the determinant of the normal
+/// equations vanishes against the product of their diagonal.
 bool solve(const FitSums& f, glm::dvec3& abc) {
     const double det = glm::determinant(f.ata);
-    if (!(std::abs(det) > 1e-300) || f.pixels < 3)
+    const double scale = f.ata[0][0] * f.ata[1][1] * f.ata[2][2];
+    if (f.pixels < 3 || !(std::abs(det) > 1e-10 * scale))
         return false;
     abc = glm::inverse(f.ata) * f.atb;
     return std::isfinite(abc.x) && std::isfinite(abc.y) && std::isfinite(abc.z);
 }
+
+/// The stages of the fit over one geometry; plane ids index `abc`, `fitted` and `sums`.
+class PlaneFitter {
+public:
+    PlaneFitter(Geometry& g, const EPix& e, const Setup& st)
+        : m_g(g), m_e(e), m_w(g.width()), m_h(g.height()), m_persp(st.perspective),
+          m_q(g.options.depth_quantum), m_ref(g.options.reference_depth),
+          m_k(g.camera.intrinsics()),
+          m_n2w(glm::transpose(glm::inverse(glm::dmat3(g.camera.camera_to_world())))) {
+        resize(g.planes.size());
+    }
+
+    /// Fits the planes from `first` on in three rounds: all their pixels, then those within 4
+    /// and 1 quanta of the previous fit, so that a segment that took in a strip of another
+    /// surface is fitted to its own; then pixels off the fit leave the plane, and so do those
+    /// of a plane the pixels do not fix (a line of pixels).
+    void fit(std::uint32_t first) {
+        for (double thr : {std::numeric_limits<double>::infinity(), 4.0 * m_q, m_q})
+            fit_round(first, thr);
+        for (std::size_t i = first; i < m_abc.size(); ++i)
+            if (m_fitted[i])
+                world_plane(std::uint32_t(i));
+        for (int y = 0; y < m_h; ++y)
+            for (int x = 0; x < m_w; ++x) {
+                std::uint32_t& i = m_g.plane_id.at(x, y);
+                if (i >= first && (!m_fitted[i] || !on_plane(i, x, y)))
+                    i = 0;
+            }
+    }
+
+    /// Grows the fitted planes over the neighbouring pixels of no plane whose depth lies on
+    /// them and whose own normal is not across a crease (45°).
+    void grow() {
+        const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
+        std::vector<std::uint32_t> queue;
+        for (int y = 0; y < m_h; ++y)
+            for (int x = 0; x < m_w; ++x)
+                if (const std::uint32_t i = m_g.plane_id.at(x, y); i != 0 && m_fitted[i])
+                    queue.push_back(index(x, y));
+        for (std::size_t head = 0; head < queue.size(); ++head) {
+            const int x = int(queue[head] % std::uint32_t(m_w));
+            const int y = int(queue[head] / std::uint32_t(m_w));
+            const std::uint32_t i = m_g.plane_id.at(x, y);
+            const glm::vec3 pn(m_g.planes[i].normal);
+            const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+            for (int j = 0; j < 4; ++j) {
+                const int qx = nx[j], qy = ny[j];
+                if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h || m_g.plane_id.at(qx, qy) != 0)
+                    continue;
+                const glm::vec3 qn = m_g.normal.at(qx, qy);
+                if (qn == glm::vec3(0.0f) || glm::dot(qn, pn) < cos_crease || !on_plane(i, qx, qy))
+                    continue;
+                m_g.plane_id.at(qx, qy) = i;
+                queue.push_back(index(qx, qy));
+            }
+        }
+    }
+
+    /// Gives each connected region of pixels of no plane (4-neighbours with normals within
+    /// 45°) a new plane id, fits those and keeps the regions that most of whose pixels (60%,
+    /// and kMinPlanePixels at least) lie on their fit: a thin face is one, a curved surface is
+    /// not. Returns the first new id.
+    std::uint32_t discover() {
+        const std::uint32_t first = std::uint32_t(m_abc.size());
+        const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
+        std::vector<std::size_t> region_size;
+        std::vector<std::uint32_t> queue;
+        std::uint32_t next = first;
+        for (int y = 0; y < m_h; ++y)
+            for (int x = 0; x < m_w; ++x) {
+                if (m_g.plane_id.at(x, y) != 0 || m_g.normal.at(x, y) == glm::vec3(0.0f))
+                    continue;
+                const std::uint32_t id = next++;
+                m_g.plane_id.at(x, y) = id;
+                queue.assign(1, index(x, y));
+                for (std::size_t head = 0; head < queue.size(); ++head) {
+                    const int px = int(queue[head] % std::uint32_t(m_w));
+                    const int py = int(queue[head] / std::uint32_t(m_w));
+                    const glm::vec3 pn = m_g.normal.at(px, py);
+                    const int nx[4] = {px + 1, px - 1, px, px}, ny[4] = {py, py, py + 1, py - 1};
+                    for (int j = 0; j < 4; ++j) {
+                        const int qx = nx[j], qy = ny[j];
+                        if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h ||
+                            m_g.plane_id.at(qx, qy) != 0 ||
+                            m_g.silhouette.at(qx, qy) >= kEdgeThreshold)
+                            continue;
+                        const glm::vec3 qn = m_g.normal.at(qx, qy);
+                        if (qn == glm::vec3(0.0f) || glm::dot(qn, pn) < cos_crease)
+                            continue;
+                        m_g.plane_id.at(qx, qy) = id;
+                        queue.push_back(index(qx, qy));
+                    }
+                }
+                region_size.push_back(queue.size());
+            }
+        resize(next);
+        m_g.planes.resize(next);
+        fit(first);
+        // Keep the regions most of which lie on their fit.
+        std::vector<std::size_t> on(next, 0);
+        for (const std::uint32_t i : m_g.plane_id.pixels())
+            on[i] += i >= first;
+        for (std::uint32_t i = first; i < next; ++i) {
+            const std::size_t n = region_size[i - first];
+            m_fitted[i] = m_fitted[i] && on[i] >= kMinPlanePixels && 10 * on[i] >= 6 * n;
+        }
+        for (std::uint32_t& i : m_g.plane_id.pixels())
+            i = i >= first && !m_fitted[i] ? 0 : i;
+        return first;
+    }
+
+    /// Joins each plane to a larger neighbouring plane on which 90% of its pixels lie (a band
+    /// of a grazing ground that the segmentation cut off at a step of the depth's levels) and
+    /// fits the joined planes again.
+    void merge() {
+        const std::size_t n = m_abc.size();
+        std::vector<std::size_t> size(n, 0);
+        for (const std::uint32_t i : m_g.plane_id.pixels())
+            ++size[i];
+        // Neighbouring pairs (smaller plane, larger fitted plane), and how many pixels of the
+        // smaller lie on the larger.
+        std::vector<std::vector<std::pair<std::uint32_t, std::size_t>>> on(n);
+        auto candidate = [&](std::uint32_t j, std::uint32_t i) {
+            if (i == 0 || j == 0 || i == j || !m_fitted[i] || size[i] <= size[j])
+                return;
+            for (const auto& c : on[j])
+                if (c.first == i)
+                    return;
+            on[j].push_back({i, 0});
+        };
+        for (int y = 0; y < m_h; ++y)
+            for (int x = 0; x < m_w; ++x) {
+                const std::uint32_t j = m_g.plane_id.at(x, y);
+                if (x + 1 < m_w) {
+                    candidate(j, m_g.plane_id.at(x + 1, y));
+                    candidate(m_g.plane_id.at(x + 1, y), j);
+                }
+                if (y + 1 < m_h) {
+                    candidate(j, m_g.plane_id.at(x, y + 1));
+                    candidate(m_g.plane_id.at(x, y + 1), j);
+                }
+            }
+        for (int y = 0; y < m_h; ++y)
+            for (int x = 0; x < m_w; ++x)
+                for (auto& c : on[m_g.plane_id.at(x, y)])
+                    c.second += on_plane(c.first, x, y);
+        // Largest first, so that a plane joins a plane that stays.
+        std::vector<std::uint32_t> order(n), root(n);
+        for (std::uint32_t i = 0; i < n; ++i)
+            order[i] = root[i] = i;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::uint32_t a, std::uint32_t b) { return size[a] > size[b]; });
+        bool merged = false;
+        for (const std::uint32_t j : order)
+            for (const auto& [i, count] : on[j])
+                if (root[j] == j && root[i] == i && 10 * count >= 9 * size[j]) {
+                    root[j] = i;
+                    merged = true;
+                }
+        if (!merged)
+            return;
+        for (std::uint32_t& i : m_g.plane_id.pixels())
+            i = root[i];
+        fit(1);
+    }
+
+    /// Counts and bounds, ids by size (planes left without pixels leave the table), and the
+    /// planes' normals on their pixels.
+    void finish() {
+        Geometry& g = m_g;
+        std::vector<GeometryPlane> planes(g.planes.begin() + 1, g.planes.end());
+        for (GeometryPlane& p : planes) {
+            p.pixels = 0;
+            p.bounds = Rect{};
+        }
+        for (int y = 0; y < m_h; ++y)
+            for (int x = 0; x < m_w; ++x)
+                if (const std::uint32_t i = g.plane_id.at(x, y); i != 0) {
+                    ++planes[i - 1].pixels;
+                    planes[i - 1].bounds = planes[i - 1].bounds.united(Rect{x, y, x + 1, y + 1});
+                }
+        std::vector<GeometryPlane> kept;
+        std::vector<std::uint32_t> kept_of(planes.size(), 0);
+        for (std::size_t i = 0; i < planes.size(); ++i)
+            if (planes[i].pixels > 0) {
+                kept_of[i] = std::uint32_t(kept.size());
+                kept.push_back(planes[i]);
+            }
+        const std::vector<std::uint32_t> kept_id = number_planes(g, std::move(kept));
+        std::vector<std::uint32_t> id_of(planes.size(), 0);
+        for (std::size_t i = 0; i < planes.size(); ++i)
+            id_of[i] = planes[i].pixels > 0 ? kept_id[kept_of[i]] : 0;
+        parallel_for(
+            0, m_h,
+            [&](int y0, int y1) {
+                for (int y = y0; y < y1; ++y)
+                    for (int x = 0; x < m_w; ++x) {
+                        std::uint32_t& id = g.plane_id.at(x, y);
+                        if (id == 0)
+                            continue;
+                        id = id_of[id - 1];
+                        const GeometryPlane& p = g.planes[id];
+                        g.orientation_id.at(x, y) = p.orientation;
+                        g.normal.at(x, y) = glm::vec3(p.normal);
+                    }
+            },
+            g.options.threads);
+    }
+
+private:
+    void resize(std::size_t n) {
+        m_abc.resize(n, glm::dvec3(0.0));
+        m_fitted.resize(n, false);
+        m_sums.resize(n);
+    }
+    std::uint32_t index(int x, int y) const noexcept {
+        return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
+    }
+    double rx_of(int x) const noexcept { return (x + 0.5 - m_k.cx) / m_k.fx; }
+    double ry_of(int y) const noexcept { return -(y + 0.5 - m_k.cy) / m_k.fy; }
+    double plane_depth(std::uint32_t i, double rx, double ry) const noexcept {
+        const double v = m_abc[i].x * rx + m_abc[i].y * ry + m_abc[i].z;
+        return m_persp ? 1.0 / v : v;
+    }
+    /// Whether the pixel's depth lies within the quantisation (0.75 quanta) of plane i's.
+    bool on_plane(std::uint32_t i, int x, int y) const noexcept {
+        const double z = m_e.depth.at(x, y);
+        return std::abs(z - plane_depth(i, rx_of(x), ry_of(y))) <= 0.75 * m_q;
+    }
+
+    /// One round of the fit of the planes from `first` on, over their pixels within `thr` of
+    /// the previous fit. Quantisation is uniform in z, so in s = 1 / z its noise is q / z²:
+    /// each sample weighs z⁴ (normalised by the reference depth), the inverse of its variance.
+    void fit_round(std::uint32_t first, double thr) {
+        std::fill(m_sums.begin() + first, m_sums.end(), FitSums{});
+        for (int y = 0; y < m_h; ++y) {
+            const double ry = ry_of(y);
+            const float* d = m_e.depth.row(y).data();
+            const std::uint32_t* id = m_g.plane_id.row(y).data();
+            for (int x = 0; x < m_w; ++x) {
+                const std::uint32_t i = id[x];
+                if (i == 0 || i < first)
+                    continue;
+                const double z = d[x], rx = rx_of(x);
+                if (m_fitted[i] && !(std::abs(z - plane_depth(i, rx, ry)) <= thr))
+                    continue;
+                const double zr = z / m_ref;
+                const double wt = m_persp ? zr * zr * zr * zr : 1.0;
+                const glm::dvec3 a(rx, ry, 1.0);
+                FitSums& f = m_sums[i];
+                f.ata += wt * glm::outerProduct(a, a);
+                f.atb += wt * (m_persp ? 1.0 / z : z) * a;
+                f.sum_p += m_persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
+                ++f.pixels;
+            }
+        }
+        for (std::size_t i = std::max<std::size_t>(first, 1); i < m_abc.size(); ++i)
+            m_fitted[i] = solve(m_sums[i], m_abc[i]);
+    }
+
+    /// Plane i's world equation from its fit.
+    void world_plane(std::uint32_t i) {
+        // On the plane n·p = d (camera space): perspective s = (n·(rx, ry, 1)) / d, so n is
+        // along (a, b, c); orthographic z = a·rx + b·ry + c, so n is along (−a, −b, 1).
+        glm::dvec3 n = m_persp ? m_abc[i] : glm::dvec3(-m_abc[i].x, -m_abc[i].y, 1.0);
+        const glm::dvec3 mean = m_sums[i].sum_p / double(m_sums[i].pixels);
+        n = glm::normalize(n);
+        if (glm::dot(n, m_persp ? mean : glm::dvec3(0, 0, 1)) > 0)
+            n = -n; // facing the camera
+        const glm::dvec3 nw = glm::normalize(m_n2w * n);
+        GeometryPlane& p = m_g.planes[i];
+        p.normal = nw;
+        p.distance = glm::dot(nw, glm::dvec3(m_g.camera.camera_to_world() * glm::dvec4(mean, 1.0)));
+    }
+
+    Geometry& m_g;
+    const EPix& m_e;
+    int m_w, m_h;
+    bool m_persp;
+    double m_q, m_ref;
+    Intrinsics m_k;
+    glm::dmat3 m_n2w;
+    std::vector<glm::dvec3> m_abc;
+    std::vector<bool> m_fitted;
+    std::vector<FitSums> m_sums;
+};
 
 } // namespace
 
@@ -42,158 +332,14 @@ bool fits_planes(const Geometry& g, const Setup& st) {
 }
 
 void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
-    const int w = g.width(), h = g.height();
-    const std::size_t count = g.planes.size();
-    if (count <= 1)
-        return;
-    const auto& k = g.camera.intrinsics();
-    auto rx_of = [&](int x) { return (x + 0.5 - k.cx) / k.fx; };
-    auto ry_of = [&](int y) { return -(y + 0.5 - k.cy) / k.fy; };
-    const bool persp = st.perspective;
-
-    // The sums per plane. Quantisation is uniform in z, so in s = 1 / z its noise is q / z²:
-    // each sample weighs z⁴ (normalised by the reference depth), the inverse of its variance.
-    const double ref = g.options.reference_depth;
-    std::vector<glm::dvec3> abc(count, glm::dvec3(0.0));
-    std::vector<bool> fitted(count, false);
-    std::vector<FitSums> sums(count);
-    auto plane_depth = [&](std::uint32_t i, double rx, double ry) {
-        const double v = abc[i].x * rx + abc[i].y * ry + abc[i].z;
-        return persp ? 1.0 / v : v;
-    };
-    // One round of the fit over the pixels of each plane within `thr` of its previous fit (all
-    // of them in the first round): a segment that took in a strip of another surface is fitted
-    // again to the pixels that lie on its first fit, then again closer.
-    auto fit_round = [&](double thr) {
-        std::fill(sums.begin(), sums.end(), FitSums{});
-        for (int y = 0; y < h; ++y) {
-            const double ry = ry_of(y);
-            const float* d = e.depth.row(y).data();
-            const std::uint32_t* id = g.plane_id.row(y).data();
-            for (int x = 0; x < w; ++x) {
-                const std::uint32_t i = id[x];
-                if (i == 0)
-                    continue;
-                const double z = d[x], rx = rx_of(x);
-                if (fitted[i] && !(std::abs(z - plane_depth(i, rx, ry)) <= thr))
-                    continue;
-                const double zr = z / ref;
-                const double wt = persp ? zr * zr * zr * zr : 1.0;
-                const glm::dvec3 a(rx, ry, 1.0);
-                FitSums& f = sums[i];
-                f.ata += wt * glm::outerProduct(a, a);
-                f.atb += wt * (persp ? 1.0 / z : z) * a;
-                f.sum_p += persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
-                ++f.pixels;
-            }
-        }
-        for (std::size_t i = 1; i < count; ++i)
-            fitted[i] = solve(sums[i], abc[i]);
-    };
-    const double q = g.options.depth_quantum;
-    for (double thr : {std::numeric_limits<double>::infinity(), 4.0 * q, 1.0 * q})
-        fit_round(thr);
-
-    // Each plane's world equation.
-    const glm::dmat3 n2w(glm::transpose(glm::inverse(glm::dmat3(g.camera.camera_to_world()))));
-    const glm::dmat4& c2w = g.camera.camera_to_world();
-    for (std::size_t i = 1; i < count; ++i) {
-        if (!fitted[i])
-            continue;
-        // On the plane n·p = d (camera space): perspective s = (n·(rx, ry, 1)) / d, so n
-        // is along (a, b, c); orthographic z = a·rx + b·ry + c, so n is along (−a, −b, 1).
-        glm::dvec3 n = persp ? abc[i] : glm::dvec3(-abc[i].x, -abc[i].y, 1.0);
-        const glm::dvec3 mean = sums[i].sum_p / double(sums[i].pixels);
-        n = glm::normalize(n);
-        if (glm::dot(n, persp ? mean : glm::dvec3(0, 0, 1)) > 0)
-            n = -n; // facing the camera
-        const glm::dvec3 nw = glm::normalize(n2w * n);
-        GeometryPlane& p = g.planes[i];
-        p.normal = nw;
-        p.distance = glm::dot(nw, glm::dvec3(c2w * glm::dvec4(mean, 1.0)));
-    }
-
-    // Pixels off their plane's fit leave it, and so do those of a segment that fixes no plane
-    // (a line of pixels); the growth below takes back those that lie on a neighbouring plane.
-    const double tol = 0.75 * q;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            std::uint32_t& i = g.plane_id.at(x, y);
-            if (i != 0 && (!fitted[i] || !(std::abs(double(e.depth.at(x, y)) -
-                                                    plane_depth(i, rx_of(x), ry_of(y))) <= tol)))
-                i = 0;
-        }
-
-    // Growth: a pixel of no plane joins a neighbouring plane when its depth lies within the
-    // quantisation of the plane's depth there and its own normal is not across a crease.
-    const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
-    std::vector<std::uint32_t> queue;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const std::uint32_t i = g.plane_id.at(x, y);
-            if (i != 0 && fitted[i])
-                queue.push_back(std::uint32_t(y) * std::uint32_t(w) + std::uint32_t(x));
-        }
-    for (std::size_t head = 0; head < queue.size(); ++head) {
-        const int x = int(queue[head] % std::uint32_t(w)), y = int(queue[head] / std::uint32_t(w));
-        const std::uint32_t i = g.plane_id.at(x, y);
-        const glm::vec3 pn(g.planes[i].normal);
-        const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
-        for (int j = 0; j < 4; ++j) {
-            const int qx = nx[j], qy = ny[j];
-            if (qx < 0 || qy < 0 || qx >= w || qy >= h || g.plane_id.at(qx, qy) != 0)
-                continue;
-            const float z = e.depth.at(qx, qy);
-            const glm::vec3 qn = g.normal.at(qx, qy);
-            if (qn == glm::vec3(0.0f) || glm::dot(qn, pn) < cos_crease)
-                continue;
-            const double zp = plane_depth(i, rx_of(qx), ry_of(qy));
-            if (!(std::abs(double(z) - zp) <= tol))
-                continue;
-            g.plane_id.at(qx, qy) = i;
-            queue.push_back(std::uint32_t(qy) * std::uint32_t(w) + std::uint32_t(qx));
-        }
-    }
-
-    // Counts and bounds after the growth, ids by size again, normals from the planes.
-    std::vector<GeometryPlane> planes(g.planes.begin() + 1, g.planes.end());
-    for (GeometryPlane& p : planes) {
-        p.pixels = 0;
-        p.bounds = Rect{};
-    }
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x)
-            if (const std::uint32_t i = g.plane_id.at(x, y); i != 0) {
-                ++planes[i - 1].pixels;
-                planes[i - 1].bounds = planes[i - 1].bounds.united(Rect{x, y, x + 1, y + 1});
-            }
-    // A segment that fixed no plane has no pixels left: it leaves the table.
-    std::vector<GeometryPlane> kept;
-    std::vector<std::uint32_t> kept_of(planes.size(), 0);
-    for (std::size_t i = 0; i < planes.size(); ++i)
-        if (planes[i].pixels > 0) {
-            kept_of[i] = std::uint32_t(kept.size());
-            kept.push_back(planes[i]);
-        }
-    const std::vector<std::uint32_t> kept_id = number_planes(g, std::move(kept));
-    std::vector<std::uint32_t> id_of(planes.size(), 0);
-    for (std::size_t i = 0; i < planes.size(); ++i)
-        id_of[i] = planes[i].pixels > 0 ? kept_id[kept_of[i]] : 0;
-    parallel_for(
-        0, h,
-        [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y)
-                for (int x = 0; x < w; ++x) {
-                    std::uint32_t& id = g.plane_id.at(x, y);
-                    if (id == 0)
-                        continue;
-                    id = id_of[id - 1];
-                    const GeometryPlane& p = g.planes[id];
-                    g.orientation_id.at(x, y) = p.orientation;
-                    g.normal.at(x, y) = glm::vec3(p.normal);
-                }
-        },
-        g.options.threads);
+    PlaneFitter fitter(g, e, st);
+    fitter.fit(1);
+    fitter.merge();
+    fitter.grow();
+    fitter.discover();
+    fitter.merge();
+    fitter.grow();
+    fitter.finish();
 }
 
 } // namespace capriccio::geometry_detail

@@ -130,8 +130,8 @@ TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
 namespace {
 
 /// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
-/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.98 % (perspective) and
-/// 99.7 % (orthographic); 8-bit 95.3 % and 88.4 %.
+/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.97 % (perspective) and
+/// 99.93 % (orthographic); 8-bit 94.7 % and 89.4 %.
 void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
     std::size_t compared = 0, within = 0, surface = 0;
     std::vector<std::size_t> count(g.planes.size(), 0);
@@ -189,13 +189,12 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsNormalsAgreeWithTheNormalPass) {
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared;
 }
 
-// Known gap (issue 3), at the issue's thresholds. From 16-bit depth, faces three pixels high
-// (the roof's fascia, the wall tops) find no plane of their own. From 8-bit depth the normals
-// agree within 3° on 83.1 % (perspective) and 87.5 % (orthographic), and the ground splits
-// into bands of the depth's levels. Run with --gtest_also_run_disabled_tests to see the
-// current figures.
-TEST_P(BlenderGeometry, DISABLED_QuantisedTo16BitsFacesAreTheirOwnPlanes) {
+TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
+    if (GetParam() == "court_persp.exr")
+        GTEST_SKIP() << "known gap (issue 3): from 16-bit depth three faces of the perspective "
+                        "court five pixels wide or less (the roof's fascia and side, a wall top) "
+                        "find no plane of their own";
     const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
     GeometryOptions o;
     o.normal_source = NormalSource::Depth;
@@ -203,6 +202,9 @@ TEST_P(BlenderGeometry, DISABLED_QuantisedTo16BitsFacesAreTheirOwnPlanes) {
               visible_faces(GetParam()));
 }
 
+// Known gap (issue 3), at the issue's thresholds: from 8-bit depth the normals agree within 3°
+// on 86.9 % (perspective) and 88.5 % (orthographic), and several faces find no plane. Run with
+// --gtest_also_run_disabled_tests to see the current figures.
 TEST_P(BlenderGeometry, DISABLED_QuantisedTo8Bits) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
     const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 8);
