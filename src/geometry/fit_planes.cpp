@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -48,24 +49,32 @@ public:
           m_k(g.camera.intrinsics()),
           m_n2w(glm::transpose(glm::inverse(glm::dmat3(g.camera.camera_to_world())))) {
         resize(g.planes.size());
+        // The camera ray of each column and row, as camera_point computes them.
+        for (int x = 0; x < m_w; ++x)
+            m_rx.push_back((x + 0.5 - m_k.cx) / m_k.fx);
+        for (int y = 0; y < m_h; ++y)
+            m_ry.push_back(-(y + 0.5 - m_k.cy) / m_k.fy);
     }
 
-    /// Fits the planes from `first` on in three rounds: all their pixels, then those within 4
+    /// Fits `planes` in three rounds: all their pixels, then those within 4
     /// and 1 quanta of the previous fit, so that a segment that took in a strip of another
     /// surface is fitted to its own; then pixels off the fit leave the plane, and so do those
     /// of a plane the pixels do not fix (a line of pixels).
-    void fit(std::uint32_t first) {
+    void fit(const std::vector<std::uint32_t>& planes) {
+        list_pixels(planes);
         for (double thr : {std::numeric_limits<double>::infinity(), 4.0 * m_q, m_q})
-            fit_round(first, thr);
-        for (std::size_t i = first; i < m_abc.size(); ++i)
+            fit_round(thr);
+        for (const std::uint32_t i : planes)
             if (m_fitted[i])
-                world_plane(std::uint32_t(i));
-        for (int y = 0; y < m_h; ++y)
-            for (int x = 0; x < m_w; ++x) {
-                std::uint32_t& i = m_g.plane_id.at(x, y);
-                if (i >= first && (!m_fitted[i] || !on_plane(i, x, y)))
-                    i = 0;
+                world_plane(i);
+        for_planes([&](std::uint32_t i) {
+            for (std::size_t k = m_start[i]; k < m_start[i + 1]; ++k) {
+                const std::uint32_t p = m_list[k];
+                const int x = int(p % std::uint32_t(m_w)), y = int(p / std::uint32_t(m_w));
+                if (!m_fitted[i] || !on_plane(i, x, y))
+                    m_g.plane_id.pixels()[p] = 0;
             }
+        });
     }
 
     /// Grows the fitted planes over the neighbouring pixels of no plane whose depth lies on
@@ -105,13 +114,16 @@ public:
         const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
         std::vector<std::size_t> region_size;
         std::vector<std::uint32_t> queue;
+        // Regions too small to found a plane get no id: noisy depth would otherwise give one
+        // to nearly every pixel, and a table entry to each.
+        std::vector<std::uint8_t> seen(std::size_t(m_w) * std::size_t(m_h), 0);
         std::uint32_t next = first;
         for (int y = 0; y < m_h; ++y)
             for (int x = 0; x < m_w; ++x) {
-                if (m_g.plane_id.at(x, y) != 0 || m_g.normal.at(x, y) == glm::vec3(0.0f))
+                if (seen[index(x, y)] || m_g.plane_id.at(x, y) != 0 ||
+                    m_g.normal.at(x, y) == glm::vec3(0.0f))
                     continue;
-                const std::uint32_t id = next++;
-                m_g.plane_id.at(x, y) = id;
+                seen[index(x, y)] = 1;
                 queue.assign(1, index(x, y));
                 for (std::size_t head = 0; head < queue.size(); ++head) {
                     const int px = int(queue[head] % std::uint32_t(m_w));
@@ -120,22 +132,29 @@ public:
                     const int nx[4] = {px + 1, px - 1, px, px}, ny[4] = {py, py, py + 1, py - 1};
                     for (int j = 0; j < 4; ++j) {
                         const int qx = nx[j], qy = ny[j];
-                        if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h ||
+                        if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h || seen[index(qx, qy)] ||
                             m_g.plane_id.at(qx, qy) != 0 ||
                             m_g.silhouette.at(qx, qy) >= kEdgeThreshold)
                             continue;
                         const glm::vec3 qn = m_g.normal.at(qx, qy);
                         if (qn == glm::vec3(0.0f) || glm::dot(qn, pn) < cos_crease)
                             continue;
-                        m_g.plane_id.at(qx, qy) = id;
+                        seen[index(qx, qy)] = 1;
                         queue.push_back(index(qx, qy));
                     }
                 }
+                if (queue.size() < kMinPlanePixels)
+                    continue;
+                const std::uint32_t id = next++;
+                for (const std::uint32_t i : queue)
+                    m_g.plane_id.pixels()[i] = id;
                 region_size.push_back(queue.size());
             }
         resize(next);
         m_g.planes.resize(next);
-        fit(first);
+        std::vector<std::uint32_t> found(next - first);
+        std::iota(found.begin(), found.end(), first);
+        fit(found);
         // Keep the regions most of which lie on their fit.
         std::vector<std::size_t> on(next, 0);
         for (const std::uint32_t i : m_g.plane_id.pixels())
@@ -201,7 +220,11 @@ public:
             return;
         for (std::uint32_t& i : m_g.plane_id.pixels())
             i = root[i];
-        fit(1);
+        std::vector<std::uint32_t> joined;
+        for (std::uint32_t i = 1; i < n; ++i)
+            if (root[i] != i && std::find(joined.begin(), joined.end(), root[i]) == joined.end())
+                joined.push_back(root[i]);
+        fit(joined);
     }
 
     /// Counts and bounds, ids by size (planes left without pixels leave the table), and the
@@ -250,14 +273,14 @@ public:
 private:
     void resize(std::size_t n) {
         m_abc.resize(n, glm::dvec3(0.0));
-        m_fitted.resize(n, false);
+        m_fitted.resize(n, 0);
         m_sums.resize(n);
     }
     std::uint32_t index(int x, int y) const noexcept {
         return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
     }
-    double rx_of(int x) const noexcept { return (x + 0.5 - m_k.cx) / m_k.fx; }
-    double ry_of(int y) const noexcept { return -(y + 0.5 - m_k.cy) / m_k.fy; }
+    double rx_of(int x) const noexcept { return m_rx[std::size_t(x)]; }
+    double ry_of(int y) const noexcept { return m_ry[std::size_t(y)]; }
     double plane_depth(std::uint32_t i, double rx, double ry) const noexcept {
         const double v = m_abc[i].x * rx + m_abc[i].y * ry + m_abc[i].z;
         return m_persp ? 1.0 / v : v;
@@ -268,34 +291,108 @@ private:
         return std::abs(z - plane_depth(i, rx_of(x), ry_of(y))) <= 0.75 * m_q;
     }
 
-    /// One round of the fit of the planes from `first` on, over their pixels within `thr` of
-    /// the previous fit. Quantisation is uniform in z, so in s = 1 / z its noise is q / z²:
-    /// each sample weighs z⁴ (normalised by the reference depth), the inverse of its variance.
-    void fit_round(std::uint32_t first, double thr) {
-        std::fill(m_sums.begin() + first, m_sums.end(), FitSums{});
-        for (int y = 0; y < m_h; ++y) {
-            const double ry = ry_of(y);
-            const float* d = m_e.depth.row(y).data();
-            const std::uint32_t* id = m_g.plane_id.row(y).data();
-            for (int x = 0; x < m_w; ++x) {
-                const std::uint32_t i = id[x];
-                if (i == 0 || i < first)
-                    continue;
-                const double z = d[x], rx = rx_of(x);
-                if (m_fitted[i] && !(std::abs(z - plane_depth(i, rx, ry)) <= thr))
-                    continue;
-                const double zr = z / m_ref;
-                const double wt = m_persp ? zr * zr * zr * zr : 1.0;
-                const glm::dvec3 a(rx, ry, 1.0);
-                FitSums& f = m_sums[i];
-                f.ata += wt * glm::outerProduct(a, a);
-                f.atb += wt * (m_persp ? 1.0 / z : z) * a;
-                f.sum_p += m_persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
-                ++f.pixels;
-            }
+    /// Lists the pixels of `planes` (m_start, m_list: raster order within a plane) and deals the
+    /// planes to one group per thread, largest first to the least loaded.
+    void list_pixels(const std::vector<std::uint32_t>& planes) {
+        const std::size_t n = m_abc.size();
+        std::vector<std::uint8_t> listed(n, 0);
+        for (const std::uint32_t i : planes)
+            listed[i] = i != 0;
+        m_start.assign(n + 1, 0);
+        const auto ids = m_g.plane_id.pixels();
+        for (const std::uint32_t i : ids)
+            m_start[i + 1] += listed[i];
+        for (std::size_t i = 0; i < n; ++i)
+            m_start[i + 1] += m_start[i];
+        m_list.resize(m_start[n]);
+        std::vector<std::size_t> next(m_start.begin(), m_start.end() - 1);
+        for (std::size_t p = 0; p < ids.size(); ++p)
+            if (listed[ids[p]])
+                m_list[next[ids[p]]++] = std::uint32_t(p);
+        std::vector<std::uint32_t> by_size;
+        for (const std::uint32_t i : planes)
+            if (i != 0)
+                by_size.push_back(i);
+        auto size = [&](std::uint32_t i) { return m_start[i + 1] - m_start[i]; };
+        std::stable_sort(by_size.begin(), by_size.end(),
+                         [&](std::uint32_t a, std::uint32_t b) { return size(a) > size(b); });
+        const int threads = resolve_thread_count(m_g.options.threads);
+        m_groups.assign(std::size_t(threads), {});
+        std::vector<std::size_t> load(std::size_t(threads), 0);
+        for (const std::uint32_t i : by_size) {
+            const auto least = std::min_element(load.begin(), load.end()) - load.begin();
+            m_groups[std::size_t(least)].push_back(i);
+            load[std::size_t(least)] += size(i);
         }
-        for (std::size_t i = std::max<std::size_t>(first, 1); i < m_abc.size(); ++i)
-            m_fitted[i] = solve(m_sums[i], m_abc[i]);
+    }
+
+    /// Calls body(i) for every listed plane, the groups on their threads. Each plane's result
+    /// is computed by one thread in raster order: the same for any thread count.
+    template <class F>
+    void for_planes(F body) {
+        parallel_for(
+            0, int(m_groups.size()),
+            [&](int g0, int g1) {
+                for (int gi = g0; gi < g1; ++gi)
+                    for (const std::uint32_t i : m_groups[std::size_t(gi)])
+                        body(i);
+            },
+            int(m_groups.size()), 1);
+    }
+
+    /// One round of the fit of the listed planes, over their pixels within `thr` of the
+    /// previous fit. Quantisation is uniform in z, so in s = 1 / z its noise is q / z²: each
+    /// sample weighs z⁴ (normalised by the reference depth), the inverse of its variance.
+    void fit_round(double thr) {
+        const double inv_ref = 1.0 / m_ref;
+        for_planes([&](std::uint32_t i) {
+            // The six distinct sums of the symmetric normal matrix, accumulated by row.
+            double sxx = 0, sxy = 0, sx = 0, syy = 0, sy = 0, s1 = 0;
+            glm::dvec3 atb(0.0), sum_p(0.0);
+            std::size_t pixels = 0;
+            const bool was_fitted = m_fitted[i] != 0;
+            const glm::dvec3 abc = m_abc[i];
+            const std::uint32_t* ids = m_g.plane_id.pixels().data();
+            const float* depth = m_e.depth.pixels().data();
+            const std::uint32_t w = std::uint32_t(m_w);
+            std::uint32_t row_start = 0, y = 0;
+            for (std::size_t k = m_start[i]; k < m_start[i + 1]; ++k) {
+                const std::uint32_t p = m_list[k];
+                if (ids[p] != i)
+                    continue;
+                while (p >= row_start + w) { // the list is in raster order
+                    row_start += w;
+                    ++y;
+                }
+                const double z = depth[p];
+                const double rx = m_rx[p - row_start], ry = m_ry[y];
+                const double v = abc.x * rx + abc.y * ry + abc.z; // s or z of the previous fit
+                // |z − 1/v| ≤ thr as |z·v − 1| ≤ thr·v, without a division.
+                const bool off = m_persp ? !(std::abs(z * v - 1.0) <= thr * std::abs(v))
+                                         : !(std::abs(z - v) <= thr);
+                if (was_fitted && off)
+                    continue;
+                const double zr = z * inv_ref;
+                const double wt = m_persp ? (zr * zr) * (zr * zr) : 1.0;
+                const double b = m_persp ? 1.0 / z : z;
+                const double wx = wt * rx, wy = wt * ry;
+                sxx += wx * rx;
+                sxy += wx * ry;
+                sx += wx;
+                syy += wy * ry;
+                sy += wy;
+                s1 += wt;
+                atb += glm::dvec3(wx * b, wy * b, wt * b);
+                sum_p += m_persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
+                ++pixels;
+            }
+            FitSums& f = m_sums[i];
+            f.ata = glm::dmat3(sxx, sxy, sx, sxy, syy, sy, sx, sy, s1);
+            f.atb = atb;
+            f.sum_p = sum_p;
+            f.pixels = pixels;
+            m_fitted[i] = solve(f, m_abc[i]);
+        });
     }
 
     /// Plane i's world equation from its fit.
@@ -320,9 +417,13 @@ private:
     double m_q, m_ref;
     Intrinsics m_k;
     glm::dmat3 m_n2w;
+    std::vector<double> m_rx, m_ry;
     std::vector<glm::dvec3> m_abc;
-    std::vector<bool> m_fitted;
+    std::vector<std::uint8_t> m_fitted; // bytes, not vector<bool>: threads write their own
     std::vector<FitSums> m_sums;
+    std::vector<std::size_t> m_start;                 ///< plane i's pixels: m_list[m_start[i] …]
+    std::vector<std::uint32_t> m_list;                ///< pixel indices, by plane
+    std::vector<std::vector<std::uint32_t>> m_groups; ///< listed planes, one group a thread
 };
 
 } // namespace
@@ -333,7 +434,9 @@ bool fits_planes(const Geometry& g, const Setup& st) {
 
 void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
     PlaneFitter fitter(g, e, st);
-    fitter.fit(1);
+    std::vector<std::uint32_t> all(g.planes.size() - 1);
+    std::iota(all.begin(), all.end(), 1u);
+    fitter.fit(all);
     fitter.merge();
     fitter.grow();
     fitter.discover();

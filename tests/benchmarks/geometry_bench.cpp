@@ -4,22 +4,41 @@
 #include "capriccio/samples/sample_scenes.h"
 #include "geometry/geometry_internal.h"
 
+#include <algorithm>
 #include <benchmark/benchmark.h>
+#include <cmath>
 #include <cstring>
 #include <map>
+#include <tuple>
 
 using namespace capriccio;
 
 namespace {
 
-const EPix& scene(int w, int h) {
-    static std::map<std::pair<int, int>, EPix> cache;
-    auto it = cache.find({w, h});
+/// The city sample without its normal pass, so that the normals come from the depth; with
+/// `bits`, its depth rounded to that many bits between its nearest and farthest surface.
+const EPix& scene(int w, int h, int bits = 0) {
+    static std::map<std::tuple<int, int, int>, EPix> cache;
+    auto it = cache.find({w, h, bits});
     if (it == cache.end()) {
         SampleOptions o;
         o.width = w;
         o.height = h;
-        it = cache.emplace(std::pair{w, h}, render_sample_scene("city", o)).first;
+        EPix e = render_sample_scene("city", o);
+        e.normal.reset();
+        if (bits > 0) {
+            float lo = INFINITY, hi = -INFINITY;
+            for (float d : e.depth.pixels())
+                if (std::isfinite(d)) {
+                    lo = std::min(lo, d);
+                    hi = std::max(hi, d);
+                }
+            const double levels = std::ldexp(1.0, bits) - 1.0;
+            for (float& d : e.depth.pixels())
+                if (std::isfinite(d))
+                    d = float(lo + std::round((d - lo) / (hi - lo) * levels) * (hi - lo) / levels);
+        }
+        it = cache.emplace(std::tuple{w, h, bits}, std::move(e)).first;
     }
     return it->second;
 }
@@ -63,6 +82,16 @@ void BM_DeriveGeometry(benchmark::State& state) {
     set_pixels(state, w, h);
 }
 
+/// Everything from 16-bit depth: smoothing before differentiation, and the planes fitted to the
+/// depth.
+void BM_DeriveGeometryQuantised16(benchmark::State& state) {
+    const int w = int(state.range(0)), h = int(state.range(1));
+    const EPix& e = scene(w, h, 16);
+    for (auto _ : state)
+        benchmark::DoNotOptimize(derive_geometry(e));
+    set_pixels(state, w, h);
+}
+
 void BM_UpdateGeometry256(benchmark::State& state) {
     const int w = int(state.range(0)), h = int(state.range(1));
     const EPix& e = scene(w, h);
@@ -80,6 +109,11 @@ void BM_UpdateGeometry256(benchmark::State& state) {
 BENCHMARK(BM_CopyCanvas)->Args({3840, 2160})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_PixelBuffers)->Args({3840, 2160})->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_DeriveGeometry)
+    ->Args({1920, 1080})
+    ->Args({3840, 2160})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_DeriveGeometryQuantised16)
     ->Args({1920, 1080})
     ->Args({3840, 2160})
     ->Unit(benchmark::kMillisecond)
