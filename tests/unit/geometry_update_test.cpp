@@ -74,6 +74,22 @@ TEST(GeometryUpdate, QuantisedDepthWithSmoothingToo) {
     }
 }
 
+TEST(GeometryUpdate, QuantisedDepthSameForAnyThreadCount) {
+    EPix e = sample("city", false);
+    for (float& d : e.depth.pixels())
+        if (std::isfinite(d))
+            d = std::round(d * 100.0f) / 100.0f; // centimetres
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    o.threads = 1;
+    const Geometry one = derive_geometry(e, o);
+    ASSERT_GT(one.options.smoothing_radius, 0); // the planes are fitted to the depth
+    o.threads = 5;
+    Geometry five = derive_geometry(e, o);
+    five.options.threads = 1;
+    EXPECT_TRUE(one == five);
+}
+
 TEST(GeometryRobustness, NanAndHolesAreBackground) {
     EPix e = sample("boxes", false);
     for (int y = 50; y < 60; ++y)
