@@ -134,7 +134,7 @@ template <bool Persp>
     const float dot = dnx * px + dny * py + dnz * pz;
     const float kappa = dot / l2;
     const float k1 = l2 > 0.0f ? kappa : 0.0f;
-    return f.ok | b.ok ? k1 : 0.0f;
+    return (f.ok | b.ok) ? k1 : 0.0f;
 }
 
 /// Normals of pixels [x0, x1) of row t from the s rows t − 2 … t + 2 (sv0 … sv4, s0 = sv2) and
@@ -255,7 +255,7 @@ stored_span(int x0, int x1, const StoredRows in, const float* const zq[4], const
             neighbour<Persp>(f, p, du[x], z3[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
         const float kappa0 = axis_curvature(p, e0, e1), kappa1 = axis_curvature(p, e2, e3);
         // Counted in floats (exact for 0, 1, 2): bool-to-int counts stop the vectoriser.
-        const float axes = (e0.ok | e1.ok ? 1.0f : 0.0f) + (e2.ok | e3.ok ? 1.0f : 0.0f);
+        const float axes = ((e0.ok | e1.ok) ? 1.0f : 0.0f) + ((e2.ok | e3.ok) ? 1.0f : 0.0f);
         const float mean_kappa = (kappa0 + kappa1) / axes;
         const float k1 = axes > 0.0f ? mean_kappa : 0.0f;
         curv[x] = valid ? k1 : 0.0f;
