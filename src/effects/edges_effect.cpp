@@ -4,6 +4,8 @@
 #include "effect_support.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "capriccio/core/error.h"
@@ -59,15 +61,33 @@ struct EdgeSettings {
     float width, crease, materials, depth_fade, darkness, wobble, wobble_scale;
 };
 
-/// How strongly the pixels of row y are on an edge, 0..1, into e[0 .. width).
-void edge_strength_row(const Geometry& g, const EdgeSettings& s, int y, float* e) noexcept {
+/// smoothstep(lo, hi, v) with a multiplication by 1 / (hi − lo) and selects on the bits
+/// (pick), so that a row of them vectorises.
+inline float smoothstep_row_value(float v, float lo, float inv_span) noexcept {
+    const float u = (v - lo) * inv_span;
+    const float t = pick(u > 1.0f, 1.0f, pick(u < 0.0f, 0.0f, u));
+    return t * t * (3.0f - 2.0f * t);
+}
+
+/// How strongly the pixels of row y are on an edge, 0..1, into e[0 .. width). (The width and
+/// weights are read once: a store through e might, for all the compiler knows, change them.)
+void edge_strength_row(const Geometry& g, const EdgeSettings& s, int y,
+                       float* __restrict e) noexcept {
     const std::uint8_t* sil = g.silhouette.row(y).data();
     const std::uint8_t* cr = g.crease.row(y).data();
     const std::uint8_t* mat = g.material_edge.row(y).data();
-    for (int x = 0; x < g.width(); ++x)
-        e[x] = std::max({smoothstep(64.0f, 160.0f, float(sil[x])),
-                         s.crease * smoothstep(40.0f, 120.0f, float(cr[x])),
-                         s.materials * (mat[x] >= kEdgeThreshold ? 1.0f : 0.0f)});
+    const float crease = s.crease, materials = s.materials;
+    const int w = g.width();
+    for (int x = 0; x < w; ++x) {
+        const float a = smoothstep_row_value(float(sil[x]), 64.0f, 1.0f / 96.0f);
+        const float b = crease * smoothstep_row_value(float(cr[x]), 40.0f, 1.0f / 80.0f);
+        // ≥ kEdgeThreshold (128) is the top bit: a shift, where the comparison's bool kept
+        // GCC from vectorising the loop ("control flow in loop").
+        static_assert(kEdgeThreshold == 128);
+        const float c = materials * float(mat[x] >> 7);
+        const float ab = pick(a < b, b, a);
+        e[x] = pick(ab < c, c, ab);
+    }
 }
 
 /// The scale of an edge pixel's line with distance: (near / depth)^fade in [0.15, 1]. A
@@ -100,6 +120,16 @@ Plane<float> stamp_lines(const Geometry& g, const Plane<float>& depth, float nea
             for (int sy = std::max(0, y0 - reach); sy < std::min(h, y1 + reach); ++sy) {
                 edge_strength_row(g, s, sy, e.data());
                 for (int sx = 0; sx < w; ++sx) {
+                    // Most of a row is on no edge: skip eight strengths of 0 at once (their
+                    // bits are all 0; the strengths are never negative).
+                    if ((sx & 7) == 0 && sx + 8 <= w) {
+                        std::uint64_t bits[4];
+                        std::memcpy(bits, e.data() + sx, sizeof bits);
+                        if ((bits[0] | bits[1] | bits[2] | bits[3]) == 0) {
+                            sx += 7;
+                            continue;
+                        }
+                    }
                     if (e[sx] <= 0.0f)
                         continue;
                     const float k = line_scale(depth, sx, sy, near, s.depth_fade);
