@@ -5,7 +5,9 @@
 #include "geometry/geometry_internal.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <mutex>
 #include <tuple>
@@ -31,15 +33,22 @@ double estimate_quantum(const EPix& e, int threads) {
         [&](int y0, int y1) {
             for (int y = y0; y < y1; ++y) {
                 const float* d = e.depth.row(y).data();
-                float m = kInf;
+                // On the bits, which order non-negative floats as integers: the minimum is an
+                // integer one and the tests are integer masks, so the loop vectorises (float
+                // selects and short-circuit tests kept it a loop of branches).
+                std::int32_t m = std::bit_cast<std::int32_t>(kInf);
                 for (int x = 0; x + 1 < w; ++x) {
                     const float a = d[x], b = d[x + 1];
-                    const float step = std::abs(b - a);
-                    const bool ok = std::isfinite(a) && std::isfinite(b) && step > 0.0f &&
-                                    step < 0.05f * std::abs(a);
-                    m = ok ? std::min(m, step) : m;
+                    const std::int32_t step = std::bit_cast<std::int32_t>(std::abs(b - a));
+                    const std::int32_t limit = std::bit_cast<std::int32_t>(0.05f * std::abs(a));
+                    const std::int32_t ea = std::bit_cast<std::int32_t>(a) & 0x7f800000;
+                    const std::int32_t eb = std::bit_cast<std::int32_t>(b) & 0x7f800000;
+                    const bool ok =
+                        (ea != 0x7f800000) & (eb != 0x7f800000) & (step > 0) & (step < limit);
+                    const std::int32_t v = ok ? step : std::bit_cast<std::int32_t>(kInf);
+                    m = std::min(m, v);
                 }
-                row_min[std::size_t(y)] = m;
+                row_min[std::size_t(y)] = std::bit_cast<float>(m);
             }
         },
         threads);

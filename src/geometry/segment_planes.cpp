@@ -153,12 +153,13 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                     }
                     Run r;
                     r.x0 = x;
+                    // The camera points' sum, moved to the world once per run (the transform
+                    // is affine): Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
+                    double sum_rx = 0;
                     for (;;) {
                         const double z = d[x];
                         const double rx = rx_of[std::size_t(x)];
-                        const glm::dvec3 pc =
-                            st.perspective ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
-                        r.sum_p += glm::dvec3(c2w * glm::dvec4(pc, 1.0));
+                        sum_rx += st.perspective ? rx * z : rx;
                         r.sum_n += glm::dvec3(n[x]);
                         r.sum_z += z;
                         const bool joins =
@@ -170,6 +171,9 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                             break;
                     }
                     r.x1 = x;
+                    const double count = double(r.x1 - r.x0);
+                    const glm::dvec3 pc(sum_rx, ry * (st.perspective ? r.sum_z : count), r.sum_z);
+                    r.sum_p = glm::dvec3(c2w * glm::dvec4(pc, count));
                     row_runs.push_back(r);
                 }
             }
