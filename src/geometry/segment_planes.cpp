@@ -6,7 +6,9 @@
 #include "geometry/geometry_internal.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <vector>
 
@@ -120,11 +122,28 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                 const glm::vec3* n = g.normal.row(y).data();
                 const float* kappa = g.curvature.row(y).data();
                 const float* d = e.depth.row(y).data();
-                for (int x = 0; x < w; ++x) {
-                    const float fp = st.perspective ? d[x] * footprint_scale : footprint_scale;
-                    out[std::size_t(x)] =
-                        glm::dot(n[x], n[x]) > 0.5f && std::abs(kappa[x]) * fp < curve_per_px;
-                }
+                // Comparisons of the bits (integers order non-negative floats alike) joined by
+                // &: float comparisons and short-circuit tests keep the loop from vectorising.
+                // The background's 0 · inf curvature is NaN, whose bits exceed any limit's.
+                const bool persp = st.perspective;
+                const std::int32_t half = std::bit_cast<std::int32_t>(0.5f);
+                const std::int32_t curve_limit = std::bit_cast<std::int32_t>(curve_per_px);
+                std::uint8_t* o = out.data();
+                // The projection is a template parameter: a select with a multiplication in
+                // one arm is a branch too.
+                // (The width is a local: a byte store could, for all the compiler knows,
+                // change a captured one.)
+                auto flat_row = [&, w]<bool Persp>() {
+                    for (int x = 0; x < w; ++x) {
+                        const float fp = Persp ? d[x] * footprint_scale : footprint_scale;
+                        const float n2 = n[x].x * n[x].x + n[x].y * n[x].y + n[x].z * n[x].z;
+                        const float bend = std::abs(kappa[x]) * fp;
+                        o[x] = std::uint8_t((std::bit_cast<std::int32_t>(n2) > half) &
+                                            (std::bit_cast<std::int32_t>(bend) < curve_limit));
+                    }
+                };
+                persp ? flat_row.template operator()<true>()
+                      : flat_row.template operator()<false>();
             };
             if (y0 < y1)
                 flat_of(y0, flat);
@@ -139,10 +158,19 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                     const glm::vec3* nn = g.normal.row(y + 1).data();
                     const std::uint8_t* sn = g.silhouette.row(y + 1).data();
                     std::uint8_t* dr = down.data() + std::size_t(y) * std::size_t(w);
-                    for (int x = 0; x < w; ++x)
-                        dr[x] = flat[std::size_t(x)] && flat_next[std::size_t(x)] &&
-                                !(sil[x] >= kEdgeThreshold && sn[x] >= kEdgeThreshold) &&
-                                glm::dot(n[x], nn[x]) >= cos_merge;
+                    // As above; cos_merge is positive, so a negative cosine's bits (a
+                    // negative integer) fall below its bits too.
+                    const std::uint8_t* f0 = flat.data();
+                    const std::uint8_t* f1 = flat_next.data();
+                    const std::int32_t merge_limit = std::bit_cast<std::int32_t>(cos_merge);
+                    static_assert(kEdgeThreshold == 128); // the top bit of the byte
+                    const int width = w;                  // a local, as above
+                    for (int x = 0; x < width; ++x) {
+                        const float c = n[x].x * nn[x].x + n[x].y * nn[x].y + n[x].z * nn[x].z;
+                        const int both_silhouette = (sil[x] >> 7) & (sn[x] >> 7);
+                        dr[x] = std::uint8_t(f0[x] & f1[x] & (both_silhouette ^ 1) &
+                                             int(std::bit_cast<std::int32_t>(c) >= merge_limit));
+                    }
                 }
                 auto& row_runs = runs[std::size_t(y)];
                 const double ry = -(y + 0.5 - k.cy) / k.fy;
