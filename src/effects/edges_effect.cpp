@@ -135,10 +135,17 @@ Plane<float> stamp_lines(const Geometry& g, const Plane<float>& depth, float nea
                     const float k = line_scale(depth, sx, sy, near, s.depth_fade);
                     const float r = r_max * k, v = s.darkness * e[sx] * k;
                     const int n = int(std::ceil(r + 0.5f));
+                    const float reach2 = (r + 0.5f) * (r + 0.5f);
                     for (int y = std::max(y0, sy - n); y < std::min(y1, sy + n + 1); ++y) {
                         float* out = ink.row(y).data();
                         const float dy = float(y - sy);
-                        for (int x = std::max(0, sx - n); x < std::min(w, sx + n + 1); ++x) {
+                        // Only the pixels nearer than r + 0.5 take ink (cover > 0): the
+                        // row's chord of that circle, not the whole square.
+                        const float chord2 = reach2 - dy * dy;
+                        if (!(chord2 > 0.0f))
+                            continue;
+                        const int half = std::min(n, int(std::sqrt(chord2)));
+                        for (int x = std::max(0, sx - half); x < std::min(w, sx + half + 1); ++x) {
                             const float dx = float(x - sx);
                             const float cover =
                                 std::clamp(r + 0.5f - std::sqrt(dx * dx + dy * dy), 0.0f, 1.0f);
