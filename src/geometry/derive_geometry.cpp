@@ -1,5 +1,6 @@
 // The geometry of an EPix: the options resolved from the image (quantum, reference depth), then
-// the per-pixel buffers (derive_pixels.cpp) and the plane segmentation (segment_planes.cpp).
+// the per-pixel buffers (derive_pixels.cpp), the plane segmentation (segment_planes.cpp) and,
+// for quantised depth, the planes fitted to it (fit_planes.cpp).
 #include "capriccio/core/error.h"
 #include "capriccio/core/parallel_for.h"
 #include "geometry/geometry_internal.h"
@@ -88,9 +89,10 @@ Setup make_setup(const EPix& e, const GeometryOptions& o) {
     const double f = 0.5 * (c.intrinsics().fx + c.intrinsics().fy);
     const double sigma =
         st.perspective ? o.depth_quantum * f / o.reference_depth : o.depth_quantum * f;
+    st.quantised = sigma >= 0.02;
     st.radius = o.smoothing_radius >= 0
                     ? o.smoothing_radius
-                    : (sigma < 0.02 ? 0 : std::min(12, int(std::ceil(4.0 * std::sqrt(sigma)))));
+                    : (st.quantised ? std::min(12, int(std::ceil(4.0 * std::sqrt(sigma)))) : 0);
     const double residual = sigma / std::pow(1.0 + st.radius, 1.5);
     st.noise_deg = float(std::atan(residual) * 180.0 / M_PI);
     return st;

@@ -168,7 +168,7 @@ normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const fl
         const float wy = m[0][1] * cxn + m[1][1] * cyn + m[2][1] * czn;
         const float wz = m[0][2] * cxn + m[1][2] * cyn + m[2][2] * czn;
         const float len2 = wx * wx + wy * wy + wz * wz;
-        const bool valid = sp == sp && len2 > 0.0f;
+        const bool valid = sp == sp && len2 > 0.0f && len2 < kInf; // an overflow is no normal
         const float len = std::sqrt(len2);
         const float qx = wx / len, qy = wy / len, qz = wz / len;
         const float nx = valid ? qx : 0.0f;

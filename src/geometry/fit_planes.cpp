@@ -84,7 +84,7 @@ public:
         std::vector<std::uint32_t> queue;
         for (int y = 0; y < m_h; ++y)
             for (int x = 0; x < m_w; ++x)
-                if (const std::uint32_t i = m_g.plane_id.at(x, y); i != 0 && m_fitted[i])
+                if (m_g.plane_id.at(x, y) != 0) // every plane left is fitted
                     queue.push_back(index(x, y));
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const int x = int(queue[head] % std::uint32_t(m_w));
@@ -97,7 +97,8 @@ public:
                 if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h || m_g.plane_id.at(qx, qy) != 0)
                     continue;
                 const glm::vec3 qn = m_g.normal.at(qx, qy);
-                if (qn == glm::vec3(0.0f) || glm::dot(qn, pn) < cos_crease || !on_plane(i, qx, qy))
+                if (qn == glm::vec3(0.0f) || !(glm::dot(qn, pn) >= cos_crease) ||
+                    !on_plane(i, qx, qy))
                     continue;
                 m_g.plane_id.at(qx, qy) = i;
                 queue.push_back(index(qx, qy));
@@ -106,10 +107,10 @@ public:
     }
 
     /// Gives each connected region of pixels of no plane (4-neighbours with normals within
-    /// 45°) a new plane id, fits those and keeps the regions that most of whose pixels (60%,
-    /// and kMinPlanePixels at least) lie on their fit: a thin face is one, a curved surface is
-    /// not. Returns the first new id.
-    std::uint32_t discover() {
+    /// 45°) a new plane id and fits those; a region stays a plane when most of its pixels (60%,
+    /// and kMinPlanePixels at least) lie on its fit: a thin face does, a curved surface does
+    /// not.
+    void discover() {
         const std::uint32_t first = std::uint32_t(m_abc.size());
         const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
         std::vector<std::size_t> region_size;
@@ -137,7 +138,7 @@ public:
                             m_g.silhouette.at(qx, qy) >= kEdgeThreshold)
                             continue;
                         const glm::vec3 qn = m_g.normal.at(qx, qy);
-                        if (qn == glm::vec3(0.0f) || glm::dot(qn, pn) < cos_crease)
+                        if (qn == glm::vec3(0.0f) || !(glm::dot(qn, pn) >= cos_crease))
                             continue;
                         seen[index(qx, qy)] = 1;
                         queue.push_back(index(qx, qy));
@@ -165,7 +166,6 @@ public:
         }
         for (std::uint32_t& i : m_g.plane_id.pixels())
             i = i >= first && !m_fitted[i] ? 0 : i;
-        return first;
     }
 
     /// Joins each plane to a larger neighbouring plane on which 90% of its pixels lie (a band
@@ -177,10 +177,13 @@ public:
         for (const std::uint32_t i : m_g.plane_id.pixels())
             ++size[i];
         // Neighbouring pairs (smaller plane, larger fitted plane), and how many pixels of the
-        // smaller lie on the larger.
+        // smaller lie on the larger: the first kMaxCandidates larger neighbours met in raster
+        // order, so that a plane bordering very many others costs no more than a few.
+        constexpr std::size_t kMaxCandidates = 8;
         std::vector<std::vector<std::pair<std::uint32_t, std::size_t>>> on(n);
         auto candidate = [&](std::uint32_t j, std::uint32_t i) {
-            if (i == 0 || j == 0 || i == j || !m_fitted[i] || size[i] <= size[j])
+            if (i == 0 || j == 0 || i == j || !m_fitted[i] || size[i] <= size[j] ||
+                on[j].size() >= kMaxCandidates)
                 return;
             for (const auto& c : on[j])
                 if (c.first == i)
@@ -220,15 +223,19 @@ public:
             return;
         for (std::uint32_t& i : m_g.plane_id.pixels())
             i = root[i];
+        std::vector<std::uint8_t> took(n, 0);
+        for (std::uint32_t i = 1; i < n; ++i)
+            took[root[i]] |= std::uint8_t(root[i] != i);
         std::vector<std::uint32_t> joined;
         for (std::uint32_t i = 1; i < n; ++i)
-            if (root[i] != i && std::find(joined.begin(), joined.end(), root[i]) == joined.end())
-                joined.push_back(root[i]);
+            if (took[i])
+                joined.push_back(i);
         fit(joined);
     }
 
-    /// Counts and bounds, ids by size (planes left without pixels leave the table), and the
-    /// planes' normals on their pixels.
+    /// Counts and bounds, ids by size (planes left with fewer than kMinPlanePixels leave the
+    /// table, their pixels on no plane), the planes' normals on their pixels, and orientation 0
+    /// on every pixel of no plane (the segmentation's numbers are stale).
     void finish() {
         Geometry& g = m_g;
         std::vector<GeometryPlane> planes(g.planes.begin() + 1, g.planes.end());
@@ -245,26 +252,24 @@ public:
         std::vector<GeometryPlane> kept;
         std::vector<std::uint32_t> kept_of(planes.size(), 0);
         for (std::size_t i = 0; i < planes.size(); ++i)
-            if (planes[i].pixels > 0) {
+            if (planes[i].pixels >= kMinPlanePixels) {
                 kept_of[i] = std::uint32_t(kept.size());
                 kept.push_back(planes[i]);
             }
         const std::vector<std::uint32_t> kept_id = number_planes(g, std::move(kept));
         std::vector<std::uint32_t> id_of(planes.size(), 0);
         for (std::size_t i = 0; i < planes.size(); ++i)
-            id_of[i] = planes[i].pixels > 0 ? kept_id[kept_of[i]] : 0;
+            id_of[i] = planes[i].pixels >= kMinPlanePixels ? kept_id[kept_of[i]] : 0;
         parallel_for(
             0, m_h,
             [&](int y0, int y1) {
                 for (int y = y0; y < y1; ++y)
                     for (int x = 0; x < m_w; ++x) {
                         std::uint32_t& id = g.plane_id.at(x, y);
-                        if (id == 0)
-                            continue;
-                        id = id_of[id - 1];
-                        const GeometryPlane& p = g.planes[id];
-                        g.orientation_id.at(x, y) = p.orientation;
-                        g.normal.at(x, y) = glm::vec3(p.normal);
+                        id = id == 0 ? 0 : id_of[id - 1];
+                        g.orientation_id.at(x, y) = g.planes[id].orientation; // 0 for none
+                        if (id != 0)
+                            g.normal.at(x, y) = glm::vec3(g.planes[id].normal);
                     }
             },
             g.options.threads);
@@ -345,6 +350,7 @@ private:
     /// sample weighs z⁴ (normalised by the reference depth), the inverse of its variance.
     void fit_round(double thr) {
         const double inv_ref = 1.0 / m_ref;
+        const bool trimmed = thr < std::numeric_limits<double>::infinity();
         for_planes([&](std::uint32_t i) {
             // The six distinct sums of the symmetric normal matrix, accumulated by row.
             double sxx = 0, sxy = 0, sx = 0, syy = 0, sy = 0, s1 = 0;
@@ -352,25 +358,24 @@ private:
             std::size_t pixels = 0;
             const bool was_fitted = m_fitted[i] != 0;
             const glm::dvec3 abc = m_abc[i];
-            const std::uint32_t* ids = m_g.plane_id.pixels().data();
             const float* depth = m_e.depth.pixels().data();
             const std::uint32_t w = std::uint32_t(m_w);
-            std::uint32_t row_start = 0, y = 0;
+            // The row, by counting from the plane's first pixel: the list is in raster order.
+            std::uint32_t y = m_start[i] < m_start[i + 1] ? m_list[m_start[i]] / w : 0;
+            std::uint32_t row_start = y * w;
             for (std::size_t k = m_start[i]; k < m_start[i + 1]; ++k) {
                 const std::uint32_t p = m_list[k];
-                if (ids[p] != i)
-                    continue;
-                while (p >= row_start + w) { // the list is in raster order
+                while (p >= row_start + w) {
                     row_start += w;
                     ++y;
                 }
                 const double z = depth[p];
                 const double rx = m_rx[p - row_start], ry = m_ry[y];
                 const double v = abc.x * rx + abc.y * ry + abc.z; // s or z of the previous fit
-                // |z − 1/v| ≤ thr as |z·v − 1| ≤ thr·v, without a division.
+                // |z − 1/v| ≤ thr as |z·v − 1| ≤ thr·|v|, without a division.
                 const bool off = m_persp ? !(std::abs(z * v - 1.0) <= thr * std::abs(v))
                                          : !(std::abs(z - v) <= thr);
-                if (was_fitted && off)
+                if (was_fitted && trimmed && off)
                     continue;
                 const double zr = z * inv_ref;
                 const double wt = m_persp ? (zr * zr) * (zr * zr) : 1.0;
@@ -386,12 +391,21 @@ private:
                 sum_p += m_persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
                 ++pixels;
             }
-            FitSums& f = m_sums[i];
+            FitSums f;
             f.ata = glm::dmat3(sxx, sxy, sx, sxy, syy, sy, sx, sy, s1);
             f.atb = atb;
             f.sum_p = sum_p;
             f.pixels = pixels;
-            m_fitted[i] = solve(f, m_abc[i]);
+            // A trimmed round that keeps too few pixels to fix a plane keeps the previous fit.
+            glm::dvec3 solved;
+            if (solve(f, solved)) {
+                m_abc[i] = solved;
+                m_sums[i] = f;
+                m_fitted[i] = 1;
+            } else if (!was_fitted) {
+                m_sums[i] = f;
+                m_fitted[i] = 0;
+            }
         });
     }
 
@@ -429,7 +443,7 @@ private:
 } // namespace
 
 bool fits_planes(const Geometry& g, const Setup& st) {
-    return st.radius > 0 && !g.normal_check.imported;
+    return st.quantised && !g.normal_check.imported;
 }
 
 void fit_planes(Geometry& g, const EPix& e, const Setup& st) {

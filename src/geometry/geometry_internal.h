@@ -20,6 +20,9 @@ struct Setup {
     float quantum = 0;               ///< depth quantisation step, scene units
     int radius = 0;                  ///< smoothing radius
     float noise_deg = 0;             ///< expected normal noise from quantisation, degrees
+    /// The quantum is a sizable part of a pixel's footprint (0.02 or more at the near surfaces):
+    /// the depth is quantised, not a renderer's float.
+    bool quantised = false;
 };
 
 /// Pairs deviating from the extrapolated depth by this many footprints (at least) are a
@@ -42,8 +45,8 @@ std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane>
 /// Redoes the plane and orientation segmentation of the whole image from g's per-pixel buffers.
 void segment_planes(Geometry& g, const EPix& epix, const Setup& setup);
 
-/// Whether the planes are fitted to the depth after the segmentation: for quantised depth
-/// (smoothed before differentiation), when the normals come from the depth.
+/// Whether the planes are fitted to the depth after the segmentation: for quantised depth,
+/// when the normals come from the depth.
 bool fits_planes(const Geometry& g, const Setup& setup);
 
 /// Fits each plane of g to the depth of its pixels, grows it over the neighbouring pixels

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
 using namespace capriccio;
@@ -88,6 +89,29 @@ TEST(GeometryUpdate, QuantisedDepthSameForAnyThreadCount) {
     Geometry five = derive_geometry(e, o);
     five.options.threads = 1;
     EXPECT_TRUE(one == five);
+}
+
+TEST(GeometryRobustness, TinyAndHugeDepthsGiveFiniteNormals) {
+    // s = 1 / z near the float range's ends: the differences may overflow, the normals may not.
+    EPix e = sample("boxes", false);
+    for (int y = 40; y < 80; ++y)
+        for (int x = 40; x < 240; ++x)
+            e.depth.at(x, y) = (x % 4 == 0)   ? 1e-38f
+                               : (x % 4 == 1) ? 1e-30f * float(1 + y % 3)
+                               : (x % 4 == 2) ? 3e38f
+                                              : 1e-20f * float(x);
+    for (NormalSource source : {NormalSource::Auto, NormalSource::Depth}) {
+        GeometryOptions o;
+        o.normal_source = source;
+        const Geometry g = derive_geometry(e, o);
+        for (const glm::vec3& n : g.normal.pixels()) {
+            ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
+            const float l2 = glm::dot(n, n);
+            ASSERT_TRUE(l2 == 0.0f || std::abs(l2 - 1.0f) < 1e-4f) << l2;
+        }
+        for (float c : g.curvature.pixels())
+            ASSERT_TRUE(std::isfinite(c));
+    }
 }
 
 TEST(GeometryRobustness, NanAndHolesAreBackground) {

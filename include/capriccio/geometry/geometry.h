@@ -79,7 +79,8 @@ inline constexpr double kOrientationToleranceDeg = 5.0;
 inline constexpr double kNormalDisagreementDeg = 3.0;
 /// Edge strengths are stored in 0..255; at or above this a pixel is on that kind of edge.
 inline constexpr std::uint8_t kEdgeThreshold = 128;
-/// Connected planar regions smaller than this only join an existing plane, never found one.
+/// Connected planar regions smaller than this only join an existing plane, never found one;
+/// a plane fitted to quantised depth that keeps fewer pixels than this is dropped.
 inline constexpr std::size_t kMinPlanePixels = 16;
 
 /// The derived buffers of one EPix, all of its size. Background (no surface: depth +inf, NaN or
@@ -129,7 +130,9 @@ Geometry derive_geometry(const EPix& epix, const GeometryOptions& options = {});
 /// Re-derives `geometry` after `epix` changed inside `region` (its depth, materials or normals),
 /// with the options it was derived with. The result equals `derive_geometry(epix,
 /// geometry.options)` bit for bit. Per-pixel buffers are recomputed only near `region`; the plane
-/// and orientation segmentation is redone from them for the whole image.
+/// and orientation segmentation is redone from them for the whole image. Quantised depth whose
+/// normals come from the depth is derived again in full: its planes are fitted to the depth of
+/// the whole image, and their normals replace the per-pixel ones.
 void update_geometry(Geometry& geometry, const EPix& epix, Rect region);
 
 } // namespace capriccio
