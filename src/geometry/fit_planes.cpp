@@ -45,7 +45,7 @@ class PlaneFitter {
 public:
     PlaneFitter(Geometry& g, const EPix& e, const Setup& st)
         : m_g(g), m_e(e), m_w(g.width()), m_h(g.height()), m_persp(st.perspective),
-          m_q(g.options.depth_quantum), m_ref(g.options.reference_depth),
+          m_q(g.options.depth_quantum), m_ref(g.options.reference_depth), m_noise_deg(st.noise_deg),
           m_k(g.camera.intrinsics()),
           m_n2w(glm::transpose(glm::inverse(glm::dmat3(g.camera.camera_to_world())))) {
         resize(g.planes.size());
@@ -107,10 +107,17 @@ public:
     }
 
     /// Gives each connected region of pixels of no plane (4-neighbours with normals within
-    /// 45°) a new plane id and fits those; a region stays a plane when most of its pixels (60%,
-    /// and kMinPlanePixels at least) lie on its fit: a thin face does, a curved surface does
-    /// not.
+    /// 45°, across no silhouette and into no crease of 13° plus twice the normals' expected
+    /// noise) a new plane id and fits those; a region stays a plane when most of its pixels
+    /// (60%, and kMinPlanePixels at least) lie on its fit: a thin face does, a curved surface
+    /// does not.
     void discover() {
+        // A crease that a region of one plane does not cross: without it a thin face joined
+        // its neighbours through the pixels the smoothing bent. Where the normals are noisy
+        // (8-bit depth) noise alone would cut planes into fragments, so the angle grows with it.
+        const double crease_deg = std::min(90.0, 13.0 + 2.0 * m_noise_deg);
+        const double crease_strength = 255.0 * std::sqrt(1.0 - std::cos(crease_deg * M_PI / 180.0));
+        const int region_crease = int(std::min(255.0, std::ceil(crease_strength)));
         const std::uint32_t first = std::uint32_t(m_abc.size());
         const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
         std::vector<std::size_t> region_size;
@@ -135,7 +142,8 @@ public:
                         const int qx = nx[j], qy = ny[j];
                         if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h || seen[index(qx, qy)] ||
                             m_g.plane_id.at(qx, qy) != 0 ||
-                            m_g.silhouette.at(qx, qy) >= kEdgeThreshold)
+                            m_g.silhouette.at(qx, qy) >= kEdgeThreshold ||
+                            m_g.crease.at(qx, qy) >= region_crease)
                             continue;
                         const glm::vec3 qn = m_g.normal.at(qx, qy);
                         if (qn == glm::vec3(0.0f) || !(glm::dot(qn, pn) >= cos_crease))
@@ -168,9 +176,10 @@ public:
             i = i >= first && !m_fitted[i] ? 0 : i;
     }
 
-    /// Joins each plane to a larger neighbouring plane on which 90% of its pixels lie (a band
-    /// of a grazing ground that the segmentation cut off at a step of the depth's levels) and
-    /// fits the joined planes again.
+    /// Joins each plane to a larger plane on which 90% of its pixels lie, a neighbour (a band
+    /// of a grazing ground that the segmentation cut off at a step of the depth's levels) or
+    /// one of the largest facing the same way (the other part of a face cut in two), and fits
+    /// the joined planes again.
     void merge() {
         const std::size_t n = m_abc.size();
         std::vector<std::size_t> size(n, 0);
@@ -179,7 +188,7 @@ public:
         // Neighbouring pairs (smaller plane, larger fitted plane), and how many pixels of the
         // smaller lie on the larger: the first kMaxCandidates larger neighbours met in raster
         // order, so that a plane bordering very many others costs no more than a few.
-        constexpr std::size_t kMaxCandidates = 8;
+        constexpr std::size_t kMaxCandidates = 8, kLargestPlanes = 64;
         std::vector<std::vector<std::pair<std::uint32_t, std::size_t>>> on(n);
         auto candidate = [&](std::uint32_t j, std::uint32_t i) {
             if (i == 0 || j == 0 || i == j || !m_fitted[i] || size[i] <= size[j] ||
@@ -202,6 +211,32 @@ public:
                     candidate(m_g.plane_id.at(x, y + 1), j);
                 }
             }
+        // And the largest planes facing the same way (within 5°) wherever they are: a face
+        // that something nearer cuts in two is two regions of one plane.
+        std::vector<std::uint32_t> largest;
+        for (std::uint32_t i = 1; i < n; ++i)
+            if (m_fitted[i] && size[i] > 0)
+                largest.push_back(i);
+        std::stable_sort(largest.begin(), largest.end(),
+                         [&](std::uint32_t a, std::uint32_t b) { return size[a] > size[b]; });
+        largest.resize(std::min<std::size_t>(largest.size(), kLargestPlanes));
+        const double cos_facing = std::cos(5.0 * M_PI / 180.0);
+        for (std::uint32_t j = 1; j < n; ++j) {
+            if (size[j] == 0)
+                continue;
+            std::size_t added = 0;
+            for (const std::uint32_t i : largest)
+                if (added < kMaxCandidates && size[i] > size[j] &&
+                    glm::dot(m_g.planes[i].normal, m_g.planes[j].normal) >= cos_facing) {
+                    bool known = false;
+                    for (const auto& c : on[j])
+                        known = known || c.first == i;
+                    if (!known) {
+                        on[j].push_back({i, 0});
+                        ++added;
+                    }
+                }
+        }
         for (int y = 0; y < m_h; ++y)
             for (int x = 0; x < m_w; ++x)
                 for (auto& c : on[m_g.plane_id.at(x, y)])
@@ -429,6 +464,7 @@ private:
     int m_w, m_h;
     bool m_persp;
     double m_q, m_ref;
+    double m_noise_deg; ///< expected normal noise of the smoothed depth, degrees
     Intrinsics m_k;
     glm::dmat3 m_n2w;
     std::vector<double> m_rx, m_ry;

@@ -130,8 +130,8 @@ TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
 namespace {
 
 /// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
-/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.97 % (perspective) and
-/// 99.93 % (orthographic); 8-bit 94.7 % and 89.4 %.
+/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.98 % (perspective) and
+/// 99.93 % (orthographic); 8-bit 94.8 % and 89.4 %.
 void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
     std::size_t compared = 0, within = 0, surface = 0;
     std::vector<std::size_t> count(g.planes.size(), 0);
@@ -196,10 +196,6 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsNormalsAgreeWithTheNormalPass) {
 
 TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    if (GetParam() == "court_persp.exr")
-        GTEST_SKIP() << "known gap (issue 3): from 16-bit depth three faces of the perspective "
-                        "court five pixels wide or less (the roof's fascia and side, a wall top) "
-                        "find no plane of their own";
     const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
     GeometryOptions o;
     o.normal_source = NormalSource::Depth;
