@@ -30,8 +30,11 @@ private:
     Rgb m_colour;
 };
 
-inline float smoothstep(float lo, float hi, float v) noexcept {
-    const float t = std::clamp((v - lo) / (hi - lo), 0.0f, 1.0f);
+/// The smoothstep of v from lo to lo + 1 / inv_span: a multiplication by the inverse span (a
+/// constant) and selects on the bits (pick), so that a row of them vectorises.
+inline float smoothstep(float v, float lo, float inv_span) noexcept {
+    const float u = (v - lo) * inv_span;
+    const float t = pick(u > 1.0f, 1.0f, pick(u < 0.0f, 0.0f, u));
     return t * t * (3.0f - 2.0f * t);
 }
 
@@ -42,7 +45,7 @@ public:
     float operator()(float x, float y) const noexcept {
         const float fx = std::floor(x), fy = std::floor(y);
         const int ix = int(fx), iy = int(fy);
-        const float tx = smoothstep(0, 1, x - fx), ty = smoothstep(0, 1, y - fy);
+        const float tx = smoothstep(x - fx, 0.0f, 1.0f), ty = smoothstep(y - fy, 0.0f, 1.0f);
         const float a = lattice(ix, iy), b = lattice(ix + 1, iy);
         const float c = lattice(ix, iy + 1), d = lattice(ix + 1, iy + 1);
         return lerp(lerp(a, b, tx), lerp(c, d, tx), ty);
@@ -61,14 +64,6 @@ struct EdgeSettings {
     float width, crease, materials, depth_fade, darkness, wobble, wobble_scale;
 };
 
-/// smoothstep(lo, hi, v) with a multiplication by 1 / (hi − lo) and selects on the bits
-/// (pick), so that a row of them vectorises.
-inline float smoothstep_row_value(float v, float lo, float inv_span) noexcept {
-    const float u = (v - lo) * inv_span;
-    const float t = pick(u > 1.0f, 1.0f, pick(u < 0.0f, 0.0f, u));
-    return t * t * (3.0f - 2.0f * t);
-}
-
 /// How strongly the pixels of row y are on an edge, 0..1, into e[0 .. width). (The width and
 /// weights are read once: a store through e might, for all the compiler knows, change them.)
 void edge_strength_row(const Geometry& g, const EdgeSettings& s, int y,
@@ -79,8 +74,8 @@ void edge_strength_row(const Geometry& g, const EdgeSettings& s, int y,
     const float crease = s.crease, materials = s.materials;
     const int w = g.width();
     for (int x = 0; x < w; ++x) {
-        const float a = smoothstep_row_value(float(sil[x]), 64.0f, 1.0f / 96.0f);
-        const float b = crease * smoothstep_row_value(float(cr[x]), 40.0f, 1.0f / 80.0f);
+        const float a = smoothstep(float(sil[x]), 64.0f, 1.0f / 96.0f);
+        const float b = crease * smoothstep(float(cr[x]), 40.0f, 1.0f / 80.0f);
         // ≥ kEdgeThreshold (128) is the top bit: a shift, where the comparison's bool kept
         // GCC from vectorising the loop ("control flow in loop").
         static_assert(kEdgeThreshold == 128);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -24,7 +25,6 @@ namespace {
 struct FitSums {
     glm::dmat3 ata{0.0};
     glm::dvec3 atb{0.0};
-    glm::dvec3 sum_p{0.0}; ///< camera points, for the side the normal faces and the distance
     std::size_t pixels = 0;
 };
 
@@ -70,7 +70,7 @@ public:
         for_planes([&](std::uint32_t i) {
             for (std::size_t k = m_start[i]; k < m_start[i + 1]; ++k) {
                 const std::uint32_t p = m_list[k];
-                const int x = int(p % std::uint32_t(m_w)), y = int(p / std::uint32_t(m_w));
+                const auto [x, y] = position(p);
                 if (!m_fitted[i] || !on_plane(i, x, y))
                     m_g.plane_id.pixels()[p] = 0;
             }
@@ -87,22 +87,17 @@ public:
                 if (m_g.plane_id.at(x, y) != 0) // every plane left is fitted
                     queue.push_back(index(x, y));
         for (std::size_t head = 0; head < queue.size(); ++head) {
-            const int x = int(queue[head] % std::uint32_t(m_w));
-            const int y = int(queue[head] / std::uint32_t(m_w));
+            const auto [x, y] = position(queue[head]);
             const std::uint32_t i = m_g.plane_id.at(x, y);
             const glm::vec3 pn(m_g.planes[i].normal);
-            const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
-            for (int j = 0; j < 4; ++j) {
-                const int qx = nx[j], qy = ny[j];
-                if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h || m_g.plane_id.at(qx, qy) != 0)
-                    continue;
+            for_neighbours(x, y, [&](int qx, int qy) {
                 const glm::vec3 qn = m_g.normal.at(qx, qy);
-                if (qn == glm::vec3(0.0f) || !(glm::dot(qn, pn) >= cos_crease) ||
-                    !on_plane(i, qx, qy))
-                    continue;
+                if (m_g.plane_id.at(qx, qy) != 0 || qn == glm::vec3(0.0f) ||
+                    !(glm::dot(qn, pn) >= cos_crease) || !on_plane(i, qx, qy))
+                    return;
                 m_g.plane_id.at(qx, qy) = i;
                 queue.push_back(index(qx, qy));
-            }
+            });
         }
     }
 
@@ -134,23 +129,18 @@ public:
                 seen[index(x, y)] = 1;
                 queue.assign(1, index(x, y));
                 for (std::size_t head = 0; head < queue.size(); ++head) {
-                    const int px = int(queue[head] % std::uint32_t(m_w));
-                    const int py = int(queue[head] / std::uint32_t(m_w));
+                    const auto [px, py] = position(queue[head]);
                     const glm::vec3 pn = m_g.normal.at(px, py);
-                    const int nx[4] = {px + 1, px - 1, px, px}, ny[4] = {py, py, py + 1, py - 1};
-                    for (int j = 0; j < 4; ++j) {
-                        const int qx = nx[j], qy = ny[j];
-                        if (qx < 0 || qy < 0 || qx >= m_w || qy >= m_h || seen[index(qx, qy)] ||
-                            m_g.plane_id.at(qx, qy) != 0 ||
-                            m_g.silhouette.at(qx, qy) >= kEdgeThreshold ||
-                            m_g.crease.at(qx, qy) >= region_crease)
-                            continue;
+                    for_neighbours(px, py, [&](int qx, int qy) {
                         const glm::vec3 qn = m_g.normal.at(qx, qy);
-                        if (qn == glm::vec3(0.0f) || !(glm::dot(qn, pn) >= cos_crease))
-                            continue;
+                        if (seen[index(qx, qy)] || m_g.plane_id.at(qx, qy) != 0 ||
+                            m_g.silhouette.at(qx, qy) >= kEdgeThreshold ||
+                            m_g.crease.at(qx, qy) >= region_crease || qn == glm::vec3(0.0f) ||
+                            !(glm::dot(qn, pn) >= cos_crease))
+                            return;
                         seen[index(qx, qy)] = 1;
                         queue.push_back(index(qx, qy));
-                    }
+                    });
                 }
                 if (queue.size() < kMinPlanePixels)
                     continue;
@@ -314,10 +304,25 @@ private:
     void resize(std::size_t n) {
         m_abc.resize(n, glm::dvec3(0.0));
         m_fitted.resize(n, 0);
-        m_sums.resize(n);
+        m_mean.resize(n, glm::dvec3(0.0));
     }
     std::uint32_t index(int x, int y) const noexcept {
         return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
+    }
+    std::pair<int, int> position(std::uint32_t p) const noexcept {
+        return {int(p % std::uint32_t(m_w)), int(p / std::uint32_t(m_w))};
+    }
+    /// Calls f(qx, qy) for the 4-neighbours of (x, y) inside the image.
+    template <class F>
+    void for_neighbours(int x, int y, F f) const {
+        if (x + 1 < m_w)
+            f(x + 1, y);
+        if (x > 0)
+            f(x - 1, y);
+        if (y + 1 < m_h)
+            f(x, y + 1);
+        if (y > 0)
+            f(x, y - 1);
     }
     double rx_of(int x) const noexcept { return m_rx[std::size_t(x)]; }
     double ry_of(int y) const noexcept { return m_ry[std::size_t(y)]; }
@@ -426,19 +431,14 @@ private:
                 sum_p += m_persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
                 ++pixels;
             }
-            FitSums f;
-            f.ata = glm::dmat3(sxx, sxy, sx, sxy, syy, sy, sx, sy, s1);
-            f.atb = atb;
-            f.sum_p = sum_p;
-            f.pixels = pixels;
+            const FitSums f{glm::dmat3(sxx, sxy, sx, sxy, syy, sy, sx, sy, s1), atb, pixels};
             // A trimmed round that keeps too few pixels to fix a plane keeps the previous fit.
             glm::dvec3 solved;
             if (solve(f, solved)) {
                 m_abc[i] = solved;
-                m_sums[i] = f;
+                m_mean[i] = sum_p / double(pixels);
                 m_fitted[i] = 1;
             } else if (!was_fitted) {
-                m_sums[i] = f;
                 m_fitted[i] = 0;
             }
         });
@@ -449,7 +449,7 @@ private:
         // On the plane n·p = d (camera space): perspective s = (n·(rx, ry, 1)) / d, so n is
         // along (a, b, c); orthographic z = a·rx + b·ry + c, so n is along (−a, −b, 1).
         glm::dvec3 n = m_persp ? m_abc[i] : glm::dvec3(-m_abc[i].x, -m_abc[i].y, 1.0);
-        const glm::dvec3 mean = m_sums[i].sum_p / double(m_sums[i].pixels);
+        const glm::dvec3 mean = m_mean[i];
         n = glm::normalize(n);
         if (glm::dot(n, m_persp ? mean : glm::dvec3(0, 0, 1)) > 0)
             n = -n; // facing the camera
@@ -470,7 +470,9 @@ private:
     std::vector<double> m_rx, m_ry;
     std::vector<glm::dvec3> m_abc;
     std::vector<std::uint8_t> m_fitted; // bytes, not vector<bool>: threads write their own
-    std::vector<FitSums> m_sums;
+    /// The camera-space mean of the pixels each plane was fitted to: the side its normal faces
+    /// and its distance.
+    std::vector<glm::dvec3> m_mean;
     std::vector<std::size_t> m_start;                 ///< plane i's pixels: m_list[m_start[i] …]
     std::vector<std::uint32_t> m_list;                ///< pixel indices, by plane
     std::vector<std::vector<std::uint32_t>> m_groups; ///< listed planes, one group a thread

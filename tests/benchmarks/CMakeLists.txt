@@ -21,7 +21,8 @@ endif()
 file(GLOB CAPRICCIO_BENCHMARKS_SOURCES CONFIGURE_DEPENDS *.cpp)
 if(CAPRICCIO_BENCHMARKS_SOURCES)
     add_executable(capriccio_bench ${CAPRICCIO_BENCHMARKS_SOURCES})
-    target_include_directories(capriccio_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
+    target_include_directories(capriccio_bench PRIVATE ${PROJECT_SOURCE_DIR}/src
+                                                       ${PROJECT_SOURCE_DIR}/tests/support)
     target_link_libraries(capriccio_bench PRIVATE capriccio_core capriccio_options
                                                   benchmark::benchmark_main)
     target_link_libraries(capriccio_bench PRIVATE OpenImageIO::OpenImageIO) # document_bench's peer

@@ -3,6 +3,7 @@
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/samples/sample_scenes.h"
 #include "geometry/geometry_internal.h"
+#include "quantised_depth.h"
 
 #include <algorithm>
 #include <benchmark/benchmark.h>
@@ -26,18 +27,8 @@ const EPix& scene(int w, int h, int bits = 0) {
         o.height = h;
         EPix e = render_sample_scene("city", o);
         e.normal.reset();
-        if (bits > 0) {
-            float lo = INFINITY, hi = -INFINITY;
-            for (float d : e.depth.pixels())
-                if (std::isfinite(d)) {
-                    lo = std::min(lo, d);
-                    hi = std::max(hi, d);
-                }
-            const double levels = std::ldexp(1.0, bits) - 1.0;
-            for (float& d : e.depth.pixels())
-                if (std::isfinite(d))
-                    d = float(lo + std::round((d - lo) / (hi - lo) * levels) * (hi - lo) / levels);
-        }
+        if (bits > 0)
+            e = test::quantised(std::move(e), bits);
         it = cache.emplace(std::tuple{w, h, bits}, std::move(e)).first;
     }
     return it->second;

@@ -4,6 +4,7 @@
 // renderers deliver it.
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/io/load.h"
+#include "quantised_depth.h"
 #include "test_support.h"
 
 #include <algorithm>
@@ -15,23 +16,9 @@
 #include <glm/geometric.hpp>
 
 using namespace capriccio;
+using capriccio::test::quantised;
 
 namespace {
-
-/// Depth rounded to `bits` bits between its nearest and farthest surface.
-EPix quantised(EPix e, int bits) {
-    float lo = INFINITY, hi = -INFINITY;
-    for (float d : e.depth.pixels())
-        if (std::isfinite(d)) {
-            lo = std::min(lo, d);
-            hi = std::max(hi, d);
-        }
-    const double levels = std::ldexp(1.0, bits) - 1.0;
-    for (float& d : e.depth.pixels())
-        if (std::isfinite(d))
-            d = float(lo + std::round((d - lo) / (hi - lo) * levels) * (hi - lo) / levels);
-    return e;
-}
 
 struct NormalAgreement {
     std::size_t compared = 0, within = 0;
@@ -98,16 +85,28 @@ std::size_t visible_faces(const std::string& file) {
     return file == "court_ortho.exr" ? 9 : 14;
 }
 
+/// The court file `file`, its depth quantised to `bits` bits (0: as Blender rendered it).
+EPix court(const std::string& file, int bits = 0) {
+    EPix e = load_epix(test::shared_data() / "blender" / file);
+    return bits > 0 ? quantised(std::move(e), bits) : e;
+}
+
+/// The geometry from the depth alone: the files carry Blender's Normal pass, which Auto would
+/// import.
+Geometry from_depth(const EPix& e) {
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    return derive_geometry(e, o);
+}
+
 class BlenderGeometry : public testing::TestWithParam<std::string> {};
 
 } // namespace
 
 TEST_P(BlenderGeometry, NormalsFromDepthAgreeWithTheNormalPass) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    const EPix e = load_epix(data_root / "blender" / GetParam());
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    const Geometry g = derive_geometry(e, o);
+    const EPix e = court(GetParam());
+    const Geometry g = from_depth(e);
     const NormalAgreement a = compare_normals(e, g, 3.0);
     EXPECT_GT(a.compared, std::size_t(e.width()) * std::size_t(e.height()) / 4);
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared;
@@ -120,11 +119,8 @@ TEST_P(BlenderGeometry, NormalsFromDepthAgreeWithTheNormalPass) {
 
 TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    const EPix e = load_epix(data_root / "blender" / GetParam());
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    EXPECT_EQ(expect_faces_are_planes(e, derive_geometry(e, o), 200, 0.9),
-              visible_faces(GetParam()));
+    const EPix e = court(GetParam());
+    EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
 namespace {
@@ -169,26 +165,20 @@ void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
 
 TEST_P(BlenderGeometry, QuantisedTo16BitsPlanesHaveTheirFittedNormal) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    expect_plane_pixels_agree(e, derive_geometry(e, o), 0.99);
+    const EPix e = court(GetParam(), 16);
+    expect_plane_pixels_agree(e, from_depth(e), 0.99);
 }
 
 TEST_P(BlenderGeometry, QuantisedTo8BitsPlanesHaveTheirFittedNormal) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 8);
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    expect_plane_pixels_agree(e, derive_geometry(e, o), 0.85);
+    const EPix e = court(GetParam(), 8);
+    expect_plane_pixels_agree(e, from_depth(e), 0.85);
 }
 
 TEST_P(BlenderGeometry, QuantisedTo16BitsNormalsAgreeWithTheNormalPass) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    const Geometry g = derive_geometry(e, o);
+    const EPix e = court(GetParam(), 16);
+    const Geometry g = from_depth(e);
     const NormalAgreement a = compare_normals(e, g, 3.0);
     EXPECT_GT(a.compared, std::size_t(e.width()) * std::size_t(e.height()) / 4);
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared;
@@ -196,11 +186,8 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsNormalsAgreeWithTheNormalPass) {
 
 TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 16);
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    EXPECT_EQ(expect_faces_are_planes(e, derive_geometry(e, o), 200, 0.9),
-              visible_faces(GetParam()));
+    const EPix e = court(GetParam(), 16);
+    EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
 // Known gap (issue 3), at the issue's thresholds: from 8-bit depth the normals agree within 3°
@@ -208,10 +195,8 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
 // --gtest_also_run_disabled_tests to see the current figures.
 TEST_P(BlenderGeometry, DISABLED_QuantisedTo8Bits) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    const EPix e = quantised(load_epix(data_root / "blender" / GetParam()), 8);
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    const Geometry g = derive_geometry(e, o);
+    const EPix e = court(GetParam(), 8);
+    const Geometry g = from_depth(e);
     const NormalAgreement a = compare_normals(e, g, 3.0);
     RecordProperty("within_3deg", std::to_string(a.fraction()));
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared << ", smoothing radius "

@@ -21,6 +21,14 @@ EPix sample(const std::string& name, bool ortho) {
     return render_sample_scene(name, o);
 }
 
+/// `e` with its depth rounded to centimetres: quantised, so smoothed and its planes fitted.
+EPix in_centimetres(EPix e) {
+    for (float& d : e.depth.pixels())
+        if (std::isfinite(d))
+            d = std::round(d * 100.0f) / 100.0f;
+    return e;
+}
+
 /// A z-buffer paint: pushes the depth inside `r` back by a bump, and cuts a hole.
 void paint(EPix& e, Rect r) {
     for (int y = r.y0; y < r.y1; ++y)
@@ -57,10 +65,7 @@ TEST(GeometryUpdate, EqualsFullDerivationBitForBit) {
 }
 
 TEST(GeometryUpdate, QuantisedDepthWithSmoothingToo) {
-    EPix e = sample("boxes", false);
-    for (float& d : e.depth.pixels())
-        if (std::isfinite(d))
-            d = std::round(d * 100.0f) / 100.0f; // centimetres
+    const EPix e = in_centimetres(sample("boxes", false));
     // From the depth the planes are fitted to it (a function of the whole image).
     for (NormalSource source : {NormalSource::Auto, NormalSource::Depth}) {
         EPix painted = e;
@@ -76,10 +81,7 @@ TEST(GeometryUpdate, QuantisedDepthWithSmoothingToo) {
 }
 
 TEST(GeometryUpdate, QuantisedDepthSameForAnyThreadCount) {
-    EPix e = sample("city", false);
-    for (float& d : e.depth.pixels())
-        if (std::isfinite(d))
-            d = std::round(d * 100.0f) / 100.0f; // centimetres
+    const EPix e = in_centimetres(sample("city", false));
     GeometryOptions o;
     o.normal_source = NormalSource::Depth;
     o.threads = 1;
