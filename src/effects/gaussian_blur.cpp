@@ -85,8 +85,6 @@ void three_passes(std::vector<float>& a, std::vector<float>& b, int n, const Ext
     }
 }
 
-constexpr int kStrip = 64; // floats (16 pixels) per column strip: a strip fits in L2
-
 /// The row passes from `src` into `dst` (the same plane, or one of its size).
 void blur_rows(const Plane<Rgba>& src, Plane<Rgba>& dst, const ExtendedBox& k, int threads) {
     const int w = src.width(), h = src.height();
@@ -106,28 +104,77 @@ void blur_rows(const Plane<Rgba>& src, Plane<Rgba>& dst, const ExtendedBox& k, i
         threads, 8);
 }
 
+/// One extended box of the rows' sums `sum` (n floats) into `out`: `lo` and `hi` are the end
+/// taps' rows, `leave` the row that leaves the running sum; `ahead` (the next step's `hi`) is
+/// fetched into the cache meanwhile, as the hardware does not guess the jump between rows.
+inline void box_row(const float* __restrict lo, const float* __restrict hi,
+                    const float* __restrict leave, float* __restrict sum, float* __restrict out,
+                    const float* ahead, int n, const ExtendedBox& k) noexcept {
+    const float alpha = k.alpha, norm = k.norm;
+    for (int i = 0; i < n; i += 16)
+        __builtin_prefetch(ahead + i);
+    for (int i = 0; i < n; ++i) {
+        out[i] = norm * (sum[i] + alpha * (lo[i] + hi[i]));
+        sum[i] += hi[i] - leave[i];
+    }
+}
+
+/// The column passes of the `width` floats from float c0 of every row, in place. The three
+/// boxes run down the rows together, each r + 1 rows behind the one before, and keep the rows
+/// the next one still reads in rings of 2r + 3 rows (which hold every row of a shorter image).
+/// So the image is read and written once, in order: gathering short pieces of every row into a
+/// column buffer had cost more than the sums, as every row lies in another page.
+CAPRICCIO_SIMD_CLONES
+void blur_strip(float* data, std::ptrdiff_t stride, int h, int c0, int width,
+                const ExtendedBox& k, std::vector<float>& scratch) {
+    const int ring = 2 * k.r + 3, lag = k.r + 1;
+    scratch.assign(std::size_t(2 * ring + 3) * std::size_t(width), 0.0f);
+    float* rings[2] = {scratch.data(), scratch.data() + std::ptrdiff_t(ring) * width};
+    float* sums[3];
+    for (int p = 0; p < 3; ++p)
+        sums[p] = scratch.data() + std::ptrdiff_t(2 * ring + p) * width;
+    // Row i of pass p's input (mirrored): the image for the first pass, else a ring.
+    auto input = [&](int p, int i) -> const float* {
+        const int m = mirror(i, h);
+        return p == 0 ? data + m * stride + c0 : rings[p - 1] + std::ptrdiff_t(m % ring) * width;
+    };
+    auto output = [&](int p, int j) {
+        return p == 2 ? data + j * stride + c0 : rings[p] + std::ptrdiff_t(j % ring) * width;
+    };
+    for (int t = 0; t < h + 2 * lag; ++t)
+        for (int p = 0; p < 3; ++p) {
+            const int j = t - p * lag; // the row pass p makes at this step
+            if (j < 0 || j >= h)
+                continue;
+            if (j == 0) // the running sum of rows −r … r
+                for (int i = -k.r; i <= k.r; ++i) {
+                    const float* row = input(p, i);
+                    for (int c = 0; c < width; ++c)
+                        sums[p][c] += row[c];
+                }
+            box_row(input(p, j - k.r - 1), input(p, j + k.r + 1), input(p, j - k.r), sums[p],
+                    output(p, j), input(p, j + k.r + 2), width, k);
+        }
+}
+
 void blur_columns(Plane<Rgba>& image, const ExtendedBox& k, int threads) {
     const int w = image.width(), h = image.height();
     const int floats = 4 * w;
-    const int strips = (floats + kStrip - 1) / kStrip;
+    // Strips narrow enough that their rings and sums stay in the core's cache (256 KB), and
+    // at least one per thread.
+    const int scratch_rows = 2 * (2 * k.r + 3) + 3;
+    const int fit = std::max(64, 65536 / scratch_rows / 16 * 16);
+    const int share = (floats + resolve_thread_count(threads) - 1) / resolve_thread_count(threads);
+    const int strip = std::min(fit, (share + 15) / 16 * 16);
+    const int strips = (floats + strip - 1) / strip;
     float* data = reinterpret_cast<float*>(image.data());
     parallel_for(
         0, strips,
         [&](int s0, int s1) {
-            const std::size_t len = std::size_t(h + 2 * k.pad()) * kStrip;
-            std::vector<float> a(len, 0.0f), b(len, 0.0f);
-            for (int s = s0; s < s1; ++s) {
-                const int c0 = s * kStrip, width = std::min(kStrip, floats - c0);
-                float* interior = a.data() + std::ptrdiff_t(k.pad()) * kStrip;
-                for (int y = 0; y < h; ++y)
-                    std::copy_n(data + std::ptrdiff_t(y) * floats + c0, width,
-                                interior + std::ptrdiff_t(y) * kStrip);
-                three_passes<kStrip>(a, b, h, k);
-                interior = a.data() + std::ptrdiff_t(k.pad()) * kStrip;
-                for (int y = 0; y < h; ++y)
-                    std::copy_n(interior + std::ptrdiff_t(y) * kStrip, width,
-                                data + std::ptrdiff_t(y) * floats + c0);
-            }
+            std::vector<float> scratch;
+            for (int s = s0; s < s1; ++s)
+                blur_strip(data, floats, h, s * strip, std::min(strip, floats - s * strip), k,
+                           scratch);
         },
         threads, 1);
 }

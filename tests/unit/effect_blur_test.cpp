@@ -10,15 +10,15 @@ using namespace capriccio;
 
 namespace {
 
-/// Standard deviation of a non-negative image along x, around its centroid.
-double spread_x(const Plane<Rgba>& p) {
+/// Standard deviation of a non-negative image along x (or y), around its centroid.
+double spread(const Plane<Rgba>& p, bool along_y = false) {
     double sum = 0, mean = 0, second = 0;
     for (int y = 0; y < p.height(); ++y)
         for (int x = 0; x < p.width(); ++x) {
-            const double v = p.at(x, y).r;
+            const double v = p.at(x, y).r, u = along_y ? y : x;
             sum += v;
-            mean += v * x;
-            second += v * x * x;
+            mean += v * u;
+            second += v * u * u;
         }
     mean /= sum;
     return std::sqrt(second / sum - mean * mean);
@@ -64,7 +64,8 @@ TEST(BlurEffect, ImpulseResponseHasTheRequestedSigma) {
     for (double sigma : {0.4, 1.0, 2.0, 3.7, 8.0, 15.0}) {
         Plane<Rgba> p = impulse(161);
         effects::gaussian_blur(p, sigma, 2);
-        EXPECT_NEAR(spread_x(p), sigma, 0.05 * sigma) << sigma;
+        EXPECT_NEAR(spread(p), sigma, 0.05 * sigma) << sigma;
+        EXPECT_NEAR(spread(p, true), sigma, 0.05 * sigma) << sigma;
         double total = 0;
         for (const Rgba& c : p.pixels())
             total += c.r;
@@ -141,7 +142,7 @@ TEST(BlurEffect, VariableBlurFollowsItsPerPixelSigma) {
     for (float sigma : {1.0f, 3.0f, 4.0f, 8.0f, 12.0f}) {
         const Plane<float> s(161, 161, sigma);
         const Plane<Rgba> p = effects::variable_blur(impulse(161), s, 2);
-        EXPECT_NEAR(spread_x(p), sigma, 0.12 * sigma) << sigma;
+        EXPECT_NEAR(spread(p), sigma, 0.12 * sigma) << sigma;
     }
 }
 
