@@ -9,6 +9,8 @@
 
 #include "capriccio/core/parallel_for.h"
 #include "core/simd_clones.h"
+#include "gaussian_kernel_blur.h"
+#include "mirror_index.h"
 
 namespace capriccio::effects {
 namespace {
@@ -28,15 +30,6 @@ ExtendedBox extended_box(double sigma) {
     const double box_v = r * (r + 1.0) / 3.0;
     const double alpha = (2.0 * r + 1.0) * (v - box_v) / (2.0 * ((r + 1.0) * (r + 1.0) - v));
     return {r, float(alpha), float(1.0 / (2.0 * r + 1.0 + 2.0 * alpha))};
-}
-
-/// Half-sample symmetric mirror of index i into [0, n).
-inline int mirror(int i, int n) noexcept {
-    const int period = 2 * n;
-    int m = i % period;
-    if (m < 0)
-        m += period;
-    return m < n ? m : period - 1 - m;
 }
 
 /// Fills the `pad` entries of `stride` floats before and after the n interior entries of `buf`
@@ -125,8 +118,8 @@ inline void box_row(const float* __restrict lo, const float* __restrict hi,
 /// So the image is read and written once, in order: gathering short pieces of every row into a
 /// column buffer had cost more than the sums, as every row lies in another page.
 CAPRICCIO_SIMD_CLONES
-void blur_strip(float* data, std::ptrdiff_t stride, int h, int c0, int width,
-                const ExtendedBox& k, std::vector<float>& scratch) {
+void blur_strip(float* data, std::ptrdiff_t stride, int h, int c0, int width, const ExtendedBox& k,
+                std::vector<float>& scratch) {
     const int ring = 2 * k.r + 3, lag = k.r + 1;
     scratch.assign(std::size_t(2 * ring + 3) * std::size_t(width), 0.0f);
     float* rings[2] = {scratch.data(), scratch.data() + std::ptrdiff_t(ring) * width};
@@ -289,6 +282,10 @@ inline int exponent_of(float x) noexcept {
 void gaussian_blur(Plane<Rgba>& image, double sigma, int threads) {
     if (!(sigma > 0.0) || image.empty())
         return;
+    if (sigma <= kKernelBlurLargestSigma) {
+        kernel_blur(image, sigma, threads);
+        return;
+    }
     const ExtendedBox k = extended_box(sigma);
     blur_rows(image, image, k, threads);
     blur_columns(image, k, threads);

@@ -1,8 +1,10 @@
 #pragma once
 // Gaussian blurs of RGBA float images whose cost does not grow with the radius: three extended
 // box filters (Gwosdek et al. 2011) of running sums on rows and columns. Their variances add up
-// to exactly the requested sigma², for fractional sigmas too. Borders are mirrored
-// (half-sample symmetric), which keeps each pass doubly stochastic and so the mean exact.
+// to exactly the requested sigma², for fractional sigmas too. Small sigmas, where a kernel of
+// a few taps is cheaper than the boxes, take the sampled kernel of gaussian_kernel_blur.h,
+// of exactly that variance too. Borders are mirrored (half-sample symmetric), which keeps
+// each pass doubly stochastic and so the mean exact.
 #include "capriccio/core/colour.h"
 #include "capriccio/core/plane.h"
 

@@ -90,10 +90,57 @@ TEST(BlurEffect, KeepsTheMeanOfAConstantAndOfAnyImage) {
 
 TEST(BlurEffect, ResultDoesNotDependOnTheThreads) {
     const Plane<Rgba> image = random_image(203, 77, 3);
-    Plane<Rgba> one = image, four = image;
-    effects::gaussian_blur(one, 4.5, 1);
-    effects::gaussian_blur(four, 4.5, 4);
-    EXPECT_TRUE(one == four);
+    for (double sigma : {2.0, 4.5}) { // the sampled kernel and the three boxes
+        Plane<Rgba> one = image, four = image;
+        effects::gaussian_blur(one, sigma, 1);
+        effects::gaussian_blur(four, sigma, 4);
+        EXPECT_TRUE(one == four) << sigma;
+    }
+}
+
+TEST(BlurEffect, SmallSigmasHaveExactlyTheirVariance) {
+    // The sampled kernel's width is solved for the variance: even under a pixel, where the
+    // samples of a Gaussian of that sigma would spread less.
+    for (double sigma : {0.3, 0.7, 1.5, 2.0, 3.0}) {
+        Plane<Rgba> p = impulse(41);
+        effects::gaussian_blur(p, sigma, 1);
+        EXPECT_NEAR(spread(p), sigma, 1e-3 * sigma) << sigma;
+        EXPECT_NEAR(spread(p, true), sigma, 1e-3 * sigma) << sigma;
+    }
+}
+
+TEST(BlurEffect, SmallSigmasConvolveWithTheirImpulseResponseAndMirrorAtTheBorders) {
+    // Rows and columns go in one pass, in bands per thread that keep copies of the rows their
+    // neighbours overwrite: every pixel must still be the convolution of the original image
+    // with the blur's own impulse response, borders mirrored (…1 0 | 0 1…).
+    for (double sigma : {2.0, 3.0}) {
+        Plane<Rgba> response = impulse(41);
+        effects::gaussian_blur(response, sigma, 1);
+        const int r = int(std::ceil(3 * sigma));
+        auto mirror = [](int i, int n) {
+            while (i < 0 || i >= n)
+                i = i < 0 ? -1 - i : 2 * n - 1 - i;
+            return i;
+        };
+        for (auto [w, h] : {std::pair{60, 45}, std::pair{5, 3}}) { // 5 × 3: mirrored many times
+            const Plane<Rgba> image = random_image(w, h, 17);
+            for (int threads : {1, 4}) {
+                Plane<Rgba> blurred = image;
+                effects::gaussian_blur(blurred, sigma, threads);
+                double worst = 0;
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x) {
+                        double expected = 0;
+                        for (int j = -r; j <= r; ++j)
+                            for (int i = -r; i <= r; ++i)
+                                expected += double(response.at(20 + i, 20 + j).r) *
+                                            image.at(mirror(x + i, w), mirror(y + j, h)).r;
+                        worst = std::max(worst, std::abs(expected - blurred.at(x, y).r));
+                    }
+                EXPECT_LT(worst, 1e-5) << sigma << " " << w << "x" << h << " " << threads;
+            }
+        }
+    }
 }
 
 TEST(BlurEffect, SigmaZeroChangesNothing) {
