@@ -20,7 +20,7 @@ void fog_row(const FogSettings& s, float inv_span, Rgb c, const CameraRays& rays
              const float* depth_row, int y, int x0, int x1, Rgba* out) noexcept {
     const float strength = s.strength, sky = s.clear_sky ? 0.0f : strength;
     const float near = s.near, density = s.density;
-    float distance[k_row_chunk];
+    float distance[k_row_chunk], alpha[k_row_chunk];
     for (int c0 = x0; c0 < x1; c0 += k_row_chunk) {
         const int n = std::min(k_row_chunk, x1 - c0);
         const float* depth = depth_row + c0;
@@ -33,14 +33,15 @@ void fog_row(const FogSettings& s, float inv_span, Rgb c, const CameraRays& rays
             for (int i = 0; i < n; ++i) {
                 // exp_negative takes positive arguments as 0: no clamp of d − near needed.
                 const float a = strength - strength * exp_negative(density * (near - distance[i]));
-                o[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
+                alpha[i] = where_hit(depth[i], a, sky);
             }
         } else {
             for (int i = 0; i < n; ++i) {
                 const float a = strength * clamp01((distance[i] - near) * inv_span);
-                o[i] = {c.r, c.g, c.b, where_hit(depth[i], a, sky)};
+                alpha[i] = where_hit(depth[i], a, sky);
             }
         }
+        colour_with_alpha(c, alpha, n, o);
     }
 }
 

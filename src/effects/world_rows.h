@@ -72,6 +72,10 @@ inline float clamp01(float v) noexcept {
     return out;
 }
 
+/// out[i] = {c.r, c.g, c.b, alpha[i]} for i < n (colour_with_alpha.cpp). From a plain loop
+/// GCC 12 writes the interleaved floats one or two at a time: a fifth of the fog's time.
+void colour_with_alpha(Rgb c, const float* alpha, int n, Rgba* out) noexcept;
+
 /// The viewing rays of a camera, precomputed for row kernels. Immutable; thread-safe.
 class CameraRays {
 public:

@@ -8,6 +8,7 @@
 #include "capriccio/core/error.h"
 #include "capriccio/geometry/positions.h"
 #include "effect_test_support.h"
+#include "effects/world_rows.h"
 
 using namespace capriccio;
 
@@ -159,4 +160,21 @@ TEST(Fog, MatchesGolden) {
     doc->apply(test::effect_fill("fog", {{"near", 20.0}, {"far", 260.0}, {"strength", 0.85}},
                                  {0.72f, 0.78f, 0.88f}));
     test::expect_matches_golden(doc->canvas(), "effects/fog");
+}
+
+TEST(Fog, ColourWithAlphaWritesExactlyTheNPixelsAsked) {
+    // The fog's writer shuffles whole vectors of alphas with the colour (4, 8 or 16, by the
+    // processor); every length must give the plain loop's pixels and leave the next one alone.
+    const Rgb colour{0.25f, 0.5f, 0.75f};
+    std::vector<float> alpha(70);
+    for (std::size_t i = 0; i < alpha.size(); ++i)
+        alpha[i] = float(i) / 64.0f - 0.1f;
+    for (int n = 0; n <= 69; ++n) {
+        std::vector<Rgba> out(std::size_t(n) + 1, Rgba{9, 9, 9, 9});
+        effects::colour_with_alpha(colour, alpha.data(), n, out.data());
+        for (int i = 0; i < n; ++i)
+            ASSERT_EQ(out[std::size_t(i)], (Rgba{0.25f, 0.5f, 0.75f, alpha[std::size_t(i)]}))
+                << n << " " << i;
+        ASSERT_EQ(out[std::size_t(n)], (Rgba{9, 9, 9, 9})) << n;
+    }
 }
