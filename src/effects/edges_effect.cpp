@@ -16,17 +16,25 @@
 namespace capriccio::effects {
 namespace {
 
+/// The ink of a pixel, 0 … 1, in steps of 1 / 65535: half the memory of floats, which a fresh
+/// 3840 × 2160 plane pays for in page faults on every use of the effect (a quarter of its time).
+using Ink = std::uint16_t;
+constexpr float kInkSteps = 65535.0f;
+inline Ink to_ink(float v) noexcept { // v in [0, 1]
+    return Ink(v * kInkSteps + 0.5f);
+}
+
 class EdgesEffect final : public paint::ColourSource {
 public:
-    EdgesEffect(Plane<float> ink, Rgb colour) : m_ink(std::move(ink)), m_colour(colour) {}
+    EdgesEffect(Plane<Ink> ink, Rgb colour) : m_ink(std::move(ink)), m_colour(colour) {}
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
-        const float* a = m_ink.row(y).data();
+        const Ink* a = m_ink.row(y).data();
         for (int x = x0; x < x1; ++x)
-            out[x - x0] = {m_colour.r, m_colour.g, m_colour.b, a[x]};
+            out[x - x0] = {m_colour.r, m_colour.g, m_colour.b, float(a[x]) * (1.0f / kInkSteps)};
     }
 
 private:
-    Plane<float> m_ink;
+    Plane<Ink> m_ink;
     Rgb m_colour;
 };
 
@@ -64,25 +72,41 @@ struct EdgeSettings {
     float width, crease, materials, depth_fade, darkness, wobble, wobble_scale;
 };
 
-/// How strongly the pixels of row y are on an edge, 0..1, into e[0 .. width). (The width and
-/// weights are read once: a store through e might, for all the compiler knows, change them.)
-void edge_strength_row(const Geometry& g, const EdgeSettings& s, int y,
-                       float* __restrict e) noexcept {
-    const std::uint8_t* sil = g.silhouette.row(y).data();
-    const std::uint8_t* cr = g.crease.row(y).data();
-    const std::uint8_t* mat = g.material_edge.row(y).data();
-    const float crease = s.crease, materials = s.materials;
-    const int w = g.width();
-    for (int x = 0; x < w; ++x) {
-        const float a = smoothstep(float(sil[x]), 64.0f, 1.0f / 96.0f);
-        const float b = crease * smoothstep(float(cr[x]), 40.0f, 1.0f / 80.0f);
-        // ≥ kEdgeThreshold (128) is the top bit: a shift, where the comparison's bool kept
-        // GCC from vectorising the loop ("control flow in loop").
-        static_assert(kEdgeThreshold == 128);
-        const float c = materials * float(mat[x] >> 7);
-        const float ab = pick(a < b, b, a);
-        e[x] = pick(ab < c, c, ab);
-    }
+/// How strongly a pixel is on an edge, 0..1, from its silhouette, crease and material-edge
+/// bytes and the weights of the last two.
+inline float edge_strength(std::uint8_t sil, std::uint8_t cr, std::uint8_t mat, float crease,
+                           float materials) noexcept {
+    const float a = smoothstep(float(sil), 64.0f, 1.0f / 96.0f);
+    const float b = crease * smoothstep(float(cr), 40.0f, 1.0f / 80.0f);
+    static_assert(kEdgeThreshold == 128);
+    const float c = materials * float(mat >> 7);
+    const float ab = pick(a < b, b, a);
+    return pick(ab < c, c, ab);
+}
+
+/// Whether any of 8 bytes is at least `lo` (1 … 128), all at once: adding 128 − lo to the low
+/// seven bits of each byte carries into its top bit exactly when they reach lo; the top bit
+/// itself means 128 or more. No carry crosses a byte (127 + 127 < 256).
+constexpr std::uint64_t kLowBits = 0x7f7f7f7f7f7f7f7full, kTopBits = 0x8080808080808080ull;
+inline std::uint64_t bytes_from(const std::uint8_t* p) noexcept {
+    std::uint64_t v;
+    std::memcpy(&v, p, sizeof(v));
+    return v;
+}
+inline std::uint64_t at_least(std::uint64_t bytes, std::uint8_t lo) noexcept {
+    return (((bytes & kLowBits) + (128 - lo) * 0x0101010101010101ull) | bytes) & kTopBits;
+}
+
+/// Whether any of the 8 pixels from x of row y may be on an edge: a silhouette byte above 64,
+/// a crease byte above 40 (if creases are drawn) or a material edge (if drawn). Anything less
+/// has a strength of 0 (see edge_strength), and most of a picture is on no edge.
+inline bool any_edge(const Geometry& g, int x, int y, float crease, float materials) noexcept {
+    std::uint64_t any = at_least(bytes_from(g.silhouette.row(y).data() + x), 65);
+    if (crease > 0.0f)
+        any |= at_least(bytes_from(g.crease.row(y).data() + x), 41);
+    if (materials > 0.0f)
+        any |= at_least(bytes_from(g.material_edge.row(y).data() + x), kEdgeThreshold);
+    return any != 0;
 }
 
 /// The scale of an edge pixel's line with distance: (near / depth)^fade in [0.15, 1]. A
@@ -99,40 +123,37 @@ float line_scale(const Plane<float>& depth, int x, int y, float near, float fade
 }
 
 /// Each edge pixel stamps an antialiased disc of its line's radius; the ink is the maximum of
-/// the stamps. Edge strengths are computed row by row as they are read, never stored. Bands of
+/// the stamps. Edge strengths are computed where they are read, never stored. Bands of
 /// destination rows read their sources a radius beyond, so threads never write the same pixel and
 /// the result does not depend on them.
-Plane<float> stamp_lines(const Geometry& g, const Plane<float>& depth, float near,
-                         const EdgeSettings& s, int threads) {
+Plane<Ink> stamp_lines(const Geometry& g, const Plane<float>& depth, float near,
+                       const EdgeSettings& s, int threads) {
     const int w = g.width(), h = g.height();
     const float r_max = 0.5f * s.width;
     const int reach = int(std::ceil(r_max + 0.5f));
-    Plane<float> ink(w, h, 0.0f);
+    Plane<Ink> ink(w, h, Ink(0));
     parallel_for(
         0, h,
         [&](int y0, int y1) {
-            std::vector<float> e(static_cast<std::size_t>(w));
             for (int sy = std::max(0, y0 - reach); sy < std::min(h, y1 + reach); ++sy) {
-                edge_strength_row(g, s, sy, e.data());
+                const std::uint8_t* sil = g.silhouette.row(sy).data();
+                const std::uint8_t* cr = g.crease.row(sy).data();
+                const std::uint8_t* mat = g.material_edge.row(sy).data();
                 for (int sx = 0; sx < w; ++sx) {
-                    // Most of a row is on no edge: skip eight strengths of 0 at once (their
-                    // bits are all 0; the strengths are never negative).
-                    if ((sx & 7) == 0 && sx + 8 <= w) {
-                        std::uint64_t bits[4];
-                        std::memcpy(bits, e.data() + sx, sizeof bits);
-                        if ((bits[0] | bits[1] | bits[2] | bits[3]) == 0) {
-                            sx += 7;
-                            continue;
-                        }
+                    if ((sx & 7) == 0 && sx + 8 <= w &&
+                        !any_edge(g, sx, sy, s.crease, s.materials)) {
+                        sx += 7;
+                        continue;
                     }
-                    if (e[sx] <= 0.0f)
+                    const float e = edge_strength(sil[sx], cr[sx], mat[sx], s.crease, s.materials);
+                    if (e <= 0.0f)
                         continue;
                     const float k = line_scale(depth, sx, sy, near, s.depth_fade);
-                    const float r = r_max * k, v = s.darkness * e[sx] * k;
+                    const float r = r_max * k, v = s.darkness * e * k;
                     const int n = int(std::ceil(r + 0.5f));
                     const float reach2 = (r + 0.5f) * (r + 0.5f);
                     for (int y = std::max(y0, sy - n); y < std::min(y1, sy + n + 1); ++y) {
-                        float* out = ink.row(y).data();
+                        Ink* out = ink.row(y).data();
                         const float dy = float(y - sy);
                         // Only the pixels nearer than r + 0.5 take ink (cover > 0): the
                         // row's chord of that circle, not the whole square.
@@ -144,7 +165,7 @@ Plane<float> stamp_lines(const Geometry& g, const Plane<float>& depth, float nea
                             const float dx = float(x - sx);
                             const float cover =
                                 std::clamp(r + 0.5f - std::sqrt(dx * dx + dy * dy), 0.0f, 1.0f);
-                            out[x] = std::max(out[x], v * cover);
+                            out[x] = std::max(out[x], to_ink(v * cover));
                         }
                     }
                 }
@@ -155,12 +176,12 @@ Plane<float> stamp_lines(const Geometry& g, const Plane<float>& depth, float nea
 }
 
 /// The ink read through a smooth random displacement: lines that waver like a pen's.
-Plane<float> wobbled(const Plane<float>& ink, const EdgeSettings& s, std::uint64_t seed,
-                     int threads) {
+Plane<Ink> wobbled(const Plane<Ink>& ink, const EdgeSettings& s, std::uint64_t seed, int threads) {
     const int w = ink.width(), h = ink.height();
     const ValueNoise nx(seed), ny(seed ^ 0x5bd1e995ull);
     const float f = 1.0f / s.wobble_scale;
-    Plane<float> out(w, h, 0.0f);
+    Plane<Ink> out(w, h, Ink(0));
+    auto at = [&](int x, int y) { return float(ink.at(x, y)) * (1.0f / kInkSteps); };
     parallel_for(
         0, h,
         [&](int y0, int y1) {
@@ -174,8 +195,9 @@ Plane<float> wobbled(const Plane<float>& ink, const EdgeSettings& s, std::uint64
                     const int j = std::min(int(v), h - 2 < 0 ? 0 : h - 2);
                     const int i1 = std::min(i + 1, w - 1), j1 = std::min(j + 1, h - 1);
                     const float tx = u - float(i), ty = v - float(j);
-                    out.at(x, y) = lerp(lerp(ink.at(i, j), ink.at(i1, j), tx),
-                                        lerp(ink.at(i, j1), ink.at(i1, j1), tx), ty);
+                    out.at(x, y) = to_ink(std::clamp(
+                        lerp(lerp(at(i, j), at(i1, j), tx), lerp(at(i, j1), at(i1, j1), tx), ty),
+                        0.0f, 1.0f));
                 }
         },
         threads, 8);
@@ -195,7 +217,7 @@ std::unique_ptr<paint::ColourSource> make(const EffectContext& context,
                          .wobble = float(params.number("wobble")),
                          .wobble_scale = float(params.number("wobble_scale"))};
     const float near = float(g.options.reference_depth > 0 ? g.options.reference_depth : 1.0);
-    Plane<float> ink = stamp_lines(g, context.depth, near, s, context.threads);
+    Plane<Ink> ink = stamp_lines(g, context.depth, near, s, context.threads);
     if (s.wobble > 0.0f)
         ink = wobbled(ink, s, context.seed, context.threads);
     return std::make_unique<EdgesEffect>(std::move(ink), context.colour);

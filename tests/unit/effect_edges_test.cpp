@@ -159,6 +159,45 @@ TEST(EdgesEffect, DarknessZeroChangesNothingAndWobbleMovesTheLines) {
     EXPECT_NEAR(total_wobbly, total_exact, 0.35 * total_exact); // ...but about as much ink
 }
 
+TEST(EdgesEffect, EveryEdgeByteAboveItsThresholdDrawsWhereverItLies) {
+    // The effect skips runs of 8 pixels whose bytes are all below the thresholds by testing
+    // them at once; one byte just over a threshold must still draw, in every place of its run
+    // and in the last, short one (67 = 8 · 8 + 3), and one at the threshold must not.
+    const int w = 67, h = 9;
+    EPix e(Camera::look_at({0, 0, 0}, {0, 1, 0}, {0, 0, 1}, 40, w, h));
+    e.depth = Plane<float>(w, h, 1.0f);
+    Geometry g;
+    g.normal = Plane<glm::vec3>(w, h, glm::vec3(0, -1, 0));
+    g.options.reference_depth = 1.0;
+    struct Kind {
+        Plane<std::uint8_t> Geometry::*bytes;
+        int threshold; // strength 0 at or below it
+        double crease, materials;
+    };
+    for (const Kind& kind :
+         {Kind{&Geometry::silhouette, 64, 0.0, 0.0}, Kind{&Geometry::crease, 40, 0.5, 0.0},
+          Kind{&Geometry::material_edge, 127, 0.0, 1.0}})
+        for (int x = 0; x < w; ++x)
+            for (int value : {kind.threshold, kind.threshold + 1, 255}) {
+                g.silhouette = g.crease = g.material_edge = Plane<std::uint8_t>(w, h, 0);
+                (g.*kind.bytes).at(x, 4) = std::uint8_t(value);
+                const effects::EffectContext context{.input = e,
+                                                     .canvas = e.colour,
+                                                     .depth = e.depth,
+                                                     .material = e.material,
+                                                     .geometry = &g};
+                auto source = effects::make_effect(
+                    "edges", context, {{"crease", kind.crease}, {"materials", kind.materials}});
+                std::vector<Rgba> row(std::size_t{w});
+                source->colour_row(4, 0, w, row.data());
+                if (value > kind.threshold) {
+                    ASSERT_GT(row[std::size_t(x)].a, 0.0f) << value << " at " << x;
+                } else {
+                    ASSERT_EQ(row[std::size_t(x)].a, 0.0f) << value << " at " << x;
+                }
+            }
+}
+
 TEST(EdgesEffect, MatchesGolden) {
     auto doc = test::sample_document("city", 160, 100);
     doc->apply(test::effect_fill("edges", {{"width", 1.5}}, {0.05f, 0.04f, 0.03f}));
