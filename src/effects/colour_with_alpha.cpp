@@ -1,6 +1,6 @@
 // Pixels of one colour and per-pixel alphas, written a whole vector at a time. Each instruction
-// set has its own copy (chosen at load time, as for CAPRICCIO_SIMD_CLONES): the shuffles are
-// written for its vector width, since GCC takes a wider one apart lane by lane.
+// set has its own copy (chosen once, by what the processor has): the shuffles are written for
+// its vector width, since GCC takes a wider one apart lane by lane.
 #include <cstring>
 
 #include "capriccio/core/colour.h"
@@ -12,8 +12,9 @@ using Lanes4 = float __attribute__((vector_size(16)));
 using Lanes8 = float __attribute__((vector_size(32)));
 using Lanes16 = float __attribute__((vector_size(64)));
 
-// The pixels of a vector of alphas (indices 0 … N − 1) and the colour repeated in another
-// (indices N … N + 2 are r, g, b): 4 alphas make 4 pixels in any width.
+// The pixels of a vector of N alphas and the colour repeated in another: 4 alphas make 4
+// pixels in any width. For 8 and 16 lanes the alphas are the shuffle's indices 0 … N − 1 and
+// r, g, b are N … N + 2; for 4 the colour comes first (r, g, b are 0 … 2, the alphas 4 … 7).
 [[gnu::always_inline]] inline void write_group(const Lanes4& a, const Lanes4& colour,
                                                float* o) noexcept {
     const Lanes4 p[4] = {__builtin_shufflevector(colour, a, 0, 1, 2, 4),
@@ -68,31 +69,33 @@ template <class Lanes>
 
 } // namespace
 
-// The copies have external linkage: Clang takes those of internal linkage for unused functions.
-namespace versions {
 #if defined(__x86_64__) && defined(__linux__)
-__attribute__((target("default"))) void dispatch(Rgb c, const float* alpha, int n,
-                                                 Rgba* out) noexcept {
-    write<Lanes4>(c, alpha, n, out);
-}
-__attribute__((target("avx2"))) void dispatch(Rgb c, const float* alpha, int n,
-                                              Rgba* out) noexcept {
+__attribute__((target("avx2"))) void colour_with_alpha_avx2(Rgb c, const float* alpha, int n,
+                                                            Rgba* out) noexcept {
     write<Lanes8>(c, alpha, n, out);
 }
-__attribute__((target("avx512f"))) void dispatch(Rgb c, const float* alpha, int n,
-                                                 Rgba* out) noexcept {
+__attribute__((target("avx512f"))) void colour_with_alpha_avx512(Rgb c, const float* alpha, int n,
+                                                                 Rgba* out) noexcept {
     write<Lanes16>(c, alpha, n, out);
-}
-#else
-void dispatch(Rgb c, const float* alpha, int n, Rgba* out) noexcept {
-    write<Lanes4>(c, alpha, n, out);
 }
 #endif
 
-} // namespace versions
+void colour_with_alpha_baseline(Rgb c, const float* alpha, int n, Rgba* out) noexcept {
+    write<Lanes4>(c, alpha, n, out);
+}
 
 void colour_with_alpha(Rgb c, const float* alpha, int n, Rgba* out) noexcept {
-    versions::dispatch(c, alpha, n, out);
+    using Copy = void (*)(Rgb, const float*, int, Rgba*) noexcept;
+    static const Copy copy = [] {
+#if defined(__x86_64__) && defined(__linux__)
+        if (__builtin_cpu_supports("avx512f"))
+            return Copy(colour_with_alpha_avx512);
+        if (__builtin_cpu_supports("avx2"))
+            return Copy(colour_with_alpha_avx2);
+#endif
+        return Copy(colour_with_alpha_baseline);
+    }();
+    copy(c, alpha, n, out);
 }
 
 } // namespace capriccio::effects

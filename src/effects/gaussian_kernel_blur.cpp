@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -101,10 +103,12 @@ void kernel_blur(Plane<Rgba>& image, double sigma, int threads) {
     const int w = image.width(), h = image.height();
     if (!(sigma > 0.0) || image.empty())
         return;
+    if (!(sigma <= kKernelBlurLargestSigma)) // no kernel_row beyond its radius
+        throw std::invalid_argument("kernel_blur: sigma " + std::to_string(sigma) +
+                                    " is beyond the kernel's largest, 3");
     const std::vector<float> taps = gaussian_taps(sigma);
     const int radius = int(taps.size()) - 1;
-    const KernelRow row = row_for(std::min(radius, kLargestRadius),
-                                  std::make_integer_sequence<int, kLargestRadius>{});
+    const KernelRow row = row_for(radius, std::make_integer_sequence<int, kLargestRadius>{});
     const std::size_t n = std::size_t(w) * 4;
     float* data = reinterpret_cast<float*>(image.data());
     auto image_row = [&](int y) { return data + std::ptrdiff_t(y) * std::ptrdiff_t(n); };

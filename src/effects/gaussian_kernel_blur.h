@@ -10,7 +10,8 @@ namespace capriccio::effects {
 inline constexpr double kKernelBlurLargestSigma = 3.0;
 
 /// Blurs `image` in place by a sampled Gaussian of radius ⌈3σ⌉ whose width is solved so that
-/// its variance is exactly sigma² (> 0), with mirrored borders, on up to `threads` threads
+/// its variance is exactly sigma² (0 < sigma ≤ kKernelBlurLargestSigma, else
+/// std::invalid_argument; ≤ 0 changes nothing), with mirrored borders, on up to `threads` threads
 /// (≤ 0: every core; the result does not depend on them). Each row of the result is the
 /// column kernel over the original rows and then the row kernel, so the image is read and
 /// written once.

@@ -2,9 +2,12 @@
 // depth-dependent blur leaves near pixels alone, and the identity settings change nothing.
 #include "effect_test_support.h"
 #include "effects/gaussian_blur.h"
+#include "effects/gaussian_kernel_blur.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <stdexcept>
 
 using namespace capriccio;
 
@@ -107,6 +110,15 @@ TEST(BlurEffect, SmallSigmasHaveExactlyTheirVariance) {
         EXPECT_NEAR(spread(p), sigma, 1e-3 * sigma) << sigma;
         EXPECT_NEAR(spread(p, true), sigma, 1e-3 * sigma) << sigma;
     }
+}
+
+TEST(BlurEffect, TheSampledKernelRefusesSigmasBeyondItsLargest) {
+    // gaussian_blur takes the boxes there; the kernel has no copy for a wider radius.
+    Plane<Rgba> p = impulse(41);
+    EXPECT_THROW(effects::kernel_blur(p, 3.2, 1), std::invalid_argument);
+    EXPECT_THROW(effects::kernel_blur(p, std::numeric_limits<double>::infinity(), 1),
+                 std::invalid_argument);
+    EXPECT_NO_THROW(effects::kernel_blur(p, effects::kKernelBlurLargestSigma, 1));
 }
 
 TEST(BlurEffect, SmallSigmasConvolveWithTheirImpulseResponseAndMirrorAtTheBorders) {

@@ -163,18 +163,29 @@ TEST(Fog, MatchesGolden) {
 }
 
 TEST(Fog, ColourWithAlphaWritesExactlyTheNPixelsAsked) {
-    // The fog's writer shuffles whole vectors of alphas with the colour (4, 8 or 16, by the
-    // processor); every length must give the plain loop's pixels and leave the next one alone.
+    // The fog's writer shuffles whole vectors of alphas with the colour, 4, 8 or 16 at a time
+    // by the processor; each copy this processor runs, for every length, must give the plain
+    // loop's pixels and leave the next one alone.
+    using Copy = void (*)(Rgb, const float*, int, Rgba*) noexcept;
+    std::vector<std::pair<const char*, Copy>> copies{
+        {"chosen", effects::colour_with_alpha}, {"baseline", effects::colour_with_alpha_baseline}};
+#if defined(__x86_64__) && defined(__linux__)
+    if (__builtin_cpu_supports("avx2"))
+        copies.emplace_back("avx2", effects::colour_with_alpha_avx2);
+    if (__builtin_cpu_supports("avx512f"))
+        copies.emplace_back("avx512", effects::colour_with_alpha_avx512);
+#endif
     const Rgb colour{0.25f, 0.5f, 0.75f};
     std::vector<float> alpha(70);
     for (std::size_t i = 0; i < alpha.size(); ++i)
         alpha[i] = float(i) / 64.0f - 0.1f;
-    for (int n = 0; n <= 69; ++n) {
-        std::vector<Rgba> out(std::size_t(n) + 1, Rgba{9, 9, 9, 9});
-        effects::colour_with_alpha(colour, alpha.data(), n, out.data());
-        for (int i = 0; i < n; ++i)
-            ASSERT_EQ(out[std::size_t(i)], (Rgba{0.25f, 0.5f, 0.75f, alpha[std::size_t(i)]}))
-                << n << " " << i;
-        ASSERT_EQ(out[std::size_t(n)], (Rgba{9, 9, 9, 9})) << n;
-    }
+    for (const auto& [name, copy] : copies)
+        for (int n = 0; n <= 69; ++n) {
+            std::vector<Rgba> out(std::size_t(n) + 1, Rgba{9, 9, 9, 9});
+            copy(colour, alpha.data(), n, out.data());
+            for (int i = 0; i < n; ++i)
+                ASSERT_EQ(out[std::size_t(i)], (Rgba{0.25f, 0.5f, 0.75f, alpha[std::size_t(i)]}))
+                    << name << " " << n << " " << i;
+            ASSERT_EQ(out[std::size_t(n)], (Rgba{9, 9, 9, 9})) << name << " " << n;
+        }
 }
