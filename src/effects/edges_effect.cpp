@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
-#include <vector>
 
 #include "capriccio/core/error.h"
 #include "capriccio/core/parallel_for.h"
