@@ -55,13 +55,18 @@ float CanvasSurface::pixels_per_unit(float x, float y) const {
 }
 
 void CanvasSurface::composite_span(int y, int x0, int x1, const float* coverage, float opacity,
-                                   float flow, float* mask, float* effect, Rgba* colour) noexcept {
+                                   float flow, float* mask, float* effect, Rgba* colour,
+                                   bool colour_ready) noexcept {
     const int n = x1 - x0;
     lock_mask_row(m_lock, m_sources, y, x0, x1, mask);
     stroke_alpha_row(m_stroke_alpha.row(y).data() + x0, coverage, mask, opacity, flow, effect, n);
-    const ColourSource& source = m_settings.mode == PaintMode::Erase ? m_input_colour : m_colour;
-    source.colour_row(y, x0, x1, colour);
+    if (!colour_ready)
+        colour_source().colour_row(y, x0, x1, colour);
     composite_row(m_settings.mode, m_canvas.row(y).data() + x0, colour, effect, n);
+}
+
+const ColourSource& CanvasSurface::colour_source() const noexcept {
+    return m_settings.mode == PaintMode::Erase ? m_input_colour : m_colour;
 }
 
 void CanvasSurface::draw_dab(const Dab& dab) {
@@ -85,6 +90,10 @@ void CanvasSurface::draw_dab(const Dab& dab) {
     // exactly as they are, so skipping those pixels changes no byte. The span is widened by a
     // pixel on each side to stay clear of rounding.
     const float reach = f.radius_px * f.edge + 1.0f;
+    // One span of a uniform colour serves every row (spans start at 0 in the buffer).
+    const bool uniform = colour_source().uniform();
+    if (uniform)
+        colour_source().colour_row(b.y0, 0, int(n), m_row_colour.data());
     for (int y = b.y0; y < b.y1; ++y) {
         int x0 = b.x0, x1 = b.x1;
         if (!f.perspective) {
@@ -105,7 +114,7 @@ void CanvasSurface::draw_dab(const Dab& dab) {
         }
         dab_coverage_row(f, y, x0, x1, m_row_a.data());
         composite_span(y, x0, x1, m_row_a.data(), dab.opacity, dab.flow, m_row_b.data(),
-                       m_row_c.data(), m_row_colour.data());
+                       m_row_c.data(), m_row_colour.data(), uniform);
     }
 }
 
@@ -122,8 +131,10 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads) {
             std::vector<float> mask(std::size_t(kFillTile) * kFillTile), cover(kFillTile, 1.0f),
                 effect(kFillTile);
             std::vector<Rgba> colour(kFillTile);
-            const ColourSource& source =
-                m_settings.mode == PaintMode::Erase ? m_input_colour : m_colour;
+            const ColourSource& source = colour_source();
+            const bool uniform = source.uniform();
+            if (uniform) // one span of it serves every row
+                source.colour_row(0, 0, kFillTile, colour.data());
             for (int ty = ty0; ty < ty1; ++ty)
                 for (int tx = 0; tx < tiles_x; ++tx) {
                     const Rect t = Rect{tx * kFillTile, ty * kFillTile, (tx + 1) * kFillTile,
@@ -146,7 +157,8 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads) {
                         const float* m = mask.data() + std::size_t(yy - t.y0) * kFillTile;
                         stroke_alpha_row(m_stroke_alpha.row(yy).data() + t.x0, cover.data(), m,
                                          opacity, 1.0f, effect.data(), n);
-                        source.colour_row(yy, t.x0, t.x1, colour.data());
+                        if (!uniform)
+                            source.colour_row(yy, t.x0, t.x1, colour.data());
                         composite_row(m_settings.mode, m_canvas.row(yy).data() + t.x0,
                                       colour.data(), effect.data(), n);
                     }

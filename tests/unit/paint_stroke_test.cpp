@@ -181,3 +181,51 @@ TEST(PaintFootprint, PerspectiveDabShrinksWithDistance) {
     const Dab sky{.x = 240.5f, .y = 2.5f, .radius = 0.5f, .space = BrushSpace::Perspective};
     EXPECT_FALSE(dab_footprint(sky, epix.camera, epix.depth, &*epix.normal).valid);
 }
+
+namespace {
+
+/// The flat colour again, but not declaring itself uniform: the surface asks it for every row.
+class RowByRowColour final : public ColourSource {
+public:
+    explicit RowByRowColour(Rgba colour) : m_flat(colour) {}
+    void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override {
+        m_flat.colour_row(y, x0, x1, out);
+    }
+
+private:
+    FlatColour m_flat;
+};
+
+} // namespace
+
+TEST(PaintSurface, AUniformColourKeptForEveryRowPaintsTheSameBytes) {
+    // Dabs and fills keep one span of a uniform colour for all their rows; the canvas must be
+    // the same as when the colour is asked for row by row, for dabs over the image's edges, of
+    // every size and in every mode.
+    const EPix e = render_sample_scene("city", {.width = 160, .height = 100});
+    const Rgba paint{0.8f, 0.3f, 0.2f, 0.9f};
+    const FlatColour flat(paint);
+    const RowByRowColour row_by_row(paint);
+    for (PaintMode mode : {PaintMode::Gouache, PaintMode::Ink, PaintMode::Multiply}) {
+        Plane<Rgba> a = e.colour, b = e.colour;
+        Plane<float> alpha_a(e.width(), e.height(), 0.0f), alpha_b = alpha_a;
+        const LockSources sources = LockSources::from(e);
+        CanvasSurface with_flat(e, sources, a, alpha_a, flat, {.mode = mode}, nullptr);
+        CanvasSurface with_rows(e, sources, b, alpha_b, row_by_row, {.mode = mode}, nullptr);
+        for (CanvasSurface* s : {&with_flat, &with_rows}) {
+            s->begin_stroke(80, 50);
+            for (int i = 0; i < 12; ++i)
+                s->draw_dab({.x = 13.7f * float(i) - 3.0f,
+                             .y = 9.1f * float(i) - 4.0f,
+                             .radius = 1.5f + 3.0f * float(i),
+                             .opacity = 0.7f,
+                             .flow = 0.4f,
+                             .hardness = 0.3f});
+        }
+        ASSERT_TRUE(a == b) << paint_mode_name(mode);
+        with_flat.fill(20, 20, 0.5f, 2);
+        with_rows.fill(20, 20, 0.5f, 2);
+        ASSERT_TRUE(a == b) << paint_mode_name(mode) << " fill";
+        ASSERT_FALSE(a == e.colour) << paint_mode_name(mode); // it did paint
+    }
+}

@@ -53,8 +53,11 @@ public:
     const Rect& touched() const noexcept { return m_touched; }
 
 private:
+    /// `colour` already holds the colour of the span when `colour_ready` (a uniform source).
     void composite_span(int y, int x0, int x1, const float* coverage, float opacity, float flow,
-                        float* mask, float* effect, Rgba* colour) noexcept;
+                        float* mask, float* effect, Rgba* colour, bool colour_ready) noexcept;
+    /// The source of the colour: the input for erase, else the operation's colour.
+    const ColourSource& colour_source() const noexcept;
 
     const EPix& m_input;
     LockSources m_sources;

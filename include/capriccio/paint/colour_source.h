@@ -13,6 +13,9 @@ public:
     virtual ~ColourSource() = default;
     /// Writes the colours of pixels [x0, x1) of row y to out[0 .. x1-x0).
     virtual void colour_row(int y, int x0, int x1, Rgba* out) const noexcept = 0;
+    /// True when every pixel gets the same colour, so that a caller may keep one span of it
+    /// for every row (a dab's rows are short: writing the colour again was a tenth of a dab).
+    virtual bool uniform() const noexcept { return false; }
 };
 
 /// One colour everywhere.
@@ -20,6 +23,7 @@ class FlatColour final : public ColourSource {
 public:
     explicit FlatColour(Rgba colour) : m_colour(colour) {}
     void colour_row(int y, int x0, int x1, Rgba* out) const noexcept override;
+    bool uniform() const noexcept override { return true; }
 
 private:
     Rgba m_colour;
