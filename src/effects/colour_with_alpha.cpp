@@ -1,9 +1,9 @@
 // Pixels of one colour and per-pixel alphas, written a whole vector at a time. Each instruction
 // set has its own copy (chosen once, by what the processor has): the shuffles are written for
 // its vector width, since GCC takes a wider one apart lane by lane.
-#include <cstring>
+#include "colour_with_alpha.h"
 
-#include "capriccio/core/colour.h"
+#include <cstring>
 
 namespace capriccio::effects {
 namespace {

@@ -96,15 +96,16 @@ inline std::uint64_t at_least(std::uint64_t bytes, std::uint8_t lo) noexcept {
     return (((bytes & kLowBits) + (128 - lo) * 0x0101010101010101ull) | bytes) & kTopBits;
 }
 
-/// Whether any of the 8 pixels from x of row y may be on an edge: a silhouette byte above 64,
-/// a crease byte above 40 (if creases are drawn) or a material edge (if drawn). Anything less
-/// has a strength of 0 (see edge_strength), and most of a picture is on no edge.
-inline bool any_edge(const Geometry& g, int x, int y, float crease, float materials) noexcept {
-    std::uint64_t any = at_least(bytes_from(g.silhouette.row(y).data() + x), 65);
+/// Whether any of the 8 pixels from sil, cr and mat may be on an edge: a silhouette byte above
+/// 64, a crease byte above 40 (if creases are drawn) or a material edge (if drawn). Anything
+/// less has a strength of 0 (see edge_strength), and most of a picture is on no edge.
+inline bool any_edge(const std::uint8_t* sil, const std::uint8_t* cr, const std::uint8_t* mat,
+                     float crease, float materials) noexcept {
+    std::uint64_t any = at_least(bytes_from(sil), 65);
     if (crease > 0.0f)
-        any |= at_least(bytes_from(g.crease.row(y).data() + x), 41);
+        any |= at_least(bytes_from(cr), 41);
     if (materials > 0.0f)
-        any |= at_least(bytes_from(g.material_edge.row(y).data() + x), kEdgeThreshold);
+        any |= at_least(bytes_from(mat), kEdgeThreshold);
     return any != 0;
 }
 
@@ -140,7 +141,7 @@ Plane<Ink> stamp_lines(const Geometry& g, const Plane<float>& depth, float near,
                 const std::uint8_t* mat = g.material_edge.row(sy).data();
                 for (int sx = 0; sx < w; ++sx) {
                     if ((sx & 7) == 0 && sx + 8 <= w &&
-                        !any_edge(g, sx, sy, s.crease, s.materials)) {
+                        !any_edge(sil + sx, cr + sx, mat + sx, s.crease, s.materials)) {
                         sx += 7;
                         continue;
                     }

@@ -1,4 +1,5 @@
 // Fog and aerial perspective: the current colour over the picture, more of it with distance.
+#include "colour_with_alpha.h"
 #include "core/simd_clones.h"
 #include "world_effect_support.h"
 

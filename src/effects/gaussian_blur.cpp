@@ -98,13 +98,15 @@ void blur_rows(const Plane<Rgba>& src, Plane<Rgba>& dst, const ExtendedBox& k, i
 }
 
 /// One extended box of the rows' sums `sum` (n floats) into `out`: `lo` and `hi` are the end
-/// taps' rows, `leave` the row that leaves the running sum; `ahead` (the next step's `hi`) is
-/// fetched into the cache meanwhile, as the hardware does not guess the jump between rows.
+/// taps' rows, `leave` the row that leaves the running sum. `ahead`, when not null (the image's
+/// next `hi` in the first pass; the rings are in the cache), is fetched into the cache
+/// meanwhile: when it was added, sigma 32 went 77–78 → 69–70 ms at 3840×2160 and sigma 8
+/// stayed within this machine's noise.
 inline void box_row(const float* __restrict lo, const float* __restrict hi,
                     const float* __restrict leave, float* __restrict sum, float* __restrict out,
                     const float* ahead, int n, const ExtendedBox& k) noexcept {
     const float alpha = k.alpha, norm = k.norm;
-    for (int i = 0; i < n; i += 16)
+    for (int i = 0; ahead && i < n; i += 16)
         __builtin_prefetch(ahead + i);
     for (int i = 0; i < n; ++i) {
         out[i] = norm * (sum[i] + alpha * (lo[i] + hi[i]));
@@ -146,7 +148,7 @@ void blur_strip(float* data, std::ptrdiff_t stride, int h, int c0, int width, co
                         sums[p][c] += row[c];
                 }
             box_row(input(p, j - k.r - 1), input(p, j + k.r + 1), input(p, j - k.r), sums[p],
-                    output(p, j), input(p, j + k.r + 2), width, k);
+                    output(p, j), p == 0 ? input(p, j + k.r + 2) : nullptr, width, k);
         }
 }
 
@@ -157,7 +159,8 @@ void blur_columns(Plane<Rgba>& image, const ExtendedBox& k, int threads) {
     // at least one per thread.
     const int scratch_rows = 2 * (2 * k.r + 3) + 3;
     const int fit = std::max(64, 65536 / scratch_rows / 16 * 16);
-    const int share = (floats + resolve_thread_count(threads) - 1) / resolve_thread_count(threads);
+    const int cores = resolve_thread_count(threads);
+    const int share = (floats + cores - 1) / cores;
     const int strip = std::min(fit, (share + 15) / 16 * 16);
     const int strips = (floats + strip - 1) / strip;
     float* data = reinterpret_cast<float*>(image.data());

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "capriccio/core/parallel_for.h"
@@ -21,25 +21,33 @@ namespace {
 /// sigma itself have a smaller one when sigma is under a pixel or so).
 std::vector<float> gaussian_taps(double sigma) {
     const int radius = std::max(1, int(std::ceil(3.0 * sigma)));
-    std::vector<double> w(std::size_t(radius) + 1);
-    auto variance = [&](double s) {
-        double total = 0, second = 0;
-        for (int k = 0; k <= radius; ++k) {
+    auto weights = [radius](double s) { // exp(−k² / 2s²), unnormalised
+        std::vector<double> w(std::size_t(radius) + 1);
+        for (int k = 0; k <= radius; ++k)
             w[std::size_t(k)] = std::exp(-double(k) * k / (2.0 * s * s));
-            total += (k == 0 ? 1.0 : 2.0) * w[std::size_t(k)];
+        return w;
+    };
+    auto variance = [radius](const std::vector<double>& w) {
+        double total = w[0], second = 0;
+        for (int k = 1; k <= radius; ++k) {
+            total += 2.0 * w[std::size_t(k)];
             second += 2.0 * double(k) * k * w[std::size_t(k)];
         }
-        for (double& v : w)
-            v /= total;
         return second / total;
     };
     double lo = 1e-3, hi = 1e3; // the variance grows with s, to radius(radius + 1)/3 > sigma²
     for (int i = 0; i < 100; ++i) {
         const double mid = std::sqrt(lo * hi);
-        (variance(mid) < sigma * sigma ? lo : hi) = mid;
+        (variance(weights(mid)) < sigma * sigma ? lo : hi) = mid;
     }
-    variance(std::sqrt(lo * hi));
-    return {w.begin(), w.end()};
+    const std::vector<double> w = weights(std::sqrt(lo * hi));
+    double total = w[0];
+    for (int k = 1; k <= radius; ++k)
+        total += 2.0 * w[std::size_t(k)];
+    std::vector<float> taps;
+    for (double v : w)
+        taps.push_back(float(v / total));
+    return taps;
 }
 
 /// One row of the result: the column kernel of the 2R + 1 rows `rows` (centre rows[R]) into
@@ -80,15 +88,12 @@ CAPRICCIO_SIMD_CLONES_NOINLINE void kernel_row(const float* const* rows, const f
 
 using KernelRow = void (*)(const float* const*, const float*, float*, float*, int) noexcept;
 
-/// kernel_row for each radius that sigmas up to kKernelBlurLargestSigma take (⌈3σ⌉ ≤ 9).
-template <int... R>
-constexpr KernelRow row_for(int radius, std::integer_sequence<int, R...>) noexcept {
-    KernelRow row = nullptr;
-    ((row = radius == R + 1 ? &kernel_row<R + 1> : row), ...);
-    return row;
-}
-constexpr int kLargestRadius = 9;
-static_assert(kLargestRadius >= 3.0 * kKernelBlurLargestSigma);
+/// kernel_row by radius, for every radius that sigmas up to kKernelBlurLargestSigma take
+/// (⌈3σ⌉ ≤ 9; a radius is at least 1).
+constexpr KernelRow kKernelRows[] = {nullptr,        &kernel_row<1>, &kernel_row<2>, &kernel_row<3>,
+                                     &kernel_row<4>, &kernel_row<5>, &kernel_row<6>, &kernel_row<7>,
+                                     &kernel_row<8>, &kernel_row<9>};
+static_assert(std::size(kKernelRows) - 1 >= 3.0 * kKernelBlurLargestSigma);
 
 /// A band of rows y0 … y1 − 1 that one thread writes, with copies of the R original rows on
 /// either side that its neighbours overwrite meanwhile.
@@ -108,7 +113,7 @@ void kernel_blur(Plane<Rgba>& image, double sigma, int threads) {
                                     " is beyond the kernel's largest, 3");
     const std::vector<float> taps = gaussian_taps(sigma);
     const int radius = int(taps.size()) - 1;
-    const KernelRow row = row_for(radius, std::make_integer_sequence<int, kLargestRadius>{});
+    const KernelRow row = kKernelRows[radius];
     const std::size_t n = std::size_t(w) * 4;
     float* data = reinterpret_cast<float*>(image.data());
     auto image_row = [&](int y) { return data + std::ptrdiff_t(y) * std::ptrdiff_t(n); };

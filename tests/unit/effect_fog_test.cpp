@@ -8,7 +8,7 @@
 #include "capriccio/core/error.h"
 #include "capriccio/geometry/positions.h"
 #include "effect_test_support.h"
-#include "effects/world_rows.h"
+#include "effects/colour_with_alpha.h"
 
 using namespace capriccio;
 
