@@ -30,18 +30,23 @@ inline float to_s(float z, bool perspective) noexcept {
 }
 
 /// Strength in [0, 1] of the depth discontinuity between p and its neighbour q; kNoPair when
-/// neither has a surface, 1 when only one has.
-inline float pair_strength(float sm, float sp, float sq, float sn, float f, const Setup& st) {
+/// neither has a surface, 1 when only one has. The projection kind is a template parameter: a
+/// run-time bool selecting between floats keeps GCC 12 from vectorising the loop.
+template <bool Persp>
+inline float pair_strength(float sm, float sp, float sq, float sn, float f,
+                           float quantum) noexcept {
     const bool vp = sp == sp, vq = sq == sq;
     const float e1 = std::abs(sq - (sm == sm ? 2.0f * sp - sm : sp));
     const float e2 = std::abs(sp - (sn == sn ? 2.0f * sq - sn : sq));
     const float e = std::min(e1, e2);
     const float near_s = std::max(sp, sq);
-    const float jump = st.perspective ? e * f / near_s : e * f;
-    const float noise = st.perspective ? st.quantum * f * near_s : st.quantum * f;
+    const float jump = Persp ? e * f / near_s : e * f;
+    const float noise = Persp ? quantum * f * near_s : quantum * f;
     const float threshold = std::max(kJumpFootprints, 4.0f * noise);
     const float strength = std::min(1.0f, jump / (2.0f * threshold));
-    return vp && vq ? strength : (vp || vq ? 1.0f : kNoPair);
+    // One select per value (GCC vectorises no nested selects).
+    const float one_side = (vp | vq) ? 1.0f : kNoPair;
+    return (vp & vq) ? strength : one_side;
 }
 
 inline bool continuous(float strength) noexcept {
@@ -478,6 +483,8 @@ private:
     }
 
     /// Discontinuity strength of the pairs (p, p + x) and (p, p + y) on row t.
+    void pairs_row(int t) { m_persp ? pairs_row<true>(t) : pairs_row<false>(t); }
+    template <bool Persp>
     void pairs_row(int t) {
         const float* sm = s_row(t - 1);
         const float* sp = s_row(t);
@@ -487,14 +494,15 @@ private:
         float* d = m_jd.row(t);
         const int x0 = m_r.a.x0, x1 = m_r.a.x1;
         const int xr = std::min(x1, m_r.image.x1 - 1);
-        const Setup st = m_st; // a copy: stores through r and d cannot change it
+        // Copies: stores through r and d cannot change them.
+        const float fx = m_st.fx, fy = m_st.fy, q = m_st.quantum;
         for (int x = x0; x < xr; ++x)
-            r[x] = pair_strength(sp[x - 1], sp[x], sp[x + 1], sp[x + 2], st.fx, st);
+            r[x] = pair_strength<Persp>(sp[x - 1], sp[x], sp[x + 1], sp[x + 2], fx, q);
         for (int x = std::max(xr, x0); x < x1; ++x)
             r[x] = kNoPair;
         if (t + 1 < m_r.image.y1) {
             for (int x = x0; x < x1; ++x)
-                d[x] = pair_strength(sm[x], sp[x], s1[x], s2[x], st.fy, st);
+                d[x] = pair_strength<Persp>(sm[x], sp[x], s1[x], s2[x], fy, q);
         } else {
             for (int x = x0; x < x1; ++x)
                 d[x] = kNoPair;
@@ -605,11 +613,19 @@ private:
         float* silf = m_silf.at();
         float* crf = m_crf.at();
         stored_span<Persp>(x0, x1, in, zqc, Frame{cos_curv, c2w}, curv, silf, crf);
+        // Loops of their own: one that mixes the vec3 stores with the byte conversions does
+        // not vectorise.
+        static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+        float* nflat = reinterpret_cast<float*>(nout);
         for (int x = x0; x < x1; ++x) {
-            nout[x] = glm::vec3(n0x[x], n0y[x], n0z[x]);
-            silo[x] = to_byte(silf[x]);
-            cro[x] = to_byte(crf[x]);
+            nflat[3 * x] = n0x[x];
+            nflat[3 * x + 1] = n0y[x];
+            nflat[3 * x + 2] = n0z[x];
         }
+        for (int x = x0; x < x1; ++x)
+            silo[x] = to_byte(silf[x]);
+        for (int x = x0; x < x1; ++x)
+            cro[x] = to_byte(crf[x]);
         if constexpr (Imported)
             for (int x = x0; x < x1; ++x) {
                 const bool valid = s0[x] == s0[x];

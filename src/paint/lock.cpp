@@ -99,12 +99,40 @@ CapturedLock capture_lock(const LockSpec& spec, const LockSources& sources, int 
 
 namespace {
 
-// Each lock keeps or zeroes the mask with a select on the comparison (GCC vectorises
-// `c ? out[i] : 0`, not `out[i] *= float(c)`), so irregular lock patterns cost the same as
-// regular ones.
-void mask_equal(const std::uint32_t* ids, std::uint32_t key, int n, float* out) noexcept {
-    for (int i = 0; i < n; ++i)
-        out[i] = ids[i] == key ? out[i] : 0.0f;
+/// At most three id locks (material, plane, orientation) are tested per pixel.
+struct IdTests {
+    const std::uint32_t* ids[3];
+    std::uint32_t keys[3];
+    int count = 0;
+    void add(const std::uint32_t* row, std::uint32_t key) noexcept {
+        ids[count] = row;
+        keys[count] = key;
+        ++count;
+    }
+};
+
+// Every id test of a pixel in one pass, as one select (GCC vectorises `c ? v : 0`, not
+// `v * float(c)`), so irregular lock patterns cost the same as regular ones. One pass because
+// a pass per lock reloaded each float the pass before had just stored, and a masked load does
+// not take its value from a pending store: the mask cost as much as the rest of a dab.
+// `Given` is the count of tests; with `Scaled` a pixel that passes keeps the mask so far in
+// `out` (the material's coverage), else it gets 1.
+template <int Given, bool Scaled>
+void mask_ids(const IdTests& t, int n, float* out) noexcept {
+    const std::uint32_t* a = t.ids[0];
+    const std::uint32_t* b = t.ids[Given > 1 ? 1 : 0];
+    const std::uint32_t* c = t.ids[Given > 2 ? 2 : 0];
+    const std::uint32_t ka = t.keys[0], kb = t.keys[Given > 1 ? 1 : 0],
+                        kc = t.keys[Given > 2 ? 2 : 0];
+    for (int i = 0; i < n; ++i) {
+        bool pass = a[i] == ka;
+        if constexpr (Given > 1)
+            pass = pass & (b[i] == kb);
+        if constexpr (Given > 2)
+            pass = pass & (c[i] == kc);
+        const float v = Scaled ? out[i] : 1.0f;
+        out[i] = pass ? v : 0.0f;
+    }
 }
 
 } // namespace
@@ -113,11 +141,11 @@ CAPRICCIO_SIMD_CLONES
 void lock_mask_row(const CapturedLock& lock, const LockSources& s, int y, int x0, int x1,
                    float* out) noexcept {
     const int n = x1 - x0;
-    std::fill(out, out + n, 1.0f);
+    IdTests tests;
+    bool covered = false; // `out` holds the material's coverage
     if (lock.material) {
         if (lock.material_coverage) {
             // The anti-aliased matte: the summed coverage of the key over the ranks.
-            // The material is the first lock, so `out` can hold the sum directly.
             const IdCoverage& cov = *s.material_coverage;
             float* acc = out;
             std::fill(acc, acc + n, 0.0f);
@@ -134,14 +162,40 @@ void lock_mask_row(const CapturedLock& lock, const LockSources& s, int y, int x0
             }
             for (int i = 0; i < n; ++i)
                 acc[i] = std::min(acc[i], 1.0f);
+            covered = true;
         } else {
-            mask_equal(s.material->row(y).data() + x0, lock.material_key, n, out);
+            tests.add(s.material->row(y).data() + x0, lock.material_key);
         }
     }
     if (lock.plane)
-        mask_equal(s.plane->row(y).data() + x0, lock.plane_key, n, out);
+        tests.add(s.plane->row(y).data() + x0, lock.plane_key);
     if (lock.orientation_id)
-        mask_equal(s.orientation->row(y).data() + x0, lock.orientation_key, n, out);
+        tests.add(s.orientation->row(y).data() + x0, lock.orientation_key);
+    switch (tests.count * 2 + int(covered)) {
+    case 0:
+        std::fill(out, out + n, 1.0f);
+        break;
+    case 1:
+        break;
+    case 2:
+        mask_ids<1, false>(tests, n, out);
+        break;
+    case 3:
+        mask_ids<1, true>(tests, n, out);
+        break;
+    case 4:
+        mask_ids<2, false>(tests, n, out);
+        break;
+    case 5:
+        mask_ids<2, true>(tests, n, out);
+        break;
+    case 6:
+        mask_ids<3, false>(tests, n, out);
+        break;
+    default:
+        mask_ids<3, true>(tests, n, out);
+        break;
+    }
     if (lock.orientation_normal) {
         const glm::vec3* nrm = s.normal->row(y).data() + x0;
         const glm::vec3 k = lock.normal_key;
