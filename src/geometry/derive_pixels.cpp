@@ -12,6 +12,7 @@
 #include "geometry/geometry_internal.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -90,11 +91,12 @@ struct Neighbour {
     float qx, qy, qz, dx, dy, dz;
 };
 
-/// The neighbour with discontinuity strength j, depth zq (its own where continuous, else p's),
-/// normal m and camera ray (rxq, ryq); raises the silhouette and crease strengths of p.
+/// The neighbour with discontinuity strength j, depth zn, normal m and camera ray (rxq, ryq);
+/// raises the silhouette and crease strengths of p. Across a discontinuity the neighbour's
+/// normal and depth are taken as p's.
 template <bool Persp>
 [[gnu::always_inline]] inline Neighbour neighbour(const Frame& f, const Centre& p, float j,
-                                                  float zq, float mx, float my, float mz, float rxq,
+                                                  float zn, float mx, float my, float mz, float rxq,
                                                   float ryq, float& sil, float& crease) noexcept {
     sil = std::max(sil, j);
     const bool cont = continuous(j);
@@ -105,6 +107,10 @@ template <bool Persp>
     const float c = 1.0f - (p.nx * b.qx + p.ny * b.qy + p.nz * b.qz);
     crease = std::max(crease, cont ? c : 0.0f);
     b.ok = cont & (c < f.cos_curv);
+    // As a bit select: GCC 12 vectorises no float select here ("no vectype").
+    const std::uint32_t keep = 0u - std::uint32_t(cont);
+    const float zq = std::bit_cast<float>((std::bit_cast<std::uint32_t>(zn) & keep) |
+                                          (std::bit_cast<std::uint32_t>(p.z) & ~keep));
     const float vx = (Persp ? rxq * zq : rxq) - p.x;
     const float vy = (Persp ? ryq * zq : ryq) - p.y;
     const float vz = zq - p.z;
@@ -205,6 +211,7 @@ normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const fl
 /// The rows the stored-buffer kernel reads for one output row (indexed by global x).
 struct StoredRows {
     const float *s0, *su, *sd;       ///< s of the row, the row above and below
+    const float *z0, *zu, *zd;       ///< their depth (1 / s in perspective, else s)
     const float *r, *d0, *du;        ///< pair discontinuities: +x, +y, and +y of the row above
     const float *n0x, *n0y, *n0z;    ///< final normals of the row
     const float *nux, *nuy, *nuz;    ///< of the row above
@@ -214,50 +221,36 @@ struct StoredRows {
     float ry0, ryu, ryd;             ///< camera ray y of the row, above and below
 };
 
-/// zq[x] = the depth of neighbour q of pixel x as the curvature uses it: q's where the pair is
-/// continuous (strength j), else p's; 1 / (cont ? s_q : s_p) taken as cont ? 1 / s_q : 1 / s_p
-/// (the same value) in a loop of its own, where it vectorises.
-template <bool Persp>
-CAPRICCIO_SIMD_CLONES_NOINLINE void neighbour_depths(int x0, int x1, const float* s0,
-                                                     const float* sq, const float* j,
-                                                     float* __restrict zq) noexcept {
-    for (int x = x0; x < x1; ++x) {
-        const float zin = Persp ? 1.0f / sq[x] : sq[x];
-        const float zp = Persp ? 1.0f / s0[x] : s0[x];
-        zq[x] = continuous(j[x]) ? zin : zp;
-    }
-}
-
-/// Curvature, silhouette and crease strengths (as floats) of pixels [x0, x1) of one row; zq
-/// holds the depth of each neighbour (+x, −x, +y, −y). The outputs are restrict parameters (kept
-/// by not inlining), so GCC vectorises without run-time alias checks.
+/// Curvature, silhouette and crease strengths (as floats) of pixels [x0, x1) of one row. The
+/// outputs are restrict parameters (kept by not inlining), so GCC vectorises without run-time
+/// alias checks.
 template <bool Persp>
 CAPRICCIO_SIMD_CLONES_NOINLINE void
-stored_span(int x0, int x1, const StoredRows in, const float* const zq[4], const Frame f,
+stored_span(int x0, int x1, const StoredRows in, const Frame f,
             float* __restrict curv, float* __restrict silf, float* __restrict crf) noexcept {
     constexpr bool persp = Persp;
     const float *s0 = in.s0, *r = in.r, *d0 = in.d0, *du = in.du;
     const float *n0x = in.n0x, *n0y = in.n0y, *n0z = in.n0z;
     const float *nux = in.nux, *nuy = in.nuy, *nuz = in.nuz;
     const float *ndnx = in.ndnx, *ndny = in.ndny, *ndnz = in.ndnz;
-    const float *z0 = zq[0], *z1 = zq[1], *z2 = zq[2], *z3 = zq[3];
+    const float *z0 = in.z0, *zu = in.zu, *zd = in.zd;
     const float* rxt = in.rxt;
     const float ry0 = in.ry0, ryu = in.ryu, ryd = in.ryd;
     for (int x = x0; x < x1; ++x) {
         const float sp = s0[x];
         const bool valid = sp == sp;
         const float nx = n0x[x], ny = n0y[x], nz = n0z[x];
-        const float zp = persp ? 1.0f / sp : sp;
+        const float zp = z0[x];
         const Centre p{sp, zp, persp ? rxt[x] * zp : rxt[x], persp ? ry0 * zp : ry0, nx, ny, nz};
         float sil = 0.0f, crease = 0.0f;
-        const Neighbour e0 = neighbour<Persp>(f, p, r[x], z0[x], n0x[x + 1], n0y[x + 1], n0z[x + 1],
-                                              rxt[x + 1], ry0, sil, crease);
-        const Neighbour e1 = neighbour<Persp>(f, p, r[x - 1], z1[x], n0x[x - 1], n0y[x - 1],
+        const Neighbour e0 = neighbour<Persp>(f, p, r[x], z0[x + 1], n0x[x + 1], n0y[x + 1],
+                                              n0z[x + 1], rxt[x + 1], ry0, sil, crease);
+        const Neighbour e1 = neighbour<Persp>(f, p, r[x - 1], z0[x - 1], n0x[x - 1], n0y[x - 1],
                                               n0z[x - 1], rxt[x - 1], ry0, sil, crease);
-        const Neighbour e2 = neighbour<Persp>(f, p, d0[x], z2[x], ndnx[x], ndny[x], ndnz[x], rxt[x],
+        const Neighbour e2 = neighbour<Persp>(f, p, d0[x], zd[x], ndnx[x], ndny[x], ndnz[x], rxt[x],
                                               ryd, sil, crease);
         const Neighbour e3 =
-            neighbour<Persp>(f, p, du[x], z3[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
+            neighbour<Persp>(f, p, du[x], zu[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
         const float kappa0 = axis_curvature(p, e0, e1), kappa1 = axis_curvature(p, e2, e3);
         // Counted in floats (exact for 0, 1, 2): bool-to-int counts stop the vectoriser.
         const float axes = ((e0.ok | e1.ok) ? 1.0f : 0.0f) + ((e2.ok | e3.ok) ? 1.0f : 0.0f);
@@ -330,10 +323,7 @@ public:
           m_nf(4, r.n.x0 - 1, r.n.x1 + 1), m_zero(r.n.x0 - 1, r.n.x1 + 1, 0.0f),
           m_line(r.h.x0 - st.radius, r.h.x1 + st.radius, kNaN), m_sum(r.s.x0, r.s.x1, 0.0f),
           m_count(r.s.x0, r.s.x1, 0.0f), m_tol(r.s.x0, r.s.x1, 0.0f), m_slope(r.s.x0, r.s.x1, 0.0f),
-          m_rx(r.out.x0 - 1, r.out.x1 + 1, 0.0f), m_zq{Row<float>(r.out.x0, r.out.x1, 0.0f),
-                                                       Row<float>(r.out.x0, r.out.x1, 0.0f),
-                                                       Row<float>(r.out.x0, r.out.x1, 0.0f),
-                                                       Row<float>(r.out.x0, r.out.x1, 0.0f)},
+          m_rx(r.out.x0 - 1, r.out.x1 + 1, 0.0f), m_z(8, r.s.x0 - 2, r.s.x1 + 2, kNaN),
           m_silf(r.out.x0, r.out.x1, 0.0f), m_crf(r.out.x0, r.out.x1, 0.0f) {
         float* rx = m_rx.at();
         for (int x = r.out.x0 - 1; x <= r.out.x1; ++x)
@@ -357,6 +347,7 @@ public:
 
 private:
     float* s_row(int t) noexcept { return t >= m_r.s.y0 && t < m_r.s.y1 ? m_s.row(t) : m_nan.at(); }
+    float* z_row(int t) noexcept { return t >= m_r.s.y0 && t < m_r.s.y1 ? m_z.row(t) : m_nan.at(); }
     float* jr_row(int t) noexcept {
         return t >= m_r.a.y0 && t < m_r.a.y1 ? m_jr.row(t) : m_nopair.at();
     }
@@ -443,6 +434,16 @@ private:
 
     /// s of row t: the depth's s, or its vertical smoothing pass over the horizontal one.
     void s_of_row(int t) {
+        smoothed_s(t);
+        if (!m_persp)
+            return;
+        // The depth the curvature reads at every pixel and its four neighbours, divided once.
+        const float* s = m_s.row(t);
+        float* z = m_z.row(t);
+        for (int x = m_r.s.x0; x < m_r.s.x1; ++x)
+            z[x] = 1.0f / s[x];
+    }
+    void smoothed_s(int t) {
         const int x0 = m_r.s.x0, x1 = m_r.s.x1;
         float* o = m_s.row(t);
         if (m_st.radius == 0) {
@@ -602,17 +603,14 @@ private:
         }
         for (int x = std::max(i1, x0); x < x1; ++x)
             mat_edge(x);
-        const float* sq[4] = {s0 + 1, s0 - 1, sd, su};
-        const float* jq[4] = {r, r - 1, d0, du};
-        float* zq[4] = {m_zq[0].at(), m_zq[1].at(), m_zq[2].at(), m_zq[3].at()};
-        for (int k = 0; k < 4; ++k)
-            neighbour_depths<Persp>(x0, x1, s0, sq[k], jq[k], zq[k]);
-        const float* const zqc[4] = {zq[0], zq[1], zq[2], zq[3]};
-        const StoredRows in{s0,  su,   sd,   r,    d0,  du,  n0x, n0y, n0z, nux, nuy,
-                            nuz, ndnx, ndny, ndnz, ndx, ndy, ndz, rxt, ry0, ryu, ryd};
+        const float* z0 = Persp ? z_row(y) : s0;
+        const float* zu = Persp ? z_row(y - 1) : su;
+        const float* zd = Persp ? z_row(y + 1) : sd;
+        const StoredRows in{s0,  su,   sd,   z0,   zu,   zd,  r,   d0,  du,  n0x, n0y, n0z, nux,
+                            nuy, nuz, ndnx, ndny, ndnz, ndx, ndy, ndz, rxt, ry0, ryu, ryd};
         float* silf = m_silf.at();
         float* crf = m_crf.at();
-        stored_span<Persp>(x0, x1, in, zqc, Frame{cos_curv, c2w}, curv, silf, crf);
+        stored_span<Persp>(x0, x1, in, Frame{cos_curv, c2w}, curv, silf, crf);
         // Loops of their own: one that mixes the vec3 stores with the byte conversions does
         // not vectorise.
         static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
@@ -647,7 +645,8 @@ private:
     NormalRing m_nd, m_nf;
     Row<float> m_zero;
     Row<float> m_line, m_sum, m_count, m_tol, m_slope, m_rx;
-    Row<float> m_zq[4], m_silf, m_crf; // per output row: neighbour depths, edge strengths
+    RowRing<float> m_z;       // the depth of each s row, in perspective (1 / s)
+    Row<float> m_silf, m_crf; // per output row: edge strengths
     int m_next_h = 0, m_next_s = 0, m_next_j = 0, m_next_n = 0;
 };
 
