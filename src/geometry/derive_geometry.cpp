@@ -155,28 +155,17 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
     g.options.smoothing_radius = st.radius;
     const int w = e.width(), h = e.height();
     g.normal_check.imported = options.normal_source == NormalSource::Auto && e.normal.has_value();
-    // Fresh buffers cost a page fault per 4 KiB on first touch (≈ 200 MB at 4K, more time than
-    // deriving them on a virtual machine): the normals (half the bytes) and the rest are
-    // allocated on two threads at once.
-    parallel_for(
-        0, 2,
-        [&](int b0, int b1) {
-            for (int b = b0; b < b1; ++b) {
-                if (b == 0) {
-                    g.normal = Plane<glm::vec3>(w, h);
-                    continue;
-                }
-                g.curvature = Plane<float>(w, h);
-                g.silhouette = Plane<std::uint8_t>(w, h);
-                g.crease = Plane<std::uint8_t>(w, h);
-                g.material_edge = Plane<std::uint8_t>(w, h);
-                g.plane_id = Plane<std::uint32_t>(w, h);
-                g.orientation_id = Plane<std::uint16_t>(w, h);
-                if (g.normal_check.imported)
-                    g.normal_disagrees = Plane<std::uint8_t>(w, h);
-            }
-        },
-        options.threads, 1);
+    // Every buffer is written in full below (derive_pixels, segment_planes): a recycled block
+    // spares the kernel's zeroing of fresh pages.
+    g.normal = Plane<glm::vec3>::for_overwrite(w, h);
+    g.curvature = Plane<float>::for_overwrite(w, h);
+    g.silhouette = Plane<std::uint8_t>::for_overwrite(w, h);
+    g.crease = Plane<std::uint8_t>::for_overwrite(w, h);
+    g.material_edge = Plane<std::uint8_t>::for_overwrite(w, h);
+    g.plane_id = Plane<std::uint32_t>::for_overwrite(w, h);
+    g.orientation_id = Plane<std::uint16_t>::for_overwrite(w, h);
+    if (g.normal_check.imported)
+        g.normal_disagrees = Plane<std::uint8_t>::for_overwrite(w, h);
     derive_pixels(g, e, st, Rect::of_size(w, h));
     if (g.normal_check.imported)
         std::tie(g.normal_check.compared, g.normal_check.disagreeing) =

@@ -281,6 +281,16 @@ void expect_one_plane_per_face(const EPix& e, const Geometry& g) {
 
 } // namespace
 
+TEST(GeometryBuffers, EveryByteIsWrittenWhateverTheRecycledMemoryHeld) {
+    // The buffers take freed blocks as they are (Plane::for_overwrite): a geometry derived into
+    // another image's freed buffers must equal one derived before them, byte for byte.
+    const EPix yard = render("courtyard", false, 1024, 768), city = render("city", false, 1024, 768);
+    const Geometry first = from_depth(yard);
+    { const Geometry other = from_depth(city); }
+    const Geometry again = from_depth(yard);
+    EXPECT_TRUE(again == first);
+}
+
 TEST(GeometryPlanes, EachVisibleBoxFaceIsOnePlane) {
     for (bool ortho : {false, true}) {
         SCOPED_TRACE(ortho ? "ortho" : "persp");

@@ -1,5 +1,6 @@
 // Image-sized planes come from mapped, 2 MiB-aligned blocks (huge pages); small ones from the
-// heap. Either way a plane behaves as a vector does: filled, copied, moved, freed.
+// heap. Either way a plane behaves as a vector does: filled, copied, moved, freed. Freed blocks
+// are recycled only into planes that are to be overwritten.
 #include "capriccio/core/colour.h"
 #include "capriccio/core/large_allocator.h"
 #include "capriccio/core/plane.h"
@@ -69,4 +70,29 @@ TEST(LargeAllocator, ZeroFilledPlanesReadZeroAtEverySize) {
     expect_zero_planes_are_zero<std::uint32_t>(0xdeadbeefu);
     expect_zero_planes_are_zero<glm::vec3>(glm::vec3(1, -2, 3));
     expect_zero_planes_are_zero<Rgba>(Rgba{0.1f, 0.2f, 0.3f, 1.0f});
+}
+
+TEST(LargeAllocator, ZeroFilledPlanesReadZeroInsideARecycleScope) {
+    const RecycleScope recycle; // recycled blocks hold old bytes: the fill must not trust them
+    expect_zero_planes_are_zero<float>(-3.5f);
+    expect_zero_planes_are_zero<std::uint32_t>(0xdeadbeefu);
+}
+
+TEST(LargeAllocator, AFreedBlockIsReusedByThePlaneToOverwriteNext) {
+    if (large_allocator_detail::kLargeBlockBytes == ~std::size_t{0})
+        GTEST_SKIP() << "under a sanitizer every plane is a heap block";
+    const void* freed = nullptr;
+    {
+        const Plane<float> old(1920, 1080, 2.0f);
+        freed = old.data();
+    }
+    Plane<float> next = Plane<float>::for_overwrite(1920, 1080);
+    EXPECT_EQ(static_cast<const void*>(next.data()), freed) << "no fresh pages to fault in";
+    EXPECT_EQ(next.width(), 1920);
+    EXPECT_EQ(next.height(), 1080);
+    EXPECT_FALSE(RecycleScope::open()) << "the scope closes with the allocation";
+    // Without a scope a plane gets fresh, zeroed pages even where a block of its size is free.
+    next = Plane<float>();
+    const Plane<float> zeroed(1920, 1080);
+    EXPECT_TRUE(all_zero_bytes(zeroed));
 }

@@ -3,6 +3,10 @@
 /// aligned and marked for transparent huge pages. Faulting in a fresh 4K image buffer page by
 /// page costs more than computing it (≈ 50 000 faults for the derived geometry of 3840×2160);
 /// huge pages need 512 times fewer faults. Smaller blocks use the ordinary heap.
+///
+/// Even with huge pages the kernel zeroes every fresh page on first touch (a fifth of deriving
+/// a geometry). So freed large blocks are kept, up to kRecycledBytes, and a buffer that will be
+/// written in full before it is read (Plane::for_overwrite) takes one of them as it is.
 #include <cstddef>
 #include <new>
 #include <type_traits>
@@ -24,10 +28,27 @@ inline constexpr std::size_t kLargeBlockBytes = ~std::size_t{0};
 /// Blocks of at least this many bytes are mapped directly.
 inline constexpr std::size_t kLargeBlockBytes = std::size_t{2} << 20;
 #endif
-/// `bytes` (≥ kLargeBlockBytes) of zeroed, 2 MiB-aligned memory; throws std::bad_alloc.
+/// Freed large blocks kept for reuse, at most (the oldest are unmapped first).
+inline constexpr std::size_t kRecycledBytes = std::size_t{256} << 20;
+/// `bytes` (≥ kLargeBlockBytes) of 2 MiB-aligned memory: zeroed, or while a RecycleScope is
+/// open on this thread possibly a freed block of the same size with the bytes it held. Throws
+/// std::bad_alloc.
 void* map_large(std::size_t bytes);
+/// Keeps the block for reuse (see kRecycledBytes).
 void unmap_large(void* p, std::size_t bytes) noexcept;
 } // namespace large_allocator_detail
+
+/// While one is alive, this thread's large allocations may take recycled blocks, whose bytes
+/// are whatever their last owner left: only for buffers that are written before they are read.
+class RecycleScope {
+public:
+    RecycleScope() noexcept;
+    ~RecycleScope();
+    RecycleScope(const RecycleScope&) = delete;
+    RecycleScope& operator=(const RecycleScope&) = delete;
+    /// Whether one is open on this thread.
+    static bool open() noexcept;
+};
 
 /// A stateless std::allocator replacement (all instances are equal). Thread safety: as malloc.
 template <class T>

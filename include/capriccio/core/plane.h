@@ -22,11 +22,26 @@ public:
         check_image_size(width, height, "image");
         const std::size_t n = std::size_t(width) * std::size_t(height);
         // A block this large is freshly mapped, zeroed by the kernel: a zero fill needs no pass
-        // (which would also fault in every page before the pixels are written).
-        if (n * sizeof(T) >= large_allocator_detail::kLargeBlockBytes && zero_bits(fill))
+        // (which would also fault in every page before the pixels are written). Not so where a
+        // recycled block may come instead.
+        if (n * sizeof(T) >= large_allocator_detail::kLargeBlockBytes && zero_bits(fill) &&
+            !RecycleScope::open())
             m_pixels.resize(n); // default-initialised by LargeAllocator: the bytes stay
         else
             m_pixels.assign(n, fill);
+    }
+
+    /// A plane whose pixels hold whatever bytes its memory had, perhaps a freed buffer's (see
+    /// RecycleScope): for buffers written in full before they are read. Throws LimitError
+    /// beyond the image limits.
+    static Plane for_overwrite(int width, int height) {
+        check_image_size(width, height, "image");
+        Plane p;
+        p.m_width = width;
+        p.m_height = height;
+        const RecycleScope recycle;
+        p.m_pixels.resize(std::size_t(width) * std::size_t(height)); // default-initialised
+        return p;
     }
 
     int width() const noexcept { return m_width; }
