@@ -52,6 +52,40 @@ std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
     return i;
 }
 
+/// Sums over the pixels [x0, x1) of a run: normals, depths and camera x (rx·z in perspective).
+struct RunSums {
+    glm::dvec3 n{0.0};
+    double z = 0, rx = 0;
+};
+
+/// In four interleaved partial sums, added up at the end: one sum is a chain of dependent
+/// additions, four pixels' worth of time each.
+template <bool Persp>
+RunSums run_sums(const glm::vec3* n, const float* d, const double* rx, int x0,
+                 int x1) noexcept {
+    double nx[4] = {}, ny[4] = {}, nz[4] = {}, z[4] = {}, px[4] = {};
+    int x = x0;
+    for (; x + 4 <= x1; x += 4)
+        for (int k = 0; k < 4; ++k) {
+            const double zk = d[x + k];
+            nx[k] += double(n[x + k].x);
+            ny[k] += double(n[x + k].y);
+            nz[k] += double(n[x + k].z);
+            z[k] += zk;
+            px[k] += Persp ? rx[x + k] * zk : rx[x + k];
+        }
+    for (int k = 0; x < x1; ++x, ++k) {
+        const double zk = d[x];
+        nx[k] += double(n[x].x);
+        ny[k] += double(n[x].y);
+        nz[k] += double(n[x].z);
+        z[k] += zk;
+        px[k] += Persp ? rx[x] * zk : rx[x];
+    }
+    auto total = [](const double* v) { return (v[0] + v[1]) + (v[2] + v[3]); };
+    return {{total(nx), total(ny), total(nz)}, total(z), total(px)};
+}
+
 double rad(double deg) {
     return deg * M_PI / 180.0;
 }
@@ -117,7 +151,7 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
         0, h,
         [&](int y0, int y1) {
             std::vector<std::uint8_t> flat(static_cast<std::size_t>(w)),
-                flat_next(static_cast<std::size_t>(w));
+                flat_next(static_cast<std::size_t>(w)), right(static_cast<std::size_t>(w), 0);
             auto flat_of = [&](int y, std::vector<std::uint8_t>& out) {
                 const glm::vec3* n = g.normal.row(y).data();
                 const float* kappa = g.curvature.row(y).data();
@@ -172,6 +206,20 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                                              int(std::bit_cast<std::int32_t>(c) >= merge_limit));
                     }
                 }
+                // Whether each pixel joins its right neighbour: as the vertical links.
+                {
+                    const std::uint8_t* f0 = flat.data();
+                    std::uint8_t* jr = right.data();
+                    const std::int32_t merge_limit = std::bit_cast<std::int32_t>(cos_merge);
+                    const int last = w - 1; // a local, as above
+                    for (int x = 0; x < last; ++x) {
+                        const float c =
+                            n[x].x * n[x + 1].x + n[x].y * n[x + 1].y + n[x].z * n[x + 1].z;
+                        const int both_silhouette = (sil[x] >> 7) & (sil[x + 1] >> 7);
+                        jr[x] = std::uint8_t(f0[x + 1] & (both_silhouette ^ 1) &
+                                             int(std::bit_cast<std::int32_t>(c) >= merge_limit));
+                    }
+                }
                 auto& row_runs = runs[std::size_t(y)];
                 const double ry = -(y + 0.5 - k.cy) / k.fy;
                 for (int x = 0; x < w;) {
@@ -181,26 +229,18 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                     }
                     Run r;
                     r.x0 = x;
+                    while (x + 1 < w && right[std::size_t(x)])
+                        ++x;
+                    r.x1 = ++x;
                     // The camera points' sum, moved to the world once per run (the transform
                     // is affine): Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
-                    double sum_rx = 0;
-                    for (;;) {
-                        const double z = d[x];
-                        const double rx = rx_of[std::size_t(x)];
-                        sum_rx += st.perspective ? rx * z : rx;
-                        r.sum_n += glm::dvec3(n[x]);
-                        r.sum_z += z;
-                        const bool joins =
-                            x + 1 < w && flat[std::size_t(x + 1)] &&
-                            !(sil[x] >= kEdgeThreshold && sil[x + 1] >= kEdgeThreshold) &&
-                            glm::dot(n[x], n[x + 1]) >= cos_merge;
-                        ++x;
-                        if (!joins)
-                            break;
-                    }
-                    r.x1 = x;
+                    const RunSums t = st.perspective
+                                          ? run_sums<true>(n, d, rx_of.data(), r.x0, r.x1)
+                                          : run_sums<false>(n, d, rx_of.data(), r.x0, r.x1);
+                    r.sum_n = t.n;
+                    r.sum_z = t.z;
                     const double count = double(r.x1 - r.x0);
-                    const glm::dvec3 pc(sum_rx, ry * (st.perspective ? r.sum_z : count), r.sum_z);
+                    const glm::dvec3 pc(t.rx, ry * (st.perspective ? r.sum_z : count), r.sum_z);
                     r.sum_p = glm::dvec3(c2w * glm::dvec4(pc, count));
                     row_runs.push_back(r);
                 }
