@@ -41,10 +41,11 @@ inline float pair_strength(float sm, float sp, float sq, float sn, float f,
     const float e2 = std::abs(sp - (sn == sn ? 2.0f * sq - sn : sq));
     const float e = std::min(e1, e2);
     const float near_s = std::max(sp, sq);
-    const float jump = Persp ? e * f / near_s : e * f;
+    // jump / (2 · threshold) with jump = e·f / near_s in perspective: one division.
     const float noise = Persp ? quantum * f * near_s : quantum * f;
     const float threshold = std::max(kJumpFootprints, 4.0f * noise);
-    const float strength = std::min(1.0f, jump / (2.0f * threshold));
+    const float scale = Persp ? near_s * (2.0f * threshold) : 2.0f * threshold;
+    const float strength = std::min(1.0f, (e * f) / scale);
     // One select per value (GCC vectorises no nested selects).
     const float one_side = (vp | vq) ? 1.0f : kNoPair;
     return (vp & vq) ? strength : one_side;
@@ -180,8 +181,9 @@ normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const fl
         const float wz = m[0][2] * cxn + m[1][2] * cyn + m[2][2] * czn;
         const float len2 = wx * wx + wy * wy + wz * wz;
         const bool valid = sp == sp && len2 > 0.0f && len2 < kInf; // an overflow is no normal
-        const float len = std::sqrt(len2);
-        const float qx = wx / len, qy = wy / len, qz = wz / len;
+        // One division (the divider is the kernels' scarcest unit), then three products.
+        const float inv_len = 1.0f / std::sqrt(len2);
+        const float qx = wx * inv_len, qy = wy * inv_len, qz = wz * inv_len;
         const float nx = valid ? qx : 0.0f;
         const float ny = valid ? qy : 0.0f;
         const float nz = valid ? qz : 0.0f;
@@ -252,9 +254,11 @@ stored_span(int x0, int x1, const StoredRows in, const Frame f,
         const Neighbour e3 =
             neighbour<Persp>(f, p, du[x], zu[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
         const float kappa0 = axis_curvature(p, e0, e1), kappa1 = axis_curvature(p, e2, e3);
-        // Counted in floats (exact for 0, 1, 2): bool-to-int counts stop the vectoriser.
+        // Counted in floats (exact for 0, 1, 2): bool-to-int counts stop the vectoriser. The
+        // mean over the axes as a product by 1 or 1/2: the same value as the division.
         const float axes = ((e0.ok | e1.ok) ? 1.0f : 0.0f) + ((e2.ok | e3.ok) ? 1.0f : 0.0f);
-        const float mean_kappa = (kappa0 + kappa1) / axes;
+        const float half = axes > 1.0f ? 0.5f : 1.0f;
+        const float mean_kappa = (kappa0 + kappa1) * half;
         const float k1 = axes > 0.0f ? mean_kappa : 0.0f;
         curv[x] = valid ? k1 : 0.0f;
         silf[x] = valid ? sil : 0.0f; // to_byte(0) is 0
