@@ -86,7 +86,7 @@ struct Centre {
 };
 
 /// One 4-neighbour of p: its normal if continuous (else p's), whether it counts for the
-/// curvature, and its world offset from p.
+/// curvature, and its camera-space offset from p.
 struct Neighbour {
     bool ok;
     float qx, qy, qz, dx, dy, dz;
@@ -112,18 +112,15 @@ template <bool Persp>
     const std::uint32_t keep = 0u - std::uint32_t(cont);
     const float zq = std::bit_cast<float>((std::bit_cast<std::uint32_t>(zn) & keep) |
                                           (std::bit_cast<std::uint32_t>(p.z) & ~keep));
-    const float vx = (Persp ? rxq * zq : rxq) - p.x;
-    const float vy = (Persp ? ryq * zq : ryq) - p.y;
-    const float vz = zq - p.z;
-    const glm::mat3& m = f.c2w;
-    b.dx = m[0][0] * vx + m[1][0] * vy + m[2][0] * vz;
-    b.dy = m[0][1] * vx + m[1][1] * vy + m[2][1] * vz;
-    b.dz = m[0][2] * vx + m[1][2] * vy + m[2][2] * vz;
+    b.dx = (Persp ? rxq * zq : rxq) - p.x;
+    b.dy = (Persp ? ryq * zq : ryq) - p.y;
+    b.dz = zq - p.z;
     return b;
 }
 
 /// Normal curvature of p along one axis from its forward (f) and backward (b) neighbour.
-[[gnu::always_inline]] inline float axis_curvature(const Centre& p, const Neighbour& f,
+[[gnu::always_inline]] inline float axis_curvature(const Frame& frame, const Centre& p,
+                                                   const Neighbour& f,
                                                    const Neighbour& b) noexcept {
     // One select per value and bitwise logic: GCC vectorises neither nested selects nor
     // short-circuit conditions here.
@@ -139,9 +136,15 @@ template <bool Persp>
     const float dnx = both ? cx : fx;
     const float dny = both ? cy : fy;
     const float dnz = both ? cz : fz;
-    const float px = both ? ex : gx;
-    const float py = both ? ey : gy;
-    const float pz = both ? ez : gz;
+    // The step along the surface, chosen in camera space and then turned to the world once
+    // (the normals are world normals).
+    const float vx = both ? ex : gx;
+    const float vy = both ? ey : gy;
+    const float vz = both ? ez : gz;
+    const glm::mat3& m = frame.c2w;
+    const float px = m[0][0] * vx + m[1][0] * vy + m[2][0] * vz;
+    const float py = m[0][1] * vx + m[1][1] * vy + m[2][1] * vz;
+    const float pz = m[0][2] * vx + m[1][2] * vy + m[2][2] * vz;
     const float l2 = px * px + py * py + pz * pz;
     const float dot = dnx * px + dny * py + dnz * pz;
     const float kappa = dot / l2;
@@ -253,7 +256,7 @@ stored_span(int x0, int x1, const StoredRows in, const Frame f,
                                               ryd, sil, crease);
         const Neighbour e3 =
             neighbour<Persp>(f, p, du[x], zu[x], nux[x], nuy[x], nuz[x], rxt[x], ryu, sil, crease);
-        const float kappa0 = axis_curvature(p, e0, e1), kappa1 = axis_curvature(p, e2, e3);
+        const float kappa0 = axis_curvature(f, p, e0, e1), kappa1 = axis_curvature(f, p, e2, e3);
         // Counted in floats (exact for 0, 1, 2): bool-to-int counts stop the vectoriser. The
         // mean over the axes as a product by 1 or 1/2: the same value as the division.
         const float axes = ((e0.ok | e1.ok) ? 1.0f : 0.0f) + ((e2.ok | e3.ok) ? 1.0f : 0.0f);
@@ -441,11 +444,18 @@ private:
         smoothed_s(t);
         if (!m_persp)
             return;
-        // The depth the curvature reads at every pixel and its four neighbours, divided once.
+        // The depth the curvature reads at every pixel and its four neighbours, found once: the
+        // depth itself where it is not smoothed (NaN where s is), else 1 / s.
         const float* s = m_s.row(t);
         float* z = m_z.row(t);
-        for (int x = m_r.s.x0; x < m_r.s.x1; ++x)
-            z[x] = 1.0f / s[x];
+        if (m_st.radius == 0) {
+            const float* d = m_e.depth.row(t).data();
+            for (int x = m_r.s.x0; x < m_r.s.x1; ++x)
+                z[x] = s[x] == s[x] ? d[x] : kNaN;
+        } else {
+            for (int x = m_r.s.x0; x < m_r.s.x1; ++x)
+                z[x] = 1.0f / s[x];
+        }
     }
     void smoothed_s(int t) {
         const int x0 = m_r.s.x0, x1 = m_r.s.x1;
