@@ -124,14 +124,17 @@ void mask_ids(const IdTests& t, int n, float* out) noexcept {
     const std::uint32_t* c = t.ids[Given > 2 ? 2 : 0];
     const std::uint32_t ka = t.keys[0], kb = t.keys[Given > 1 ? 1 : 0],
                         kc = t.keys[Given > 2 ? 2 : 0];
+    // The differences are OR-ed and compared once: a compare per id, each under the mask of
+    // the one before, made GCC load the later ids through masked loads, which cost a 1000-dab
+    // stroke 2.5 times its time where the first lock failed.
     for (int i = 0; i < n; ++i) {
-        bool pass = a[i] == ka;
+        std::uint32_t differ = a[i] ^ ka;
         if constexpr (Given > 1)
-            pass = pass & (b[i] == kb);
+            differ |= b[i] ^ kb;
         if constexpr (Given > 2)
-            pass = pass & (c[i] == kc);
+            differ |= c[i] ^ kc;
         const float v = Scaled ? out[i] : 1.0f;
-        out[i] = pass ? v : 0.0f;
+        out[i] = differ == 0 ? v : 0.0f;
     }
 }
 
