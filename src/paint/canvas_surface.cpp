@@ -126,43 +126,62 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads) {
     parallel_for(
         0, tiles_y,
         [&](int ty0, int ty1) {
-            // Per-thread rows: the whole tile's mask first, so that untouched tiles stay
-            // unrecorded.
-            std::vector<float> mask(std::size_t(kFillTile) * kFillTile), cover(kFillTile, 1.0f),
-                effect(kFillTile);
-            std::vector<Rgba> colour(kFillTile);
+            // Per thread: the mask of a band of tiles, whole rows of the image, so that the
+            // passes stream along rows (tile rows of 64 pixels kept the hardware prefetcher
+            // starting over at every one). The whole band's mask comes first, so that
+            // untouched tiles stay unrecorded.
+            const auto width = std::size_t(w);
+            std::vector<float> mask(std::size_t(kFillTile) * width), cover(width, 1.0f),
+                effect(width);
+            std::vector<Rgba> colour(width);
+            std::vector<int> any(static_cast<std::size_t>(tiles_x));
             const ColourSource& source = colour_source();
             const bool uniform = source.uniform();
             if (uniform) // one span of it serves every row
-                source.colour_row(0, 0, kFillTile, colour.data());
-            for (int ty = ty0; ty < ty1; ++ty)
-                for (int tx = 0; tx < tiles_x; ++tx) {
-                    const Rect t = Rect{tx * kFillTile, ty * kFillTile, (tx + 1) * kFillTile,
-                                        (ty + 1) * kFillTile}
-                                       .intersected({0, 0, w, h});
-                    const int n = t.width();
-                    // An integer reduction (a float max one does not vectorise).
-                    int any = 0;
-                    for (int yy = t.y0; yy < t.y1; ++yy) {
-                        float* m = mask.data() + std::size_t(yy - t.y0) * kFillTile;
-                        lock_mask_row(m_lock, m_sources, yy, t.x0, t.x1, m);
-                        for (int i = 0; i < n; ++i)
-                            any |= int(m[i] > 0.0f);
-                    }
-                    if (!any)
-                        continue;
-                    if (m_observer)
-                        m_observer->before_write(t);
-                    for (int yy = t.y0; yy < t.y1; ++yy) {
-                        const float* m = mask.data() + std::size_t(yy - t.y0) * kFillTile;
-                        stroke_alpha_row(m_stroke_alpha.row(yy).data() + t.x0, cover.data(), m,
-                                         opacity, 1.0f, effect.data(), n);
-                        if (!uniform)
-                            source.colour_row(yy, t.x0, t.x1, colour.data());
-                        composite_row(m_settings.mode, m_canvas.row(yy).data() + t.x0,
-                                      colour.data(), effect.data(), n);
+                source.colour_row(0, 0, w, colour.data());
+            for (int ty = ty0; ty < ty1; ++ty) {
+                const int y0 = ty * kFillTile, y1 = std::min(h, y0 + kFillTile);
+                std::fill(any.begin(), any.end(), 0);
+                for (int yy = y0; yy < y1; ++yy) {
+                    float* m = mask.data() + std::size_t(yy - y0) * std::size_t(w);
+                    lock_mask_row(m_lock, m_sources, yy, 0, w, m);
+                    for (int tx = 0; tx < tiles_x; ++tx) {
+                        // An integer reduction (a float max one does not vectorise).
+                        const int x0 = tx * kFillTile, x1 = std::min(w, x0 + kFillTile);
+                        int a = 0;
+                        for (int i = x0; i < x1; ++i)
+                            a |= int(m[i] > 0.0f);
+                        any[std::size_t(tx)] |= a;
                     }
                 }
+                for (int tx = 0; tx < tiles_x; ++tx)
+                    if (any[std::size_t(tx)] && m_observer)
+                        m_observer->before_write(Rect{tx * kFillTile, y0,
+                                                      std::min(w, (tx + 1) * kFillTile), y1});
+                // Runs of touched tiles, each a span of every row of the band.
+                for (int tx = 0; tx < tiles_x;) {
+                    if (!any[std::size_t(tx)]) {
+                        ++tx;
+                        continue;
+                    }
+                    const int first = tx;
+                    while (tx < tiles_x && any[std::size_t(tx)])
+                        ++tx;
+                    const int x0 = first * kFillTile, x1 = std::min(w, tx * kFillTile);
+                    const int n = x1 - x0;
+                    for (int yy = y0; yy < y1; ++yy) {
+                        const float* m =
+                            mask.data() + std::size_t(yy - y0) * std::size_t(w) + std::size_t(x0);
+                        stroke_alpha_row(m_stroke_alpha.row(yy).data() + x0, cover.data(), m,
+                                         opacity, 1.0f, effect.data(), n);
+                        Rgba* c = colour.data();
+                        if (!uniform)
+                            source.colour_row(yy, x0, x1, c);
+                        composite_row(m_settings.mode, m_canvas.row(yy).data() + x0, c,
+                                      effect.data(), n);
+                    }
+                }
+            }
         },
         threads, 1);
     m_touched = m_touched.united(Rect::of_size(w, h));
