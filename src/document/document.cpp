@@ -238,7 +238,9 @@ void Document::run(const Operation& op, Entry& entry) {
         paint_samples(*painting, op.samples);
     else
         painting->surface.fill(pixel_of(op.fill_x), pixel_of(op.fill_y), op.fill_opacity,
-                               m_settings.threads);
+                               m_settings.threads,
+                               painting->accumulate ? paint::FillAlpha::Accumulate
+                                                    : paint::FillAlpha::Discard);
     finish_painting(*painting, entry);
 }
 
@@ -306,7 +308,9 @@ void Document::paint_samples(Painting& p, std::span<const paint::StrokeSample> s
 void Document::finish_painting(Painting& p, Entry& entry) {
     if (p.started)
         p.surface.end_stroke();
-    if (!p.accumulate) // keep the scratch alpha zero between operations
+    // Keep the scratch alpha zero between operations: only a stroke writes it (a fill without
+    // the accumulation lock leaves it alone).
+    if (!p.accumulate && p.started)
         for (int index : p.recorder.touched_tiles()) {
             const Rect t = p.recorder.tile_rect(index);
             for (int y = t.y0; y < t.y1; ++y)

@@ -32,6 +32,16 @@ void stroke_alpha_row(float* received, const float* coverage, const float* mask,
     }
 }
 
+/// What stroke_alpha_row gives for coverage and flow 1 where the effect received is 0 (the
+/// same floats: e2 − 0 and the division by 1 are exact), without the stroke alpha's memory.
+CAPRICCIO_SIMD_CLONES
+void fresh_effect_row(const float* mask, float opacity, float* effect, int n) noexcept {
+    for (int i = 0; i < n; ++i) {
+        const float m = mask[i];
+        effect[i] = std::min(std::max(0.0f, std::min(m, m * opacity)), 1.0f);
+    }
+}
+
 } // namespace
 
 CanvasSurface::CanvasSurface(const EPix& input, const LockSources& sources, Plane<Rgba>& canvas,
@@ -118,7 +128,7 @@ void CanvasSurface::draw_dab(const Dab& dab) {
     }
 }
 
-void CanvasSurface::fill(int x, int y, float opacity, int threads) {
+void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alpha) {
     m_lock = capture_lock(m_settings.locks, m_sources, x, y);
     const int w = m_canvas.width(), h = m_canvas.height();
     const int tiles_x = (w + kFillTile - 1) / kFillTile, tiles_y = (h + kFillTile - 1) / kFillTile;
@@ -172,8 +182,11 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads) {
                     for (int yy = y0; yy < y1; ++yy) {
                         const float* m =
                             mask.data() + std::size_t(yy - y0) * std::size_t(w) + std::size_t(x0);
-                        stroke_alpha_row(m_stroke_alpha.row(yy).data() + x0, cover.data(), m,
-                                         opacity, 1.0f, effect.data(), n);
+                        if (alpha == FillAlpha::Discard)
+                            fresh_effect_row(m, opacity, effect.data(), n);
+                        else
+                            stroke_alpha_row(m_stroke_alpha.row(yy).data() + x0, cover.data(), m,
+                                             opacity, 1.0f, effect.data(), n);
                         Rgba* c = colour.data();
                         if (!uniform)
                             source.colour_row(yy, x0, x1, c);

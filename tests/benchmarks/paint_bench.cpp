@@ -129,8 +129,9 @@ void BM_LockedFill_4K_RandomHalf(benchmark::State& state) {
     CanvasSurface surface(e, sources, canvas, alpha, colour,
                           {.mode = PaintMode::Gouache, .locks = {.material = true}}, nullptr);
     for (auto _ : state) {
-        // Accumulated alpha reaches the opacity at once; reset is part of every real fill too.
-        surface.fill(0, 0, 0.5f, int(state.range(0)));
+        // As the document fills without the accumulation lock: the stroke alpha, zero, is
+        // neither read nor written.
+        surface.fill(0, 0, 0.5f, int(state.range(0)), FillAlpha::Discard);
         benchmark::ClobberMemory();
     }
     state.counters["Mpx/s"] = benchmark::Counter(

@@ -6,7 +6,11 @@
 #include "capriccio/paint/stroke.h"
 #include "capriccio/samples/sample_scenes.h"
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <tuple>
+#include <vector>
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
@@ -227,5 +231,53 @@ TEST(PaintSurface, AUniformColourKeptForEveryRowPaintsTheSameBytes) {
         with_rows.fill(20, 20, 0.5f, 2);
         ASSERT_TRUE(a == b) << paint_mode_name(mode) << " fill";
         ASSERT_FALSE(a == e.colour) << paint_mode_name(mode); // it did paint
+    }
+}
+
+namespace {
+
+/// Records the tiles a fill announces.
+struct TileLog final : WriteObserver {
+    std::vector<Rect> rects;
+    std::mutex mutex;
+    void before_write(const Rect& r) override {
+        const std::lock_guard lock(mutex);
+        rects.push_back(r);
+    }
+    std::vector<Rect> sorted() {
+        std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
+            return std::tie(a.y0, a.x0) < std::tie(b.y0, b.x0);
+        });
+        return rects;
+    }
+};
+
+} // namespace
+
+TEST(PaintSurface, AFillThatDiscardsTheStrokeAlphaPaintsWhatOneRaisingItFromZeroDoes) {
+    // Without the accumulation lock the document's fills leave the (zero) stroke alpha alone;
+    // the canvas and the tiles recorded must be those of a fill that raises it, in every mode,
+    // with a lock that keeps part of the image, at tile edges that do not fall on the image's.
+    const EPix e = render_sample_scene("city", {.width = 203, .height = 141});
+    const FlatColour flat({0.8f, 0.3f, 0.2f, 0.9f});
+    const LockSources sources = LockSources::from(e);
+    for (PaintMode mode : {PaintMode::Gouache, PaintMode::Ink, PaintMode::Screen}) {
+        for (const LockSpec& locks : {LockSpec{}, LockSpec{.material = true}}) {
+            Plane<Rgba> a = e.colour, b = e.colour;
+            Plane<float> raised(e.width(), e.height(), 0.0f), kept = raised;
+            TileLog log_a, log_b;
+            CanvasSurface raising(e, sources, a, raised, flat, {.mode = mode, .locks = locks},
+                                  &log_a);
+            CanvasSurface discarding(e, sources, b, kept, flat, {.mode = mode, .locks = locks},
+                                     &log_b);
+            raising.fill(100, 120, 0.6f, 2, FillAlpha::Accumulate);
+            discarding.fill(100, 120, 0.6f, 2, FillAlpha::Discard);
+            ASSERT_TRUE(a == b) << paint_mode_name(mode);
+            ASSERT_FALSE(a == e.colour) << paint_mode_name(mode); // it did paint
+            EXPECT_TRUE(log_a.sorted() == log_b.sorted());
+            EXPECT_FALSE(log_b.rects.empty());
+            EXPECT_TRUE(kept == Plane<float>(e.width(), e.height(), 0.0f)) << "left alone";
+            EXPECT_FALSE(raised == kept) << "the other fill raised it";
+        }
     }
 }

@@ -11,6 +11,14 @@
 
 namespace capriccio::paint {
 
+/// What a fill does with the stroke alpha.
+enum class FillAlpha {
+    Accumulate, ///< reads and raises it, as a dab does (the accumulation lock keeps it)
+    /// It is zero before the fill and nobody reads it after (an operation without the
+    /// accumulation lock): the fill leaves it as it is, and the same canvas results.
+    Discard,
+};
+
 /// What one paint operation does besides its geometry.
 struct PaintSettings {
     PaintMode mode = PaintMode::Gouache;
@@ -45,7 +53,8 @@ public:
     /// tile by tile on `threads` threads (≤ 0: every core); `observer->before_write` is called
     /// for every tile holding a pixel with a non-zero mask, from several threads at once but
     /// never twice for one tile. The result does not depend on `threads`.
-    void fill(int x, int y, float opacity, int threads);
+    void fill(int x, int y, float opacity, int threads,
+              FillAlpha alpha = FillAlpha::Accumulate);
 
     /// The lock captured by the last begin_stroke or fill.
     const CapturedLock& lock() const noexcept { return m_lock; }
