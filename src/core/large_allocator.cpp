@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <mutex>
 #include <vector>
 
@@ -53,7 +54,7 @@ struct Recycled {
         blocks.erase(std::next(it).base());
         return p;
     }
-    void keep(void* p, std::size_t size) noexcept {
+    void keep(void* p, std::size_t size) {
         const std::lock_guard lock(mutex);
         blocks.push_back({p, size}); // within the capacity reserved: allocates nothing
         bytes += size;
@@ -80,9 +81,15 @@ Recycled& recycled() {
 
 void* map_large(std::size_t bytes) {
     const std::size_t size = rounded(bytes);
-    if (RecycleScope::open())
-        if (void* p = recycled().take(size))
-            return p;
+    // A freed block of the size is taken whenever there is one: the pool must not keep memory
+    // that fresh mappings then lack (with a quarter of a gigabyte held, fresh 4K planes found
+    // no huge pages and an effect that makes one per call ran five times slower). Outside a
+    // RecycleScope it is zeroed here, as a fresh mapping is.
+    if (void* p = recycled().take(size)) {
+        if (!RecycleScope::open())
+            std::memset(p, 0, bytes);
+        return p;
+    }
     // Over-map by one huge page, then trim both ends to a 2 MiB-aligned block of `size`.
     void* raw = mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE,
                      MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
@@ -103,7 +110,11 @@ void* map_large(std::size_t bytes) {
 }
 
 void unmap_large(void* p, std::size_t bytes) noexcept {
-    recycled().keep(p, rounded(bytes));
+    try {
+        recycled().keep(p, rounded(bytes));
+    } catch (...) { // the list or its lock failed: give the block back instead
+        munmap(p, rounded(bytes));
+    }
 }
 
 } // namespace capriccio::large_allocator_detail

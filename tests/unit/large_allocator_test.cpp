@@ -5,6 +5,7 @@
 #include "capriccio/core/large_allocator.h"
 #include "capriccio/core/plane.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 
@@ -91,8 +92,10 @@ TEST(LargeAllocator, AFreedBlockIsReusedByThePlaneToOverwriteNext) {
     EXPECT_EQ(next.width(), 1920);
     EXPECT_EQ(next.height(), 1080);
     EXPECT_FALSE(RecycleScope::open()) << "the scope closes with the allocation";
-    // Without a scope a plane gets fresh, zeroed pages even where a block of its size is free.
+    // Without a scope the next plane of that size takes the block too, zeroed.
+    std::fill(next.pixels().begin(), next.pixels().end(), 7.0f);
     next = Plane<float>();
     const Plane<float> zeroed(1920, 1080);
+    EXPECT_EQ(static_cast<const void*>(zeroed.data()), freed);
     EXPECT_TRUE(all_zero_bytes(zeroed));
 }

@@ -5,8 +5,9 @@
 /// huge pages need 512 times fewer faults. Smaller blocks use the ordinary heap.
 ///
 /// Even with huge pages the kernel zeroes every fresh page on first touch (a fifth of deriving
-/// a geometry). So freed large blocks are kept, up to kRecycledBytes, and a buffer that will be
-/// written in full before it is read (Plane::for_overwrite) takes one of them as it is.
+/// a geometry). So freed large blocks are kept, up to kRecycledBytes, and reused for the next
+/// allocation of their size: zeroed again, unless the buffer will be written in full before it
+/// is read (Plane::for_overwrite), which takes the block as it is.
 #include <cstddef>
 #include <new>
 #include <type_traits>
@@ -31,7 +32,7 @@ inline constexpr std::size_t kLargeBlockBytes = std::size_t{2} << 20;
 /// Freed large blocks kept for reuse, at most (the oldest are unmapped first).
 inline constexpr std::size_t kRecycledBytes = std::size_t{256} << 20;
 /// `bytes` (≥ kLargeBlockBytes) of 2 MiB-aligned memory: zeroed, or while a RecycleScope is
-/// open on this thread possibly a freed block of the same size with the bytes it held. Throws
+/// open on this thread perhaps a freed block of the same size with the bytes it held. Throws
 /// std::bad_alloc.
 void* map_large(std::size_t bytes);
 /// Keeps the block for reuse (see kRecycledBytes).
