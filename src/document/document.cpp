@@ -237,10 +237,9 @@ void Document::run(const Operation& op, Entry& entry) {
     if (op.kind == OperationKind::Stroke)
         paint_samples(*painting, op.samples);
     else
-        painting->surface.fill(pixel_of(op.fill_x), pixel_of(op.fill_y), op.fill_opacity,
-                               m_settings.threads,
-                               painting->accumulate ? paint::FillAlpha::Accumulate
-                                                    : paint::FillAlpha::Discard);
+        painting->surface.fill(
+            pixel_of(op.fill_x), pixel_of(op.fill_y), op.fill_opacity, m_settings.threads,
+            painting->accumulate ? paint::FillAlpha::Accumulate : paint::FillAlpha::Discard);
     finish_painting(*painting, entry);
 }
 

@@ -230,9 +230,9 @@ struct StoredRows {
 /// outputs are restrict parameters (kept by not inlining), so GCC vectorises without run-time
 /// alias checks.
 template <bool Persp>
-CAPRICCIO_SIMD_CLONES_NOINLINE void
-stored_span(int x0, int x1, const StoredRows in, const Frame f,
-            float* __restrict curv, float* __restrict silf, float* __restrict crf) noexcept {
+CAPRICCIO_SIMD_CLONES_NOINLINE void stored_span(int x0, int x1, const StoredRows in, const Frame f,
+                                                float* __restrict curv, float* __restrict silf,
+                                                float* __restrict crf) noexcept {
     constexpr bool persp = Persp;
     const float *s0 = in.s0, *r = in.r, *d0 = in.d0, *du = in.du;
     const float *n0x = in.n0x, *n0y = in.n0y, *n0z = in.n0z;
@@ -620,7 +620,7 @@ private:
         const float* z0 = Persp ? z_row(y) : s0;
         const float* zu = Persp ? z_row(y - 1) : su;
         const float* zd = Persp ? z_row(y + 1) : sd;
-        const StoredRows in{s0,  su,   sd,   z0,   zu,   zd,  r,   d0,  du,  n0x, n0y, n0z, nux,
+        const StoredRows in{s0,  su,  sd,   z0,   zu,   zd,  r,   d0,  du,  n0x, n0y, n0z, nux,
                             nuy, nuz, ndnx, ndny, ndnz, ndx, ndy, ndz, rxt, ry0, ryu, ryd};
         float* silf = m_silf.at();
         float* crf = m_crf.at();

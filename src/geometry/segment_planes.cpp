@@ -61,8 +61,7 @@ struct RunSums {
 /// In four interleaved partial sums, added up at the end: one sum is a chain of dependent
 /// additions, four pixels' worth of time each.
 template <bool Persp>
-RunSums run_sums(const glm::vec3* n, const float* d, const double* rx, int x0,
-                 int x1) noexcept {
+RunSums run_sums(const glm::vec3* n, const float* d, const double* rx, int x0, int x1) noexcept {
     double nx[4] = {}, ny[4] = {}, nz[4] = {}, z[4] = {}, px[4] = {};
     int x = x0;
     for (; x + 4 <= x1; x += 4)

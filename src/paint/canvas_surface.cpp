@@ -166,8 +166,8 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alp
                 }
                 for (int tx = 0; tx < tiles_x; ++tx)
                     if (any[std::size_t(tx)] && m_observer)
-                        m_observer->before_write(Rect{tx * kFillTile, y0,
-                                                      std::min(w, (tx + 1) * kFillTile), y1});
+                        m_observer->before_write(
+                            Rect{tx * kFillTile, y0, std::min(w, (tx + 1) * kFillTile), y1});
                 // Runs of touched tiles, each a span of every row of the band.
                 for (int tx = 0; tx < tiles_x;) {
                     if (!any[std::size_t(tx)]) {

@@ -283,12 +283,23 @@ void expect_one_plane_per_face(const EPix& e, const Geometry& g) {
 
 TEST(GeometryBuffers, EveryByteIsWrittenWhateverTheRecycledMemoryHeld) {
     // The buffers take freed blocks as they are (Plane::for_overwrite): a geometry derived into
-    // another image's freed buffers must equal one derived before them, byte for byte.
-    const EPix yard = render("courtyard", false, 1024, 768), city = render("city", false, 1024, 768);
-    const Geometry first = from_depth(yard);
-    { const Geometry other = from_depth(city); }
-    const Geometry again = from_depth(yard);
-    EXPECT_TRUE(again == first);
+    // another image's freed buffers must equal one derived before them, byte for byte. At
+    // 1536 × 1400 even the byte planes are blocks of 2 MiB, which are recycled; in perspective
+    // from the depth, and orthographic with the imported normals (and their check).
+    for (const bool ortho : {false, true}) {
+        const EPix yard = render("courtyard", ortho, 1536, 1400);
+        const EPix city = render("city", ortho, 1536, 1400);
+        auto derive = [&](const EPix& e) {
+            GeometryOptions o;
+            o.normal_source = ortho ? NormalSource::Auto : NormalSource::Depth;
+            return derive_geometry(e, o);
+        };
+        const Geometry first = derive(yard);
+        EXPECT_EQ(first.normal_check.imported, ortho);
+        { const Geometry other = derive(city); }
+        const Geometry again = derive(yard);
+        EXPECT_TRUE(again == first) << (ortho ? "orthographic" : "perspective");
+    }
 }
 
 TEST(GeometryPlanes, EachVisibleBoxFaceIsOnePlane) {

@@ -53,8 +53,7 @@ public:
     /// tile by tile on `threads` threads (≤ 0: every core); `observer->before_write` is called
     /// for every tile holding a pixel with a non-zero mask, from several threads at once but
     /// never twice for one tile. The result does not depend on `threads`.
-    void fill(int x, int y, float opacity, int threads,
-              FillAlpha alpha = FillAlpha::Accumulate);
+    void fill(int x, int y, float opacity, int threads, FillAlpha alpha = FillAlpha::Accumulate);
 
     /// The lock captured by the last begin_stroke or fill.
     const CapturedLock& lock() const noexcept { return m_lock; }
