@@ -85,6 +85,24 @@ RunSums run_sums(const glm::vec3* n, const float* d, const double* rx, int x0, i
     return {{total(nx), total(ny), total(nz)}, total(z), total(px)};
 }
 
+/// link[x] = whether pixel x of run a and pixel x of run b are connected: both flat, not both
+/// on a silhouette, normals within the merge angle. For the vertical links b is the next row,
+/// for the horizontal ones it is the same row one pixel on. Comparisons of the bits joined by &
+/// (float comparisons and short-circuit tests keep the loop from vectorising); cos_merge is
+/// positive, so a negative cosine's bits (a negative integer) fall below its bits too.
+void link_row(const glm::vec3* na, const glm::vec3* nb, const std::uint8_t* sil_a,
+              const std::uint8_t* sil_b, const std::uint8_t* flat_a, const std::uint8_t* flat_b,
+              float cos_merge, int count, std::uint8_t* __restrict link) noexcept {
+    const std::int32_t merge_limit = std::bit_cast<std::int32_t>(cos_merge);
+    static_assert(kEdgeThreshold == 128); // the top bit of the byte
+    for (int x = 0; x < count; ++x) {
+        const float c = na[x].x * nb[x].x + na[x].y * nb[x].y + na[x].z * nb[x].z;
+        const int both_silhouette = (sil_a[x] >> 7) & (sil_b[x] >> 7);
+        link[x] = std::uint8_t(flat_a[x] & flat_b[x] & (both_silhouette ^ 1) &
+                               int(std::bit_cast<std::int32_t>(c) >= merge_limit));
+    }
+}
+
 double rad(double deg) {
     return deg * M_PI / 180.0;
 }
@@ -191,34 +209,11 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                     const glm::vec3* nn = g.normal.row(y + 1).data();
                     const std::uint8_t* sn = g.silhouette.row(y + 1).data();
                     std::uint8_t* dr = down.data() + std::size_t(y) * std::size_t(w);
-                    // As above; cos_merge is positive, so a negative cosine's bits (a
-                    // negative integer) fall below its bits too.
-                    const std::uint8_t* f0 = flat.data();
-                    const std::uint8_t* f1 = flat_next.data();
-                    const std::int32_t merge_limit = std::bit_cast<std::int32_t>(cos_merge);
-                    static_assert(kEdgeThreshold == 128); // the top bit of the byte
-                    const int width = w;                  // a local, as above
-                    for (int x = 0; x < width; ++x) {
-                        const float c = n[x].x * nn[x].x + n[x].y * nn[x].y + n[x].z * nn[x].z;
-                        const int both_silhouette = (sil[x] >> 7) & (sn[x] >> 7);
-                        dr[x] = std::uint8_t(f0[x] & f1[x] & (both_silhouette ^ 1) &
-                                             int(std::bit_cast<std::int32_t>(c) >= merge_limit));
-                    }
+                    link_row(n, nn, sil, sn, flat.data(), flat_next.data(), cos_merge, w, dr);
                 }
-                // Whether each pixel joins its right neighbour: as the vertical links.
-                {
-                    const std::uint8_t* f0 = flat.data();
-                    std::uint8_t* jr = right.data();
-                    const std::int32_t merge_limit = std::bit_cast<std::int32_t>(cos_merge);
-                    const int last = w - 1; // a local, as above
-                    for (int x = 0; x < last; ++x) {
-                        const float c =
-                            n[x].x * n[x + 1].x + n[x].y * n[x + 1].y + n[x].z * n[x + 1].z;
-                        const int both_silhouette = (sil[x] >> 7) & (sil[x + 1] >> 7);
-                        jr[x] = std::uint8_t(f0[x + 1] & (both_silhouette ^ 1) &
-                                             int(std::bit_cast<std::int32_t>(c) >= merge_limit));
-                    }
-                }
+                // Whether each pixel joins its right neighbour (right[w − 1] is never read).
+                link_row(n, n + 1, sil, sil + 1, flat.data(), flat.data() + 1, cos_merge, w - 1,
+                         right.data());
                 auto& row_runs = runs[std::size_t(y)];
                 const double ry = -(y + 0.5 - k.cy) / k.fy;
                 for (int x = 0; x < w;) {

@@ -99,40 +99,36 @@ CapturedLock capture_lock(const LockSpec& spec, const LockSources& sources, int 
 
 namespace {
 
-/// At most three id locks (material, plane, orientation) are tested per pixel.
+/// The id locks (material, plane, orientation) of a row: up to three rows of ids and their
+/// keys. Unused slots repeat the first test, which changes nothing: one kernel serves any count.
 struct IdTests {
-    const std::uint32_t* ids[3];
-    std::uint32_t keys[3];
+    const std::uint32_t* ids[3] = {};
+    std::uint32_t keys[3] = {};
     int count = 0;
     void add(const std::uint32_t* row, std::uint32_t key) noexcept {
         ids[count] = row;
         keys[count] = key;
         ++count;
+        for (int k = count; k < 3; ++k) {
+            ids[k] = ids[0];
+            keys[k] = keys[0];
+        }
     }
 };
 
 // Every id test of a pixel in one pass, as one select (GCC vectorises `c ? v : 0`, not
-// `v * float(c)`), so irregular lock patterns cost the same as regular ones. One pass because
-// a pass per lock reloaded each float the pass before had just stored, and a masked load does
-// not take its value from a pending store: the mask cost as much as the rest of a dab.
-// `Given` is the count of tests; with `Scaled` a pixel that passes keeps the mask so far in
-// `out` (the material's coverage), else it gets 1.
-template <int Given, bool Scaled>
+// `v * float(c)`), so irregular lock patterns cost the same as regular ones. One pass: with a
+// pass per lock, perf put the mask's time on reloading what the pass before had just stored.
+// The differences are OR-ed and compared once: a compare per id, each under the mask of the
+// one before, made GCC load the later ids through masked loads, which cost a 1000-dab stroke
+// 2.5 times its time where the first lock failed. With `Scaled` a pixel that passes keeps the
+// mask so far in `out` (the material's coverage), else it gets 1.
+template <bool Scaled>
 void mask_ids(const IdTests& t, int n, float* out) noexcept {
-    const std::uint32_t* a = t.ids[0];
-    const std::uint32_t* b = t.ids[Given > 1 ? 1 : 0];
-    const std::uint32_t* c = t.ids[Given > 2 ? 2 : 0];
-    const std::uint32_t ka = t.keys[0], kb = t.keys[Given > 1 ? 1 : 0],
-                        kc = t.keys[Given > 2 ? 2 : 0];
-    // The differences are OR-ed and compared once: a compare per id, each under the mask of
-    // the one before, made GCC load the later ids through masked loads, which cost a 1000-dab
-    // stroke 2.5 times its time where the first lock failed.
+    const std::uint32_t *a = t.ids[0], *b = t.ids[1], *c = t.ids[2];
+    const std::uint32_t ka = t.keys[0], kb = t.keys[1], kc = t.keys[2];
     for (int i = 0; i < n; ++i) {
-        std::uint32_t differ = a[i] ^ ka;
-        if constexpr (Given > 1)
-            differ |= b[i] ^ kb;
-        if constexpr (Given > 2)
-            differ |= c[i] ^ kc;
+        const std::uint32_t differ = (a[i] ^ ka) | (b[i] ^ kb) | (c[i] ^ kc);
         const float v = Scaled ? out[i] : 1.0f;
         out[i] = differ == 0 ? v : 0.0f;
     }
@@ -174,31 +170,10 @@ void lock_mask_row(const CapturedLock& lock, const LockSources& s, int y, int x0
         tests.add(s.plane->row(y).data() + x0, lock.plane_key);
     if (lock.orientation_id)
         tests.add(s.orientation->row(y).data() + x0, lock.orientation_key);
-    switch (tests.count * 2 + int(covered)) {
-    case 0:
+    if (tests.count > 0)
+        covered ? mask_ids<true>(tests, n, out) : mask_ids<false>(tests, n, out);
+    else if (!covered)
         std::fill(out, out + n, 1.0f);
-        break;
-    case 1:
-        break;
-    case 2:
-        mask_ids<1, false>(tests, n, out);
-        break;
-    case 3:
-        mask_ids<1, true>(tests, n, out);
-        break;
-    case 4:
-        mask_ids<2, false>(tests, n, out);
-        break;
-    case 5:
-        mask_ids<2, true>(tests, n, out);
-        break;
-    case 6:
-        mask_ids<3, false>(tests, n, out);
-        break;
-    default:
-        mask_ids<3, true>(tests, n, out);
-        break;
-    }
     if (lock.orientation_normal) {
         const glm::vec3* nrm = s.normal->row(y).data() + x0;
         const glm::vec3 k = lock.normal_key;
