@@ -171,8 +171,10 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
         std::tie(g.normal_check.compared, g.normal_check.disagreeing) =
             normal_check_counts(g, Rect::of_size(w, h));
     segment_planes(g, e, st);
-    if (fits_planes(g, st))
+    if (fits_planes(g, st)) {
         fit_planes(g, e, st);
+        g.segmentation.runs.reset(); // the fit rewrote the ids; an update derives in full
+    }
     return g;
 }
 
@@ -205,7 +207,7 @@ void update_geometry(Geometry& g, const EPix& e, Rect region) {
         g.normal_check.compared += c;
         g.normal_check.disagreeing += d;
     }
-    segment_planes(g, e, st);
+    update_planes(g, e, st, changed);
 }
 
 } // namespace capriccio

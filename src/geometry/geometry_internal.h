@@ -42,8 +42,14 @@ void derive_pixels(Geometry& g, const EPix& epix, const Setup& setup, Rect out);
 /// the new id of each entry of `planes`. Per-pixel ids are the caller's.
 std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane> planes);
 
-/// Redoes the plane and orientation segmentation of the whole image from g's per-pixel buffers.
+/// Redoes the plane and orientation segmentation of the whole image from g's per-pixel buffers,
+/// and keeps its runs in `g.segmentation` (when they are not too many).
 void segment_planes(Geometry& g, const EPix& epix, const Setup& setup);
+
+/// Redoes the segmentation after g's per-pixel buffers (and the depth) changed inside `changed`
+/// only: the kept runs are scanned again there, joined over the whole image, and the ids that
+/// change are written. Equals `segment_planes` bit for bit; is it, without kept runs.
+void update_planes(Geometry& g, const EPix& epix, const Setup& setup, Rect changed);
 
 /// Whether the planes are fitted to the depth after the segmentation: for quantised depth,
 /// when the normals come from the depth.

@@ -2,6 +2,11 @@
 // silhouette) are connected; connected regions are found as runs per row joined by union-find;
 // a region whose normals spread is curved and gets no plane; planar regions with the same world
 // plane equation become one plane; planes facing the same way share an orientation.
+//
+// The runs are kept (SegmentationRuns) so that an update redoes only what a change reaches: a
+// run's sums are those of its pieces in blocks of kBlock columns, added in order, so the pieces
+// of the blocks a change does not touch are reused as they are, and the result stays that of a
+// full segmentation bit for bit. The links between rows are kept as bits.
 #include "capriccio/core/parallel_for.h"
 #include "geometry/geometry_internal.h"
 
@@ -9,19 +14,51 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <memory>
 #include <numeric>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
 namespace capriccio::geometry_detail {
-namespace {
 
+/// Sums over the pixels of a run or of a piece of one: normals, depths and camera x (rx·z in
+/// perspective).
+struct RunSums {
+    glm::dvec3 n{0.0};
+    double z = 0, rx = 0;
+};
+
+/// A run's pixels within one block of kBlock columns; `continues`: the run goes on into the next
+/// block (whose first piece starts at this one's end).
+struct RunPiece {
+    int x0 = 0, x1 = 0;
+    bool continues = false;
+    RunSums sums;
+};
+
+/// A maximal run of connected flat pixels of a row, with its sums (camera points in the world).
 struct Run {
     int x0 = 0, x1 = 0;
     glm::dvec3 sum_n{0.0}, sum_p{0.0};
     double sum_z = 0;
 };
+
+struct SegmentationRuns {
+    std::vector<std::vector<RunPiece>> pieces; ///< per row, in x order
+    std::vector<std::vector<Run>> runs;        ///< per row, in x order
+    /// Bit x of row y (in words_per_row words a row): pixel (x, y) is linked to (x, y + 1).
+    std::vector<std::uint64_t> down;
+    std::size_t words_per_row = 0;
+};
+
+namespace {
+
+/// Columns of a block of run pieces: an update rescans the blocks a change reaches.
+constexpr int kBlock = 64;
+/// Runs kept with a geometry at most one piece per this many pixels (a few bytes a pixel).
+constexpr std::size_t kPixelsPerKeptPiece = 32;
 
 struct Region {
     glm::dvec3 sum_n{0.0}, sum_p{0.0};
@@ -51,12 +88,6 @@ std::uint32_t find(std::vector<std::uint32_t>& parent, std::uint32_t i) {
     }
     return i;
 }
-
-/// Sums over the pixels [x0, x1) of a run: normals, depths and camera x (rx·z in perspective).
-struct RunSums {
-    glm::dvec3 n{0.0};
-    double z = 0, rx = 0;
-};
 
 /// In four interleaved partial sums, added up at the end: one sum is a chain of dependent
 /// additions, four pixels' worth of time each.
@@ -103,8 +134,325 @@ void link_row(const glm::vec3* na, const glm::vec3* nb, const std::uint8_t* sil_
     }
 }
 
+/// Stores link bytes (0 or 1) of columns [x0, x1) as bits x0 … x1 − 1 of `row` (link[x − x0]).
+/// Whole words eight bytes at a time: the multiplication gathers the low bit of each byte of a
+/// word into its top byte (the products' bits never overlap, so nothing carries).
+void store_bits(const std::uint8_t* link, int x0, int x1, std::uint64_t* row) noexcept {
+    auto store_one = [&](int x) {
+        const std::uint64_t bit = std::uint64_t(1) << (x & 63);
+        row[x >> 6] = (row[x >> 6] & ~bit) | (link[x - x0] ? bit : 0);
+    };
+    int x = x0;
+    for (; x < x1 && (x & 63) != 0; ++x)
+        store_one(x);
+    for (; x + 64 <= x1; x += 64) {
+        std::uint64_t word = 0;
+        for (int k = 0; k < 8; ++k) {
+            std::uint64_t bytes;
+            std::memcpy(&bytes, link + (x - x0) + 8 * k, 8);
+            word |= ((bytes * 0x0102040810204080ull) >> 56) << (8 * k);
+        }
+        row[x >> 6] = word;
+    }
+    for (; x < x1; ++x)
+        store_one(x);
+}
+
+/// Whether any of bits lo … hi − 1 (lo < hi) of `row` is set.
+bool any_bit(const std::uint64_t* row, int lo, int hi) noexcept {
+    const int first = lo >> 6, last = (hi - 1) >> 6;
+    const std::uint64_t head = ~std::uint64_t(0) << (lo & 63);
+    const std::uint64_t tail = ~std::uint64_t(0) >> (63 - ((hi - 1) & 63));
+    if (first == last)
+        return (row[first] & head & tail) != 0;
+    if (row[first] & head)
+        return true;
+    for (int i = first + 1; i < last; ++i)
+        if (row[i])
+            return true;
+    return (row[last] & tail) != 0;
+}
+
 double rad(double deg) {
     return deg * M_PI / 180.0;
+}
+
+/// One segmentation of a geometry: its thresholds, and the stages that a full segmentation and
+/// an update share.
+class Segmenter {
+public:
+    Segmenter(Geometry& g, const EPix& e, const Setup& st)
+        : m_g(g), m_e(e), m_st(st), m_w(g.width()), m_h(g.height()) {
+        const double noise = st.noise_deg;
+        m_cos_merge = float(std::cos(rad(0.5 + 2.0 * noise)));
+        m_cos_planar = std::cos(rad(2.0 + noise));
+        m_cos_plane = std::cos(rad(kPlaneAngleToleranceDeg + noise));
+        m_curve_per_px = float(std::tan(rad(0.1 + noise)));
+        m_footprint_scale = 2.0f / (st.fx + st.fy);
+        const auto& k = g.camera.intrinsics();
+        m_rx.resize(std::size_t(m_w));
+        for (int x = 0; x < m_w; ++x)
+            m_rx[std::size_t(x)] = (x + 0.5 - k.cx) / k.fx;
+    }
+
+    /// out[x − x0] = whether pixel (x, y) may lie on a plane: a surface whose normal turns by
+    /// little per pixel. Comparisons of the bits (integers order non-negative floats alike)
+    /// joined by &: float comparisons and short-circuit tests keep the loop from vectorising.
+    /// The background's 0 · inf curvature is NaN, whose bits exceed any limit's.
+    void flat_span(int y, int x0, int x1, std::uint8_t* out) const {
+        const glm::vec3* n = m_g.normal.row(y).data();
+        const float* kappa = m_g.curvature.row(y).data();
+        const float* d = m_e.depth.row(y).data();
+        const std::int32_t half = std::bit_cast<std::int32_t>(0.5f);
+        const std::int32_t curve_limit = std::bit_cast<std::int32_t>(m_curve_per_px);
+        const float footprint_scale = m_footprint_scale;
+        // The projection is a template parameter: a select with a multiplication in one arm is
+        // a branch too.
+        auto flat_row = [&]<bool Persp>() {
+            for (int x = x0; x < x1; ++x) {
+                const float fp = Persp ? d[x] * footprint_scale : footprint_scale;
+                const float n2 = n[x].x * n[x].x + n[x].y * n[x].y + n[x].z * n[x].z;
+                const float bend = std::abs(kappa[x]) * fp;
+                out[x - x0] = std::uint8_t((std::bit_cast<std::int32_t>(n2) > half) &
+                                           (std::bit_cast<std::int32_t>(bend) < curve_limit));
+            }
+        };
+        m_st.perspective ? flat_row.template operator()<true>()
+                         : flat_row.template operator()<false>();
+    }
+
+    /// The links of row y to row y + 1 over columns [x0, x1), stored as bits; `flat` and
+    /// `flat_below` are the two rows' flat spans from x0, `link` room for x1 − x0 bytes.
+    void store_down(SegmentationRuns& s, int y, int x0, int x1, const std::uint8_t* flat,
+                    const std::uint8_t* flat_below, std::uint8_t* link) const {
+        link_row(m_g.normal.row(y).data() + x0, m_g.normal.row(y + 1).data() + x0,
+                 m_g.silhouette.row(y).data() + x0, m_g.silhouette.row(y + 1).data() + x0, flat,
+                 flat_below, m_cos_merge, x1 - x0, link);
+        store_bits(link, x0, x1, s.down.data() + std::size_t(y) * s.words_per_row);
+    }
+
+    /// Appends the pieces of row y's blocks from column b0 (a block's start) to b1 (a block's
+    /// end, or the width). `flat` is the row's flat span from b0 up to column b1 (the links of
+    /// the last column read the next one's); `right` room for b1 − b0 bytes.
+    void scan_pieces(int y, int b0, int b1, const std::uint8_t* flat, std::uint8_t* right,
+                     std::vector<RunPiece>& out) const {
+        const glm::vec3* n = m_g.normal.row(y).data();
+        const std::uint8_t* sil = m_g.silhouette.row(y).data();
+        const float* d = m_e.depth.row(y).data();
+        // Whether each pixel joins its right neighbour (never read for the image's last one).
+        link_row(n + b0, n + b0 + 1, sil + b0, sil + b0 + 1, flat, flat + 1, m_cos_merge,
+                 std::min(b1, m_w - 1) - b0, right);
+        for (int b = b0; b < b1; b += kBlock) {
+            const int end = std::min(b + kBlock, m_w);
+            for (int x = b; x < end;) {
+                if (!flat[x - b0]) {
+                    ++x;
+                    continue;
+                }
+                RunPiece p;
+                p.x0 = x;
+                while (x + 1 < end && right[x - b0])
+                    ++x;
+                p.continues = x + 1 == end && end < m_w && right[x - b0];
+                p.x1 = ++x;
+                p.sums = m_st.perspective ? run_sums<true>(n, d, m_rx.data(), p.x0, p.x1)
+                                          : run_sums<false>(n, d, m_rx.data(), p.x0, p.x1);
+                out.push_back(p);
+            }
+        }
+    }
+
+    /// The runs of row y: its pieces joined where they continue, their sums added in order.
+    void assemble_runs(int y, const std::vector<RunPiece>& pieces, std::vector<Run>& runs) const {
+        const auto& k = m_g.camera.intrinsics();
+        const auto& c2w = m_g.camera.camera_to_world();
+        const double ry = -(y + 0.5 - k.cy) / k.fy;
+        runs.clear();
+        for (std::size_t i = 0; i < pieces.size();) {
+            Run r;
+            r.x0 = pieces[i].x0;
+            RunSums t = pieces[i].sums;
+            while (pieces[i].continues && i + 1 < pieces.size()) {
+                ++i;
+                t.n += pieces[i].sums.n;
+                t.z += pieces[i].sums.z;
+                t.rx += pieces[i].sums.rx;
+            }
+            r.x1 = pieces[i].x1;
+            ++i;
+            // The camera points' sum, moved to the world once per run (the transform is
+            // affine): Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
+            r.sum_n = t.n;
+            r.sum_z = t.z;
+            const double count = double(r.x1 - r.x0);
+            const glm::dvec3 pc(t.rx, ry * (m_st.perspective ? t.z : count), t.z);
+            r.sum_p = glm::dvec3(c2w * glm::dvec4(pc, count));
+            runs.push_back(r);
+        }
+    }
+
+    /// Joins the runs into connected regions, the planar regions into planes, and writes the
+    /// ids: of every pixel, or (with `changed`, the pixels whose buffers changed) only those
+    /// whose id changes.
+    void label(const SegmentationRuns& s, const Rect* changed);
+
+private:
+    /// Writes the ids of row y's runs, inside `changed` and wherever a run's plane or
+    /// orientation is another than the one its pixels hold.
+    void relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
+                     Rect changed);
+
+    Geometry& m_g;
+    const EPix& m_e;
+    const Setup& m_st;
+    int m_w, m_h;
+    float m_cos_merge = 1, m_curve_per_px = 0, m_footprint_scale = 1;
+    double m_cos_planar = 1, m_cos_plane = 1;
+    std::vector<double> m_rx; ///< the camera ray's x per column, as camera_point computes it
+};
+
+void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
+    const int h = m_h;
+    const auto& runs = s.runs;
+    // Union-find over runs; the root of a region is its first run in raster order.
+    std::vector<std::uint32_t> first(std::size_t(h) + 1, 0);
+    for (int y = 0; y < h; ++y)
+        first[std::size_t(y) + 1] =
+            first[std::size_t(y)] + std::uint32_t(runs[std::size_t(y)].size());
+    const std::uint32_t run_count = first[std::size_t(h)];
+    std::vector<std::uint32_t> parent(run_count);
+    std::iota(parent.begin(), parent.end(), 0u);
+    for (int y = 0; y + 1 < h; ++y) {
+        const auto& a = runs[std::size_t(y)];
+        const auto& b = runs[std::size_t(y) + 1];
+        const std::uint64_t* down = s.down.data() + std::size_t(y) * s.words_per_row;
+        std::size_t i = 0, j = 0;
+        while (i < a.size() && j < b.size()) {
+            const int lo = std::max(a[i].x0, b[j].x0), hi = std::min(a[i].x1, b[j].x1);
+            if (lo < hi && any_bit(down, lo, hi)) {
+                std::uint32_t ra = find(parent, first[std::size_t(y)] + std::uint32_t(i));
+                std::uint32_t rb = find(parent, first[std::size_t(y) + 1] + std::uint32_t(j));
+                if (ra != rb)
+                    parent[std::max(ra, rb)] = std::min(ra, rb);
+            }
+            if (a[i].x1 <= b[j].x1)
+                ++i;
+            else
+                ++j;
+        }
+    }
+    std::vector<std::uint32_t> region_of(run_count);
+    std::vector<Region> regions;
+    for (int y = 0; y < h; ++y)
+        for (std::size_t i = 0; i < runs[std::size_t(y)].size(); ++i) {
+            const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
+            const std::uint32_t root = find(parent, r);
+            if (root == r) {
+                region_of[r] = std::uint32_t(regions.size());
+                regions.emplace_back();
+            } else {
+                region_of[r] = region_of[root];
+            }
+            regions[region_of[r]].add(runs[std::size_t(y)][i], y);
+        }
+
+    // Planar regions, largest first, become planes or join the plane they lie in.
+    std::vector<std::uint32_t> order;
+    for (std::uint32_t i = 0; i < regions.size(); ++i) {
+        const Region& r = regions[i];
+        if (glm::length(r.sum_n) >= m_cos_planar * double(r.pixels))
+            order.push_back(i);
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return regions[a].pixels > regions[b].pixels;
+    });
+    struct Seed {
+        glm::dvec3 normal;
+        double distance;
+        Region total;
+    };
+    std::vector<Seed> seeds;
+    std::vector<std::uint32_t> seed_of_region(regions.size(), 0); // 0 = none, else seed + 1
+    for (std::uint32_t i : order) {
+        const Region& r = regions[i];
+        const glm::dvec3 m = glm::normalize(r.sum_n);
+        const double n = double(r.pixels);
+        const double dist = glm::dot(m, r.sum_p) / n;
+        const double z = r.sum_z / n;
+        const double footprint = (m_st.perspective ? z : 1.0) * m_footprint_scale;
+        const double tol = footprint + 3.0 * m_g.options.depth_quantum;
+        std::uint32_t found = 0;
+        for (std::size_t k = 0; k < seeds.size() && found == 0; ++k)
+            if (glm::dot(m, seeds[k].normal) >= m_cos_plane &&
+                std::abs(dist - seeds[k].distance) <= tol)
+                found = std::uint32_t(k + 1);
+        if (found == 0 && r.pixels >= kMinPlanePixels) {
+            seeds.push_back({m, dist, {}});
+            found = std::uint32_t(seeds.size());
+        }
+        if (found != 0) {
+            seeds[found - 1].total.add(r);
+            seed_of_region[i] = found;
+        }
+    }
+
+    std::vector<GeometryPlane> found_planes(seeds.size());
+    for (std::size_t k = 0; k < seeds.size(); ++k) {
+        const Region& t = seeds[k].total;
+        GeometryPlane& p = found_planes[k];
+        p.normal = glm::normalize(t.sum_n);
+        p.distance = glm::dot(p.normal, t.sum_p) / double(t.pixels);
+        p.pixels = t.pixels;
+        p.bounds = t.bounds;
+    }
+    const std::vector<std::uint32_t> plane_of_seed = number_planes(m_g, std::move(found_planes));
+
+    // Per-pixel ids, in parallel.
+    std::vector<std::uint32_t> plane_of_run(run_count);
+    for (std::uint32_t r = 0; r < run_count; ++r) {
+        const std::uint32_t seed = seed_of_region[region_of[r]];
+        plane_of_run[r] = seed ? plane_of_seed[seed - 1] : 0;
+    }
+    parallel_for(
+        0, h,
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const std::uint32_t* plane = plane_of_run.data() + first[std::size_t(y)];
+                relabel_row(y, runs[std::size_t(y)], plane,
+                            changed ? *changed : Rect::of_size(m_w, m_h));
+            }
+        },
+        m_g.options.threads);
+}
+
+void Segmenter::relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
+                            Rect changed) {
+    std::uint32_t* ids = m_g.plane_id.row(y).data();
+    std::uint16_t* orient = m_g.orientation_id.row(y).data();
+    // Inside the change every pixel is written; outside it only flat pixels have ids, and the
+    // part of a run on either side of the change was one run before (the links there are as
+    // they were), all of whose pixels hold one id.
+    const bool in_change = y >= changed.y0 && y < changed.y1;
+    const int c0 = in_change ? changed.x0 : 0, c1 = in_change ? changed.x1 : 0;
+    std::fill(ids + c0, ids + c1, 0u);
+    std::fill(orient + c0, orient + c1, std::uint16_t(0));
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const std::uint32_t p = plane_of_run[i];
+        const std::uint16_t o = m_g.planes[p].orientation;
+        auto write = [&](int x0, int x1) {
+            std::fill(ids + x0, ids + x1, p);
+            std::fill(orient + x0, orient + x1, o);
+        };
+        auto write_if_changed = [&](int x0, int x1) {
+            if (x0 < x1 && (ids[x0] != p || orient[x0] != o))
+                write(x0, x1);
+        };
+        const Run& r = runs[i];
+        write_if_changed(r.x0, std::min(r.x1, c0));
+        write_if_changed(std::max(r.x0, c1), r.x1);
+        if (std::max(r.x0, c0) < std::min(r.x1, c1))
+            write(std::max(r.x0, c0), std::min(r.x1, c1));
+    }
 }
 
 } // namespace
@@ -141,228 +489,97 @@ std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane>
 
 void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
     const int w = g.width(), h = g.height();
-    const int threads = g.options.threads;
-    const double noise = st.noise_deg;
-    const float cos_merge = float(std::cos(rad(0.5 + 2.0 * noise)));
-    const double cos_planar = std::cos(rad(2.0 + noise));
-    const double cos_plane = std::cos(rad(kPlaneAngleToleranceDeg + noise));
-    // A pixel whose normal turns by more than this per pixel is on a curved surface.
-    const float curve_per_px = float(std::tan(rad(0.1 + noise)));
-    const float footprint_scale = 2.0f / (st.fx + st.fy);
-    const auto& c2w = g.camera.camera_to_world();
-    const auto& k = g.camera.intrinsics();
-
-    // The camera ray's x per column, as camera_point computes it.
-    std::vector<double> rx_of(static_cast<std::size_t>(w));
-    for (int x = 0; x < w; ++x)
-        rx_of[std::size_t(x)] = (x + 0.5 - k.cx) / k.fx;
-
-    // Runs per row and the vertical connections, in parallel.
-    std::vector<std::vector<Run>> runs(static_cast<std::size_t>(h));
-    // Reused between calls: a fresh buffer of the image's size costs page faults.
-    // (A local reference, so that the workers of parallel_for see this thread's buffer.)
-    static thread_local std::vector<std::uint8_t> down_storage;
-    std::vector<std::uint8_t>& down = down_storage;
-    down.resize(std::size_t(w) * std::size_t(h)); // rows 0 … h − 2 are all written below
+    Segmenter seg(g, e, st);
+    auto s = std::make_shared<SegmentationRuns>();
+    s->pieces.resize(std::size_t(h));
+    s->runs.resize(std::size_t(h));
+    s->words_per_row = (std::size_t(w) + 63) / 64;
+    s->down.assign(s->words_per_row * std::size_t(h), 0); // the last row's stay 0
     parallel_for(
         0, h,
         [&](int y0, int y1) {
-            std::vector<std::uint8_t> flat(static_cast<std::size_t>(w)),
-                flat_next(static_cast<std::size_t>(w)), right(static_cast<std::size_t>(w), 0);
-            auto flat_of = [&](int y, std::vector<std::uint8_t>& out) {
-                const glm::vec3* n = g.normal.row(y).data();
-                const float* kappa = g.curvature.row(y).data();
-                const float* d = e.depth.row(y).data();
-                // Comparisons of the bits (integers order non-negative floats alike) joined by
-                // &: float comparisons and short-circuit tests keep the loop from vectorising.
-                // The background's 0 · inf curvature is NaN, whose bits exceed any limit's.
-                const bool persp = st.perspective;
-                const std::int32_t half = std::bit_cast<std::int32_t>(0.5f);
-                const std::int32_t curve_limit = std::bit_cast<std::int32_t>(curve_per_px);
-                std::uint8_t* o = out.data();
-                // The projection is a template parameter: a select with a multiplication in
-                // one arm is a branch too.
-                // (The width is a local: a byte store could, for all the compiler knows,
-                // change a captured one.)
-                auto flat_row = [&, w]<bool Persp>() {
-                    for (int x = 0; x < w; ++x) {
-                        const float fp = Persp ? d[x] * footprint_scale : footprint_scale;
-                        const float n2 = n[x].x * n[x].x + n[x].y * n[x].y + n[x].z * n[x].z;
-                        const float bend = std::abs(kappa[x]) * fp;
-                        o[x] = std::uint8_t((std::bit_cast<std::int32_t>(n2) > half) &
-                                            (std::bit_cast<std::int32_t>(bend) < curve_limit));
-                    }
-                };
-                persp ? flat_row.template operator()<true>()
-                      : flat_row.template operator()<false>();
-            };
+            const std::size_t width = std::size_t(w);
+            std::vector<std::uint8_t> flat(width), flat_next(width), link(width);
             if (y0 < y1)
-                flat_of(y0, flat);
+                seg.flat_span(y0, 0, w, flat.data());
             for (int y = y0; y < y1; ++y) {
-                const glm::vec3* n = g.normal.row(y).data();
-                const std::uint8_t* sil = g.silhouette.row(y).data();
-                const float* d = e.depth.row(y).data();
                 if (y > y0)
                     flat.swap(flat_next); // flat_next holds row y, computed for row y − 1
                 if (y + 1 < h) {
-                    flat_of(y + 1, flat_next);
-                    const glm::vec3* nn = g.normal.row(y + 1).data();
-                    const std::uint8_t* sn = g.silhouette.row(y + 1).data();
-                    std::uint8_t* dr = down.data() + std::size_t(y) * std::size_t(w);
-                    link_row(n, nn, sil, sn, flat.data(), flat_next.data(), cos_merge, w, dr);
+                    seg.flat_span(y + 1, 0, w, flat_next.data());
+                    seg.store_down(*s, y, 0, w, flat.data(), flat_next.data(), link.data());
                 }
-                // Whether each pixel joins its right neighbour (right[w − 1] is never read).
-                link_row(n, n + 1, sil, sil + 1, flat.data(), flat.data() + 1, cos_merge, w - 1,
-                         right.data());
-                auto& row_runs = runs[std::size_t(y)];
-                const double ry = -(y + 0.5 - k.cy) / k.fy;
-                for (int x = 0; x < w;) {
-                    if (!flat[std::size_t(x)]) {
-                        ++x;
-                        continue;
-                    }
-                    Run r;
-                    r.x0 = x;
-                    while (x + 1 < w && right[std::size_t(x)])
-                        ++x;
-                    r.x1 = ++x;
-                    // The camera points' sum, moved to the world once per run (the transform
-                    // is affine): Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
-                    const RunSums t = st.perspective
-                                          ? run_sums<true>(n, d, rx_of.data(), r.x0, r.x1)
-                                          : run_sums<false>(n, d, rx_of.data(), r.x0, r.x1);
-                    r.sum_n = t.n;
-                    r.sum_z = t.z;
-                    const double count = double(r.x1 - r.x0);
-                    const glm::dvec3 pc(t.rx, ry * (st.perspective ? r.sum_z : count), r.sum_z);
-                    r.sum_p = glm::dvec3(c2w * glm::dvec4(pc, count));
-                    row_runs.push_back(r);
-                }
+                auto& pieces = s->pieces[std::size_t(y)];
+                seg.scan_pieces(y, 0, w, flat.data(), link.data(), pieces);
+                seg.assemble_runs(y, pieces, s->runs[std::size_t(y)]);
             }
         },
-        threads);
+        g.options.threads);
+    seg.label(*s, nullptr);
+    std::size_t pieces = 0;
+    for (const auto& row : s->pieces)
+        pieces += row.size();
+    if (pieces <= std::size_t(w) * std::size_t(h) / kPixelsPerKeptPiece)
+        g.segmentation.runs = std::move(s);
+    else
+        g.segmentation.runs.reset();
+}
 
-    // Union-find over runs; the root of a region is its first run in raster order.
-    std::vector<std::uint32_t> first(std::size_t(h) + 1, 0);
-    for (int y = 0; y < h; ++y)
-        first[std::size_t(y) + 1] =
-            first[std::size_t(y)] + std::uint32_t(runs[std::size_t(y)].size());
-    const std::uint32_t run_count = first[std::size_t(h)];
-    std::vector<std::uint32_t> parent(run_count);
-    std::iota(parent.begin(), parent.end(), 0u);
-    for (int y = 0; y + 1 < h; ++y) {
-        const auto& a = runs[std::size_t(y)];
-        const auto& b = runs[std::size_t(y) + 1];
-        const std::uint8_t* dr = down.data() + std::size_t(y) * std::size_t(w);
-        std::size_t i = 0, j = 0;
-        while (i < a.size() && j < b.size()) {
-            const int lo = std::max(a[i].x0, b[j].x0), hi = std::min(a[i].x1, b[j].x1);
-            bool linked = false;
-            for (int x = lo; x < hi && !linked; ++x)
-                linked = dr[x] != 0;
-            if (linked) {
-                std::uint32_t ra = find(parent, first[std::size_t(y)] + std::uint32_t(i));
-                std::uint32_t rb = find(parent, first[std::size_t(y) + 1] + std::uint32_t(j));
-                if (ra != rb)
-                    parent[std::max(ra, rb)] = std::min(ra, rb);
-            }
-            if (a[i].x1 <= b[j].x1)
-                ++i;
-            else
-                ++j;
-        }
+void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
+    const int w = g.width(), h = g.height();
+    changed = changed.intersected(Rect::of_size(w, h));
+    if (changed.empty())
+        return;
+    auto& kept = g.segmentation.runs;
+    // A change over much of the image is as quick to segment again in full.
+    if (!kept || std::size_t(changed.width()) * std::size_t(changed.height()) * 4 >
+                     std::size_t(w) * std::size_t(h)) {
+        segment_planes(g, e, st);
+        return;
     }
-    std::vector<std::uint32_t> region_of(run_count);
-    std::vector<Region> regions;
-    for (int y = 0; y < h; ++y)
-        for (std::size_t i = 0; i < runs[std::size_t(y)].size(); ++i) {
-            const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
-            const std::uint32_t root = find(parent, r);
-            if (root == r) {
-                region_of[r] = std::uint32_t(regions.size());
-                regions.emplace_back();
-            } else {
-                region_of[r] = region_of[root];
-            }
-            regions[region_of[r]].add(runs[std::size_t(y)][i], y);
-        }
-
-    // Planar regions, largest first, become planes or join the plane they lie in.
-    std::vector<std::uint32_t> order;
-    for (std::uint32_t i = 0; i < regions.size(); ++i) {
-        const Region& r = regions[i];
-        if (glm::length(r.sum_n) >= cos_planar * double(r.pixels))
-            order.push_back(i);
-    }
-    std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-        return regions[a].pixels > regions[b].pixels;
-    });
-    struct Seed {
-        glm::dvec3 normal;
-        double distance;
-        Region total;
-    };
-    std::vector<Seed> seeds;
-    std::vector<std::uint32_t> seed_of_region(regions.size(), 0); // 0 = none, else seed + 1
-    for (std::uint32_t i : order) {
-        const Region& r = regions[i];
-        const glm::dvec3 m = glm::normalize(r.sum_n);
-        const double n = double(r.pixels);
-        const double dist = glm::dot(m, r.sum_p) / n;
-        const double z = r.sum_z / n;
-        const double footprint = (st.perspective ? z : 1.0) * footprint_scale;
-        const double tol = footprint + 3.0 * g.options.depth_quantum;
-        std::uint32_t found = 0;
-        for (std::size_t s = 0; s < seeds.size() && found == 0; ++s)
-            if (glm::dot(m, seeds[s].normal) >= cos_plane &&
-                std::abs(dist - seeds[s].distance) <= tol)
-                found = std::uint32_t(s + 1);
-        if (found == 0 && r.pixels >= kMinPlanePixels) {
-            seeds.push_back({m, dist, {}});
-            found = std::uint32_t(seeds.size());
-        }
-        if (found != 0) {
-            seeds[found - 1].total.add(r);
-            seed_of_region[i] = found;
-        }
-    }
-
-    std::vector<GeometryPlane> found_planes(seeds.size());
-    for (std::size_t s = 0; s < seeds.size(); ++s) {
-        const Region& t = seeds[s].total;
-        GeometryPlane& p = found_planes[s];
-        p.normal = glm::normalize(t.sum_n);
-        p.distance = glm::dot(p.normal, t.sum_p) / double(t.pixels);
-        p.pixels = t.pixels;
-        p.bounds = t.bounds;
-    }
-    const std::vector<std::uint32_t> plane_of_seed = number_planes(g, std::move(found_planes));
-
-    // Per-pixel ids, in parallel.
-    std::vector<std::uint32_t> plane_of_region(regions.size(), 0);
-    for (std::size_t i = 0; i < regions.size(); ++i)
-        plane_of_region[i] = seed_of_region[i] ? plane_of_seed[seed_of_region[i] - 1] : 0;
+    if (kept.use_count() > 1) // shared with a copy of the geometry, which keeps its own
+        kept = std::make_shared<SegmentationRuns>(*kept);
+    SegmentationRuns& s = *kept;
+    Segmenter seg(g, e, st);
+    // The blocks whose pieces read a changed pixel: block b's read columns b … b + kBlock.
+    const int b0 = changed.x0 == 0 ? 0 : (changed.x0 - 1) / kBlock * kBlock;
+    const int b1 = std::min(w, ((changed.x1 - 1) / kBlock + 1) * kBlock);
+    const int f1 = std::min(w, b1 + 1); // flat is read one column past the blocks
+    const int fw = f1 - b0;
+    // Flat over the changed rows and the one above and below, whose links to them changed.
+    const int ya = std::max(0, changed.y0 - 1), yb = std::min(h, changed.y1 + 1);
+    std::vector<std::uint8_t> flat(std::size_t(fw) * std::size_t(yb - ya));
+    auto flat_row = [&](int y) { return flat.data() + std::size_t(y - ya) * std::size_t(fw); };
     parallel_for(
-        0, h,
+        ya, yb,
         [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                seg.flat_span(y, b0, f1, flat_row(y));
+        },
+        g.options.threads);
+    parallel_for(
+        ya, yb,
+        [&](int y0, int y1) {
+            std::vector<std::uint8_t> link(static_cast<std::size_t>(fw));
+            std::vector<RunPiece> fresh;
             for (int y = y0; y < y1; ++y) {
-                auto ids = g.plane_id.row(y);
-                auto orient = g.orientation_id.row(y);
-                std::fill(ids.begin(), ids.end(), 0u);
-                std::fill(orient.begin(), orient.end(), std::uint16_t(0));
-                const auto& row_runs = runs[std::size_t(y)];
-                for (std::size_t i = 0; i < row_runs.size(); ++i) {
-                    const std::uint32_t p =
-                        plane_of_region[region_of[first[std::size_t(y)] + std::uint32_t(i)]];
-                    const std::uint16_t o = g.planes[p].orientation;
-                    for (int x = row_runs[i].x0; x < row_runs[i].x1; ++x) {
-                        ids[std::size_t(x)] = p;
-                        orient[std::size_t(x)] = o;
-                    }
-                }
+                if (y + 1 < yb)
+                    seg.store_down(s, y, b0, b1, flat_row(y), flat_row(y + 1), link.data());
+                if (y < changed.y0 || y >= changed.y1)
+                    continue;
+                fresh.clear();
+                seg.scan_pieces(y, b0, b1, flat_row(y), link.data(), fresh);
+                auto& pieces = s.pieces[std::size_t(y)];
+                auto by_start = [](const RunPiece& p, int x) { return p.x0 < x; };
+                const auto lo = std::lower_bound(pieces.begin(), pieces.end(), b0, by_start);
+                const auto hi = std::lower_bound(lo, pieces.end(), b1, by_start);
+                const auto at = pieces.erase(lo, hi);
+                pieces.insert(at, fresh.begin(), fresh.end());
+                seg.assemble_runs(y, pieces, s.runs[std::size_t(y)]);
             }
         },
-        threads);
+        g.options.threads);
+    seg.label(s, &changed);
 }
 
 } // namespace capriccio::geometry_detail

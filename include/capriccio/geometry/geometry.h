@@ -3,6 +3,7 @@
 /// strengths, derived once from an EPix and updated locally after a change.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -13,6 +14,10 @@
 #include "capriccio/core/rect.h"
 
 namespace capriccio {
+
+namespace geometry_detail {
+struct SegmentationRuns;
+}
 
 /// Where the normals of a Geometry come from.
 enum class NormalSource {
@@ -83,6 +88,16 @@ inline constexpr std::uint8_t kEdgeThreshold = 128;
 /// a plane fitted to quantised depth that keeps fewer pixels than this is dropped.
 inline constexpr std::size_t kMinPlanePixels = 16;
 
+/// What the plane segmentation keeps so that `update_geometry` redoes it only around a change:
+/// each row's runs of connected flat pixels and the links between rows (segment_planes.cpp).
+/// Derived state, not part of the geometry's value: any two compare equal. Copies share it until
+/// one of them is updated. Empty when the runs would be too many to keep (noise), or when the
+/// planes are fitted to quantised depth; an update then segments the whole image again.
+struct SegmentationMemo {
+    std::shared_ptr<geometry_detail::SegmentationRuns> runs;
+    bool operator==(const SegmentationMemo&) const noexcept { return true; }
+};
+
 /// The derived buffers of one EPix, all of its size. Background (no surface: depth +inf, NaN or
 /// not positive) has normal (0,0,0), curvature 0, plane id 0, orientation id 0 and no edges.
 /// Positions are not stored: `camera_position` / `world_position` (positions.h) compute them
@@ -117,6 +132,7 @@ struct Geometry {
     NormalCheck normal_check;
     /// 1 where the imported normal disagrees with the depth (only when `normal_check.imported`).
     Plane<std::uint8_t> normal_disagrees;
+    SegmentationMemo segmentation;
 
     int width() const noexcept { return normal.width(); }
     int height() const noexcept { return normal.height(); }
@@ -129,8 +145,9 @@ Geometry derive_geometry(const EPix& epix, const GeometryOptions& options = {});
 
 /// Re-derives `geometry` after `epix` changed inside `region` (its depth, materials or normals),
 /// with the options it was derived with. The result equals `derive_geometry(epix,
-/// geometry.options)` bit for bit. Per-pixel buffers are recomputed only near `region`; the plane
-/// and orientation segmentation is redone from them for the whole image. Quantised depth whose
+/// geometry.options)` bit for bit. Per-pixel buffers are recomputed only near `region`, and so are
+/// the segmentation's runs; the runs are then joined into planes over the whole image (cheap per
+/// run), and only the ids that change are written. Quantised depth whose
 /// normals come from the depth is derived again in full: its planes are fitted to the depth of
 /// the whole image, and their normals replace the per-pixel ones.
 void update_geometry(Geometry& geometry, const EPix& epix, Rect region);
