@@ -8,6 +8,7 @@
 // of the blocks a change does not touch are reused as they are, and the result stays that of a
 // full segmentation bit for bit. The links between rows are kept as bits.
 #include "capriccio/core/parallel_for.h"
+#include "core/simd_clones.h"
 #include "geometry/geometry_internal.h"
 
 #include <algorithm>
@@ -45,9 +46,16 @@ struct Run {
     double sum_z = 0;
 };
 
+/// Runs i of a row and j of the next row are connected: some pixel of one is linked to the
+/// pixel below or above it in the other.
+struct RunLink {
+    std::uint32_t i = 0, j = 0;
+};
+
 struct SegmentationRuns {
     std::vector<std::vector<RunPiece>> pieces; ///< per row, in x order
     std::vector<std::vector<Run>> runs;        ///< per row, in x order
+    std::vector<std::vector<RunLink>> links;   ///< per row, to the next row's runs
     /// Bit x of row y (in words_per_row words a row): pixel (x, y) is linked to (x, y + 1).
     std::vector<std::uint64_t> down;
     std::size_t words_per_row = 0;
@@ -120,10 +128,13 @@ RunSums run_sums(const glm::vec3* n, const float* d, const double* rx, int x0, i
 /// on a silhouette, normals within the merge angle. For the vertical links b is the next row,
 /// for the horizontal ones it is the same row one pixel on. Comparisons of the bits joined by &
 /// (float comparisons and short-circuit tests keep the loop from vectorising); cos_merge is
-/// positive, so a negative cosine's bits (a negative integer) fall below its bits too.
-void link_row(const glm::vec3* na, const glm::vec3* nb, const std::uint8_t* sil_a,
-              const std::uint8_t* sil_b, const std::uint8_t* flat_a, const std::uint8_t* flat_b,
-              float cos_merge, int count, std::uint8_t* __restrict link) noexcept {
+/// positive, so a negative cosine's bits (a negative integer) fall below its bits too. The
+/// baseline copy stays scalar (GCC 12 finds no vector type for the normals' strided loads).
+CAPRICCIO_SIMD_CLONES_NOINLINE void link_row(const glm::vec3* na, const glm::vec3* nb,
+                                             const std::uint8_t* sil_a, const std::uint8_t* sil_b,
+                                             const std::uint8_t* flat_a, const std::uint8_t* flat_b,
+                                             float cos_merge, int count,
+                                             std::uint8_t* __restrict link) noexcept {
     const std::int32_t merge_limit = std::bit_cast<std::int32_t>(cos_merge);
     static_assert(kEdgeThreshold == 128); // the top bit of the byte
     for (int x = 0; x < count; ++x) {
@@ -131,6 +142,26 @@ void link_row(const glm::vec3* na, const glm::vec3* nb, const std::uint8_t* sil_
         const int both_silhouette = (sil_a[x] >> 7) & (sil_b[x] >> 7);
         link[x] = std::uint8_t(flat_a[x] & flat_b[x] & (both_silhouette ^ 1) &
                                int(std::bit_cast<std::int32_t>(c) >= merge_limit));
+    }
+}
+
+/// out[x] = whether pixel x of a row may lie on a plane: a surface whose normal turns by
+/// little per pixel. Comparisons of the bits (integers order non-negative floats alike) joined
+/// by &: float comparisons and short-circuit tests keep the loop from vectorising. The
+/// background's 0 · inf curvature is NaN, whose bits exceed any limit's. The projection is a
+/// template parameter: a select with a multiplication in one arm is a branch too.
+template <bool Persp>
+CAPRICCIO_SIMD_CLONES_NOINLINE void flat_row(const glm::vec3* n, const float* kappa, const float* d,
+                                             float footprint_scale, float curve_per_px, int count,
+                                             std::uint8_t* __restrict out) noexcept {
+    const std::int32_t half = std::bit_cast<std::int32_t>(0.5f);
+    const std::int32_t curve_limit = std::bit_cast<std::int32_t>(curve_per_px);
+    for (int x = 0; x < count; ++x) {
+        const float fp = Persp ? d[x] * footprint_scale : footprint_scale;
+        const float n2 = n[x].x * n[x].x + n[x].y * n[x].y + n[x].z * n[x].z;
+        const float bend = std::abs(kappa[x]) * fp;
+        out[x] = std::uint8_t((std::bit_cast<std::int32_t>(n2) > half) &
+                              (std::bit_cast<std::int32_t>(bend) < curve_limit));
     }
 }
 
@@ -173,9 +204,33 @@ bool any_bit(const std::uint64_t* row, int lo, int hi) noexcept {
     return (row[last] & tail) != 0;
 }
 
+/// The links of row y's runs to row y + 1's: the pairs that overlap where a down bit is set.
+void link_runs(const SegmentationRuns& s, int y, std::vector<RunLink>& out) {
+    const auto& a = s.runs[std::size_t(y)];
+    const auto& b = s.runs[std::size_t(y) + 1];
+    const std::uint64_t* down = s.down.data() + std::size_t(y) * s.words_per_row;
+    out.clear();
+    std::size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+        const int lo = std::max(a[i].x0, b[j].x0), hi = std::min(a[i].x1, b[j].x1);
+        if (lo < hi && any_bit(down, lo, hi))
+            out.push_back({std::uint32_t(i), std::uint32_t(j)});
+        if (a[i].x1 <= b[j].x1)
+            ++i;
+        else
+            ++j;
+    }
+}
+
 double rad(double deg) {
     return deg * M_PI / 180.0;
 }
+
+/// The label stage's buffers, of the runs' and regions' counts.
+struct LabelScratch {
+    std::vector<std::uint32_t> first, parent, region_of, order, seed_of_region, plane_of_run;
+    std::vector<Region> regions;
+};
 
 /// One segmentation of a geometry: its thresholds, and the stages that a full segmentation and
 /// an update share.
@@ -195,30 +250,14 @@ public:
             m_rx[std::size_t(x)] = (x + 0.5 - k.cx) / k.fx;
     }
 
-    /// out[x − x0] = whether pixel (x, y) may lie on a plane: a surface whose normal turns by
-    /// little per pixel. Comparisons of the bits (integers order non-negative floats alike)
-    /// joined by &: float comparisons and short-circuit tests keep the loop from vectorising.
-    /// The background's 0 · inf curvature is NaN, whose bits exceed any limit's.
+    /// out[x − x0] = whether pixel (x, y) may lie on a plane (flat_row), for x in [x0, x1).
     void flat_span(int y, int x0, int x1, std::uint8_t* out) const {
-        const glm::vec3* n = m_g.normal.row(y).data();
-        const float* kappa = m_g.curvature.row(y).data();
-        const float* d = m_e.depth.row(y).data();
-        const std::int32_t half = std::bit_cast<std::int32_t>(0.5f);
-        const std::int32_t curve_limit = std::bit_cast<std::int32_t>(m_curve_per_px);
-        const float footprint_scale = m_footprint_scale;
-        // The projection is a template parameter: a select with a multiplication in one arm is
-        // a branch too.
-        auto flat_row = [&]<bool Persp>() {
-            for (int x = x0; x < x1; ++x) {
-                const float fp = Persp ? d[x] * footprint_scale : footprint_scale;
-                const float n2 = n[x].x * n[x].x + n[x].y * n[x].y + n[x].z * n[x].z;
-                const float bend = std::abs(kappa[x]) * fp;
-                out[x - x0] = std::uint8_t((std::bit_cast<std::int32_t>(n2) > half) &
-                                           (std::bit_cast<std::int32_t>(bend) < curve_limit));
-            }
-        };
-        m_st.perspective ? flat_row.template operator()<true>()
-                         : flat_row.template operator()<false>();
+        const glm::vec3* n = m_g.normal.row(y).data() + x0;
+        const float* kappa = m_g.curvature.row(y).data() + x0;
+        const float* d = m_e.depth.row(y).data() + x0;
+        m_st.perspective
+            ? flat_row<true>(n, kappa, d, m_footprint_scale, m_curve_per_px, x1 - x0, out)
+            : flat_row<false>(n, kappa, d, m_footprint_scale, m_curve_per_px, x1 - x0, out);
     }
 
     /// The links of row y to row y + 1 over columns [x0, x1), stored as bits; `flat` and
@@ -314,35 +353,29 @@ private:
 void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
     const int h = m_h;
     const auto& runs = s.runs;
+    // Reused between calls: fresh buffers of their sizes cost page faults on every update.
+    static thread_local LabelScratch scratch;
     // Union-find over runs; the root of a region is its first run in raster order.
-    std::vector<std::uint32_t> first(std::size_t(h) + 1, 0);
+    auto& first = scratch.first;
+    first.assign(std::size_t(h) + 1, 0);
     for (int y = 0; y < h; ++y)
         first[std::size_t(y) + 1] =
             first[std::size_t(y)] + std::uint32_t(runs[std::size_t(y)].size());
     const std::uint32_t run_count = first[std::size_t(h)];
-    std::vector<std::uint32_t> parent(run_count);
+    auto& parent = scratch.parent;
+    parent.resize(run_count);
     std::iota(parent.begin(), parent.end(), 0u);
-    for (int y = 0; y + 1 < h; ++y) {
-        const auto& a = runs[std::size_t(y)];
-        const auto& b = runs[std::size_t(y) + 1];
-        const std::uint64_t* down = s.down.data() + std::size_t(y) * s.words_per_row;
-        std::size_t i = 0, j = 0;
-        while (i < a.size() && j < b.size()) {
-            const int lo = std::max(a[i].x0, b[j].x0), hi = std::min(a[i].x1, b[j].x1);
-            if (lo < hi && any_bit(down, lo, hi)) {
-                std::uint32_t ra = find(parent, first[std::size_t(y)] + std::uint32_t(i));
-                std::uint32_t rb = find(parent, first[std::size_t(y) + 1] + std::uint32_t(j));
-                if (ra != rb)
-                    parent[std::max(ra, rb)] = std::min(ra, rb);
-            }
-            if (a[i].x1 <= b[j].x1)
-                ++i;
-            else
-                ++j;
+    for (int y = 0; y + 1 < h; ++y)
+        for (const RunLink& l : s.links[std::size_t(y)]) {
+            const std::uint32_t ra = find(parent, first[std::size_t(y)] + l.i);
+            const std::uint32_t rb = find(parent, first[std::size_t(y) + 1] + l.j);
+            if (ra != rb)
+                parent[std::max(ra, rb)] = std::min(ra, rb);
         }
-    }
-    std::vector<std::uint32_t> region_of(run_count);
-    std::vector<Region> regions;
+    auto& region_of = scratch.region_of;
+    region_of.resize(run_count);
+    auto& regions = scratch.regions;
+    regions.clear();
     for (int y = 0; y < h; ++y)
         for (std::size_t i = 0; i < runs[std::size_t(y)].size(); ++i) {
             const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
@@ -357,7 +390,8 @@ void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
         }
 
     // Planar regions, largest first, become planes or join the plane they lie in.
-    std::vector<std::uint32_t> order;
+    auto& order = scratch.order;
+    order.clear();
     for (std::uint32_t i = 0; i < regions.size(); ++i) {
         const Region& r = regions[i];
         if (glm::length(r.sum_n) >= m_cos_planar * double(r.pixels))
@@ -372,7 +406,8 @@ void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
         Region total;
     };
     std::vector<Seed> seeds;
-    std::vector<std::uint32_t> seed_of_region(regions.size(), 0); // 0 = none, else seed + 1
+    auto& seed_of_region = scratch.seed_of_region; // 0 = none, else seed + 1
+    seed_of_region.assign(regions.size(), 0);
     for (std::uint32_t i : order) {
         const Region& r = regions[i];
         const glm::dvec3 m = glm::normalize(r.sum_n);
@@ -408,7 +443,8 @@ void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
     const std::vector<std::uint32_t> plane_of_seed = number_planes(m_g, std::move(found_planes));
 
     // Per-pixel ids, in parallel.
-    std::vector<std::uint32_t> plane_of_run(run_count);
+    auto& plane_of_run = scratch.plane_of_run;
+    plane_of_run.resize(run_count);
     for (std::uint32_t r = 0; r < run_count; ++r) {
         const std::uint32_t seed = seed_of_region[region_of[r]];
         plane_of_run[r] = seed ? plane_of_seed[seed - 1] : 0;
@@ -515,6 +551,14 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
             }
         },
         g.options.threads);
+    s->links.resize(std::size_t(h));
+    parallel_for(
+        0, h - 1,
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                link_runs(*s, y, s->links[std::size_t(y)]);
+        },
+        g.options.threads);
     seg.label(*s, nullptr);
     std::size_t pieces = 0;
     for (const auto& row : s->pieces)
@@ -579,6 +623,9 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
             }
         },
         g.options.threads);
+    // The links of the changed rows, and of the row above to the first of them.
+    for (int y = ya; y < std::min(h - 1, changed.y1); ++y)
+        link_runs(s, y, s.links[std::size_t(y)]);
     seg.label(s, &changed);
 }
 
