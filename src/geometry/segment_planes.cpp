@@ -59,14 +59,25 @@ struct SegmentationRuns {
     /// Bit x of row y (in words_per_row words a row): pixel (x, y) is linked to (x, y + 1).
     std::vector<std::uint64_t> down;
     std::size_t words_per_row = 0;
+
+    /// The bytes the runs, pieces, links and bits take (not the vectors' spare capacity).
+    std::size_t bytes() const noexcept {
+        std::size_t n = down.size() * sizeof(std::uint64_t);
+        for (std::size_t y = 0; y < runs.size(); ++y)
+            n += pieces[y].size() * sizeof(RunPiece) + runs[y].size() * sizeof(Run) +
+                 links[y].size() * sizeof(RunLink);
+        return n;
+    }
 };
 
 namespace {
 
 /// Columns of a block of run pieces: an update rescans the blocks a change reaches.
 constexpr int kBlock = 64;
-/// Runs kept with a geometry at most one piece per this many pixels (a few bytes a pixel).
-constexpr std::size_t kPixelsPerKeptPiece = 32;
+/// The most the kept runs may take, in bytes a pixel of the image (or kKeptBytesAtLeast):
+/// a noisy depth of a few pixels a run would make them larger than the image's buffers.
+constexpr std::size_t kKeptBytesPerPixel = 2;
+constexpr std::size_t kKeptBytesAtLeast = std::size_t(4) << 20;
 
 struct Region {
     glm::dvec3 sum_n{0.0}, sum_p{0.0};
@@ -560,10 +571,8 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
         },
         g.options.threads);
     seg.label(*s, nullptr);
-    std::size_t pieces = 0;
-    for (const auto& row : s->pieces)
-        pieces += row.size();
-    if (pieces <= std::size_t(w) * std::size_t(h) / kPixelsPerKeptPiece)
+    if (s->bytes() <=
+        std::max(kKeptBytesAtLeast, kKeptBytesPerPixel * std::size_t(w) * std::size_t(h)))
         g.segmentation.runs = std::move(s);
     else
         g.segmentation.runs.reset();

@@ -184,3 +184,61 @@ TEST(GeometryUpdate, SmoothedDepthSameForAnyBandsAndRegions) {
         }
     }
 }
+
+// The update keeps the segmentation's runs and rescans only the 64-column blocks and rows a
+// change reaches: after many changes of any size and place (across block borders and the
+// image's, flattening a patch into a new plane, cutting holes), every buffer and both tables
+// equal a full derivation's. The width is no multiple of the blocks'.
+TEST(GeometryUpdate, ManyChangesAnywhereEqualFullDerivation) {
+    for (bool ortho : {false, true}) {
+        SCOPED_TRACE(ortho ? "ortho" : "persp");
+        SampleOptions so;
+        so.width = 611;
+        so.height = 283;
+        so.orthographic = ortho;
+        EPix e = render_sample_scene("city", so);
+        GeometryOptions o;
+        o.normal_source = NormalSource::Depth;
+        Geometry g = derive_geometry(e, o);
+        ASSERT_NE(g.segmentation.runs, nullptr); // the runs are kept
+        std::uint32_t seed = 12345;
+        auto next = [&](int n) {
+            seed = seed * 1664525u + 1013904223u;
+            return int((seed >> 8) % std::uint32_t(n));
+        };
+        for (int step = 0; step < 24; ++step) {
+            const int w = 1 + next(step % 3 == 0 ? 200 : 40), h = 1 + next(60);
+            const int x0 = next(e.width() + 20) - 10, y0 = next(e.height() + 20) - 10;
+            const Rect r =
+                Rect{x0, y0, x0 + w, y0 + h}.intersected(Rect::of_size(e.width(), e.height()));
+            if (step % 4 == 1) { // a flat patch facing the camera: a plane of its own
+                const float d = 3.0f + 0.5f * float(step);
+                for (int y = r.y0; y < r.y1; ++y)
+                    for (int x = r.x0; x < r.x1; ++x)
+                        e.depth.at(x, y) = d;
+            } else {
+                paint(e, r);
+            }
+            update_geometry(g, e, r);
+            const Geometry full = derive_geometry(e, g.options);
+            ASSERT_TRUE(g == full) << "step " << step << " at " << r.x0 << "," << r.y0 << " "
+                                   << r.width() << "×" << r.height();
+            ASSERT_EQ(g.planes, full.planes);
+        }
+    }
+}
+
+// Copies of a geometry share its kept runs until one of them is updated, which then keeps its
+// own: the other's next update starts from the runs of its own image.
+TEST(GeometryUpdate, ACopyKeepsTheRunsOfItsOwnImage) {
+    const EPix before = sample("city", false);
+    Geometry g = derive_geometry(before);
+    Geometry copy = g;
+    EPix after = before;
+    const Rect r{100, 60, 164, 124};
+    paint(after, r);
+    update_geometry(g, after, r);
+    ASSERT_FALSE(g.plane_id == copy.plane_id); // the change reached the planes
+    update_geometry(copy, before, Rect{0, 0, 8, 8});
+    EXPECT_TRUE(copy == derive_geometry(before, copy.options));
+}
