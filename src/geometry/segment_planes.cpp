@@ -39,9 +39,14 @@ struct RunPiece {
     RunSums sums;
 };
 
+inline constexpr std::uint32_t kUnlabelled = ~std::uint32_t(0);
+
 /// A maximal run of connected flat pixels of a row, with its sums (camera points in the world).
 struct Run {
     int x0 = 0, x1 = 0;
+    /// The plane and orientation its pixels hold (kUnlabelled until its row is labelled).
+    std::uint32_t plane = kUnlabelled;
+    std::uint16_t orientation = 0;
     glm::dvec3 sum_n{0.0}, sum_p{0.0};
     double sum_z = 0;
 };
@@ -84,12 +89,18 @@ struct Region {
     double sum_z = 0;
     std::size_t pixels = 0;
     Rect bounds;
-    void add(const Run& r, int y) {
+    /// A region of its first run in raster order, which the others follow (rows in order).
+    static Region of(const Run& r, int y) {
+        return {r.sum_n, r.sum_p, r.sum_z, std::size_t(r.x1 - r.x0), Rect{r.x0, y, r.x1, y + 1}};
+    }
+    void add_following(const Run& r, int y) {
         sum_n += r.sum_n;
         sum_p += r.sum_p;
         sum_z += r.sum_z;
         pixels += std::size_t(r.x1 - r.x0);
-        bounds = bounds.united(Rect{r.x0, y, r.x1, y + 1});
+        bounds.x0 = std::min(bounds.x0, r.x0);
+        bounds.x1 = std::max(bounds.x1, r.x1);
+        bounds.y1 = y + 1;
     }
     void add(const Region& o) {
         sum_n += o.sum_n;
@@ -237,9 +248,15 @@ double rad(double deg) {
     return deg * M_PI / 180.0;
 }
 
+/// What the pixels of a run outside a change hold: its new plane and orientation, others, or
+/// unknown (a run made by the update: they hold those of the run they were part of).
+enum class Held : std::uint8_t { Same, Other, Unknown };
+
 /// The label stage's buffers, of the runs' and regions' counts.
 struct LabelScratch {
     std::vector<std::uint32_t> first, parent, region_of, order, seed_of_region, plane_of_run;
+    std::vector<Held> held;
+    std::vector<int> rows;
     std::vector<Region> regions;
 };
 
@@ -344,13 +361,13 @@ public:
     /// Joins the runs into connected regions, the planar regions into planes, and writes the
     /// ids: of every pixel, or (with `changed`, the pixels whose buffers changed) only those
     /// whose id changes.
-    void label(const SegmentationRuns& s, const Rect* changed);
+    void label(SegmentationRuns& s, const Rect* changed);
 
 private:
     /// Writes the ids of row y's runs, inside `changed` and wherever a run's plane or
     /// orientation is another than the one its pixels hold.
     void relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
-                     Rect changed);
+                     const Held* held, Rect changed);
 
     Geometry& m_g;
     const EPix& m_e;
@@ -361,7 +378,7 @@ private:
     std::vector<double> m_rx; ///< the camera ray's x per column, as camera_point computes it
 };
 
-void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
+void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
     const int h = m_h;
     const auto& runs = s.runs;
     // Reused between calls: fresh buffers of their sizes cost page faults on every update.
@@ -391,13 +408,14 @@ void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
         for (std::size_t i = 0; i < runs[std::size_t(y)].size(); ++i) {
             const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
             const std::uint32_t root = find(parent, r);
+            const Run& run = runs[std::size_t(y)][i];
             if (root == r) {
                 region_of[r] = std::uint32_t(regions.size());
-                regions.emplace_back();
+                regions.push_back(Region::of(run, y));
             } else {
                 region_of[r] = region_of[root];
+                regions[region_of[r]].add_following(run, y);
             }
-            regions[region_of[r]].add(runs[std::size_t(y)][i], y);
         }
 
     // Planar regions, largest first, become planes or join the plane they lie in.
@@ -453,32 +471,53 @@ void Segmenter::label(const SegmentationRuns& s, const Rect* changed) {
     }
     const std::vector<std::uint32_t> plane_of_seed = number_planes(m_g, std::move(found_planes));
 
-    // Per-pixel ids, in parallel.
+    // Per-pixel ids: of the changed rows, and of the rows where a run's plane or orientation is
+    // another than its pixels hold (every row when the numbering moved).
     auto& plane_of_run = scratch.plane_of_run;
     plane_of_run.resize(run_count);
-    for (std::uint32_t r = 0; r < run_count; ++r) {
-        const std::uint32_t seed = seed_of_region[region_of[r]];
-        plane_of_run[r] = seed ? plane_of_seed[seed - 1] : 0;
+    auto& held = scratch.held;
+    held.resize(run_count);
+    auto& rows = scratch.rows;
+    rows.clear();
+    const Rect all = Rect::of_size(m_w, m_h);
+    const Rect c = changed ? *changed : all;
+    for (int y = 0; y < h; ++y) {
+        bool differs = y >= c.y0 && y < c.y1;
+        for (std::size_t i = 0; i < s.runs[std::size_t(y)].size(); ++i) {
+            Run& run = s.runs[std::size_t(y)][i];
+            const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
+            const std::uint32_t seed = seed_of_region[region_of[r]];
+            const std::uint32_t plane = seed ? plane_of_seed[seed - 1] : 0;
+            const std::uint16_t orientation = m_g.planes[plane].orientation;
+            const bool same = plane == run.plane && orientation == run.orientation;
+            differs |= !same;
+            held[r] = run.plane == kUnlabelled ? Held::Unknown : same ? Held::Same : Held::Other;
+            plane_of_run[r] = plane;
+            run.plane = plane;
+            run.orientation = orientation;
+        }
+        if (differs)
+            rows.push_back(y);
     }
     parallel_for(
-        0, h,
-        [&](int y0, int y1) {
-            for (int y = y0; y < y1; ++y) {
-                const std::uint32_t* plane = plane_of_run.data() + first[std::size_t(y)];
-                relabel_row(y, runs[std::size_t(y)], plane,
-                            changed ? *changed : Rect::of_size(m_w, m_h));
+        0, int(rows.size()),
+        [&](int i0, int i1) {
+            for (int i = i0; i < i1; ++i) {
+                const int y = rows[std::size_t(i)];
+                const std::size_t f = first[std::size_t(y)];
+                relabel_row(y, s.runs[std::size_t(y)], plane_of_run.data() + f, held.data() + f, c);
             }
         },
-        m_g.options.threads);
+        m_g.options.threads, 64);
 }
 
 void Segmenter::relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
-                            Rect changed) {
+                            const Held* held, Rect changed) {
     std::uint32_t* ids = m_g.plane_id.row(y).data();
     std::uint16_t* orient = m_g.orientation_id.row(y).data();
     // Inside the change every pixel is written; outside it only flat pixels have ids, and the
     // part of a run on either side of the change was one run before (the links there are as
-    // they were), all of whose pixels hold one id.
+    // they were), all of whose pixels hold one id: the run's own when it is that run.
     const bool in_change = y >= changed.y0 && y < changed.y1;
     const int c0 = in_change ? changed.x0 : 0, c1 = in_change ? changed.x1 : 0;
     std::fill(ids + c0, ids + c1, 0u);
@@ -491,7 +530,8 @@ void Segmenter::relabel_row(int y, const std::vector<Run>& runs, const std::uint
             std::fill(orient + x0, orient + x1, o);
         };
         auto write_if_changed = [&](int x0, int x1) {
-            if (x0 < x1 && (ids[x0] != p || orient[x0] != o))
+            if (x0 < x1 && held[i] != Held::Same &&
+                (held[i] == Held::Other || ids[x0] != p || orient[x0] != o))
                 write(x0, x1);
         };
         const Run& r = runs[i];
@@ -615,6 +655,7 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
         [&](int y0, int y1) {
             std::vector<std::uint8_t> link(static_cast<std::size_t>(fw));
             std::vector<RunPiece> fresh;
+            std::vector<Run> previous;
             for (int y = y0; y < y1; ++y) {
                 if (y + 1 < yb)
                     seg.store_down(s, y, b0, b1, flat_row(y), flat_row(y + 1), link.data());
@@ -628,7 +669,19 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
                 const auto hi = std::lower_bound(lo, pieces.end(), b1, by_start);
                 const auto at = pieces.erase(lo, hi);
                 pieces.insert(at, fresh.begin(), fresh.end());
-                seg.assemble_runs(y, pieces, s.runs[std::size_t(y)]);
+                auto& runs = s.runs[std::size_t(y)];
+                previous.swap(runs);
+                seg.assemble_runs(y, pieces, runs);
+                // A run of the same pixels as before holds the labels it held.
+                std::size_t k = 0;
+                for (Run& r : runs) {
+                    while (k < previous.size() && previous[k].x0 < r.x0)
+                        ++k;
+                    if (k < previous.size() && previous[k].x0 == r.x0 && previous[k].x1 == r.x1) {
+                        r.plane = previous[k].plane;
+                        r.orientation = previous[k].orientation;
+                    }
+                }
             }
         },
         g.options.threads);
