@@ -686,8 +686,13 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
         },
         g.options.threads);
     // The links of the changed rows, and of the row above to the first of them.
-    for (int y = ya; y < std::min(h - 1, changed.y1); ++y)
-        link_runs(s, y, s.links[std::size_t(y)]);
+    parallel_for(
+        ya, std::min(h - 1, changed.y1),
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y)
+                link_runs(s, y, s.links[std::size_t(y)]);
+        },
+        g.options.threads);
     seg.label(s, &changed);
 }
 
