@@ -254,7 +254,8 @@ enum class Held : std::uint8_t { Same, Other, Unknown };
 
 /// The label stage's buffers, of the runs' and regions' counts.
 struct LabelScratch {
-    std::vector<std::uint32_t> first, parent, region_of, order, seed_of_region, plane_of_run;
+    std::vector<std::uint32_t> first, parent, region_of, order, seed_of_region, plane_of_region,
+        plane_of_run;
     std::vector<Held> held;
     std::vector<int> rows;
     std::vector<Region> regions;
@@ -473,6 +474,10 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
 
     // Per-pixel ids: of the changed rows, and of the rows where a run's plane or orientation is
     // another than its pixels hold (every row when the numbering moved).
+    auto& plane_of_region = scratch.plane_of_region;
+    plane_of_region.resize(regions.size());
+    for (std::size_t i = 0; i < regions.size(); ++i)
+        plane_of_region[i] = seed_of_region[i] ? plane_of_seed[seed_of_region[i] - 1] : 0;
     auto& plane_of_run = scratch.plane_of_run;
     plane_of_run.resize(run_count);
     auto& held = scratch.held;
@@ -486,8 +491,7 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
         for (std::size_t i = 0; i < s.runs[std::size_t(y)].size(); ++i) {
             Run& run = s.runs[std::size_t(y)][i];
             const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
-            const std::uint32_t seed = seed_of_region[region_of[r]];
-            const std::uint32_t plane = seed ? plane_of_seed[seed - 1] : 0;
+            const std::uint32_t plane = plane_of_region[region_of[r]];
             const std::uint16_t orientation = m_g.planes[plane].orientation;
             const bool same = plane == run.plane && orientation == run.orientation;
             differs |= !same;
@@ -520,26 +524,31 @@ void Segmenter::relabel_row(int y, const std::vector<Run>& runs, const std::uint
     // they were), all of whose pixels hold one id: the run's own when it is that run.
     const bool in_change = y >= changed.y0 && y < changed.y1;
     const int c0 = in_change ? changed.x0 : 0, c1 = in_change ? changed.x1 : 0;
-    std::fill(ids + c0, ids + c1, 0u);
-    std::fill(orient + c0, orient + c1, std::uint16_t(0));
+    auto fill = [&](int x0, int x1, std::uint32_t p, std::uint16_t o) {
+        std::fill(ids + x0, ids + x1, p);
+        std::fill(orient + x0, orient + x1, o);
+    };
+    int unwritten = c0; // the change's pixels before it are written
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const std::uint32_t p = plane_of_run[i];
         const std::uint16_t o = m_g.planes[p].orientation;
-        auto write = [&](int x0, int x1) {
-            std::fill(ids + x0, ids + x1, p);
-            std::fill(orient + x0, orient + x1, o);
-        };
         auto write_if_changed = [&](int x0, int x1) {
             if (x0 < x1 && held[i] != Held::Same &&
                 (held[i] == Held::Other || ids[x0] != p || orient[x0] != o))
-                write(x0, x1);
+                fill(x0, x1, p, o);
         };
         const Run& r = runs[i];
         write_if_changed(r.x0, std::min(r.x1, c0));
         write_if_changed(std::max(r.x0, c1), r.x1);
-        if (std::max(r.x0, c0) < std::min(r.x1, c1))
-            write(std::max(r.x0, c0), std::min(r.x1, c1));
+        const int a = std::max(r.x0, c0), b = std::min(r.x1, c1);
+        if (a < b) {
+            fill(unwritten, a, 0, 0); // no run: no plane
+            fill(a, b, p, o);
+            unwritten = b;
+        }
     }
+    if (unwritten < c1)
+        fill(unwritten, c1, 0, 0);
 }
 
 } // namespace
