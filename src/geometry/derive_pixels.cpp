@@ -153,17 +153,18 @@ template <bool Persp>
 }
 
 /// Normals of pixels [x0, x1) of row t from the s rows t − 2 … t + 2 (sv0 … sv4, s0 = sv2) and
-/// the discontinuities of the pairs: into nd (the depth's, only when `Imported`) and nf (final).
-/// The outputs are restrict parameters (kept by not inlining): GCC then vectorises without
-/// run-time alias checks.
-template <bool Imported, bool Persp>
+/// the discontinuities of the pairs: into nd (the depth's, only when `Imported`) and nf (final),
+/// and with `Store` the final ones into the geometry's row too (`out`, vec3 as floats): a pass
+/// of their own had to read them back. The outputs are restrict parameters (kept by not
+/// inlining): GCC then vectorises without run-time alias checks.
+template <bool Imported, bool Persp, bool Store>
 CAPRICCIO_SIMD_CLONES_NOINLINE void
 normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const float* sv0,
              const float* sv1, const float* s0, const float* sv3, const float* sv4, const float* r,
              const float* dv0, const float* dv1, const float* dv2, const float* dv3,
              const glm::vec3* imp, float* __restrict ndx, float* __restrict ndy,
              float* __restrict ndz, float* __restrict nfx, float* __restrict nfy,
-             float* __restrict nfz) noexcept {
+             float* __restrict nfz, float* __restrict out) noexcept {
     constexpr bool persp = Persp;
     const glm::mat3 m = st.normal_to_world;
     for (int x = x0; x < x1; ++x) {
@@ -190,11 +191,8 @@ normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const fl
         const float nx = valid ? qx : 0.0f;
         const float ny = valid ? qy : 0.0f;
         const float nz = valid ? qz : 0.0f;
-        if constexpr (!Imported) {
-            nfx[x] = nx;
-            nfy[x] = ny;
-            nfz[x] = nz;
-        } else {
+        float fx = nx, fy = ny, fz = nz;
+        if constexpr (Imported) {
             ndx[x] = nx;
             ndy[x] = ny;
             ndz[x] = nz;
@@ -206,9 +204,17 @@ normals_span(int x0, int x1, const Setup st, float tol_fp, float vterm, const fl
             // nx, ny, nz are 0 already where there is no surface; one select per value lets GCC
             // vectorise (nested selects on two conditions do not).
             const float vx = valid ? ix : 0.0f, vy = valid ? iy : 0.0f, vz = valid ? iz : 0.0f;
-            nfx[x] = use ? vx : nx;
-            nfy[x] = use ? vy : ny;
-            nfz[x] = use ? vz : nz;
+            fx = use ? vx : nx;
+            fy = use ? vy : ny;
+            fz = use ? vz : nz;
+        }
+        nfx[x] = fx;
+        nfy[x] = fy;
+        nfz[x] = fz;
+        if constexpr (Store) {
+            out[3 * x] = fx;
+            out[3 * x + 1] = fy;
+            out[3 * x + 2] = fz;
         }
     }
 }
@@ -339,6 +345,8 @@ public:
 
     // The row stages are inlined into each copy; the span kernels dispatch on their own.
     CAPRICCIO_SIMD_CLONES void run(int b0, int b1) {
+        m_band0 = b0;
+        m_band1 = b1;
         m_next_h = std::max(m_r.h.y0, b0 - 4 - m_st.radius);
         m_next_s = std::max(m_r.s.y0, b0 - 4);
         m_next_j = std::max(m_r.a.y0, b0 - 3);
@@ -550,9 +558,25 @@ private:
         const glm::vec3* imp = Imported ? m_e.normal->row(t).data() : nullptr;
         const float tol_fp = 0.005f + st.quantum * 0.5f * (st.fx + st.fy);
         const float vterm = (float(t) + 0.5f) - st.cy;
+        auto span = [&]<bool Store>(int x0, int x1, float* out) {
+            normals_span<Imported, Persp, Store>(x0, x1, st, tol_fp, vterm, sv0, sv1, s0, sv3, sv4,
+                                                 r, dv0, dv1, dv2, dv3, imp, ndx, ndy, ndz, nfx,
+                                                 nfy, nfz, out);
+        };
         const int x0 = m_r.n.x0, x1 = m_r.n.x1;
-        normals_span<Imported, Persp>(x0, x1, st, tol_fp, vterm, sv0, sv1, s0, sv3, sv4, r, dv0,
-                                      dv1, dv2, dv3, imp, ndx, ndy, ndz, nfx, nfy, nfz);
+        if (t < m_band0 || t >= m_band1) { // another band's row, or beside the output
+            span.template operator()<false>(x0, x1, nullptr);
+            return;
+        }
+        // The geometry's normals of the output's columns (the ring has one more either side).
+        static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
+        float* out = reinterpret_cast<float*>(m_g.normal.row(t).data());
+        const int o0 = m_r.out.x0, o1 = m_r.out.x1;
+        if (x0 < o0)
+            span.template operator()<false>(x0, o0, nullptr);
+        span.template operator()<true>(o0, o1, out);
+        if (o1 < x1)
+            span.template operator()<false>(o1, x1, nullptr);
     }
 
     /// The stored buffers of row y: normal, curvature, silhouette, crease, material edge and
@@ -593,7 +617,6 @@ private:
         const std::uint32_t* matd = y + 1 < ih ? m_e.material.row(y + 1).data() : mat;
         Geometry& g = m_g;
         float* curv = g.curvature.row(y).data();
-        glm::vec3* nout = g.normal.row(y).data();
         std::uint8_t* silo = g.silhouette.row(y).data();
         std::uint8_t* cro = g.crease.row(y).data();
         std::uint8_t* mato = g.material_edge.row(y).data();
@@ -625,15 +648,8 @@ private:
         float* silf = m_silf.at();
         float* crf = m_crf.at();
         stored_span<Persp>(x0, x1, in, Frame{cos_curv, c2w}, curv, silf, crf);
-        // Loops of their own: one that mixes the vec3 stores with the byte conversions does
-        // not vectorise.
-        static_assert(sizeof(glm::vec3) == 3 * sizeof(float));
-        float* nflat = reinterpret_cast<float*>(nout);
-        for (int x = x0; x < x1; ++x) {
-            nflat[3 * x] = n0x[x];
-            nflat[3 * x + 1] = n0y[x];
-            nflat[3 * x + 2] = n0z[x];
-        }
+        // Loops of their own: one that mixes the byte conversions with the float stores does
+        // not vectorise. (The normals are stored as normals_span finds them.)
         for (int x = x0; x < x1; ++x)
             silo[x] = to_byte(silf[x]);
         for (int x = x0; x < x1; ++x)
@@ -662,6 +678,7 @@ private:
     RowRing<float> m_z;       // the depth of each s row, in perspective (1 / s)
     Row<float> m_silf, m_crf; // per output row: edge strengths
     int m_next_h = 0, m_next_s = 0, m_next_j = 0, m_next_n = 0;
+    int m_band0 = 0, m_band1 = 0; ///< the output rows of this band
 };
 
 } // namespace
