@@ -332,29 +332,39 @@ public:
 
     /// The runs of row y: its pieces joined where they continue, their sums added in order.
     void assemble_runs(int y, const std::vector<RunPiece>& pieces, std::vector<Run>& runs) const {
-        const auto& k = m_g.camera.intrinsics();
-        const auto& c2w = m_g.camera.camera_to_world();
-        const double ry = -(y + 0.5 - k.cy) / k.fy;
         runs.clear();
-        for (std::size_t i = 0; i < pieces.size();) {
-            Run r;
-            r.x0 = pieces[i].x0;
-            RunSums t = pieces[i].sums;
-            while (pieces[i].continues && i + 1 < pieces.size()) {
-                ++i;
-                t.n += pieces[i].sums.n;
-                t.z += pieces[i].sums.z;
-                t.rx += pieces[i].sums.rx;
+        for (std::size_t i = 0; i < pieces.size();)
+            runs.push_back(run_from(y, pieces, i));
+    }
+
+    /// The runs of row y after the pieces of its blocks [b0, b1) were scanned again, from its
+    /// runs before (`previous`): those that end by b0 are as they were (their pieces are, and
+    /// so is the break after them), and so is every run from the first that starts at or past
+    /// b1 where one started before. Runs of the same pixels as before keep their labels.
+    void reassemble_runs(int y, const std::vector<RunPiece>& pieces, int b0, int b1,
+                         const std::vector<Run>& previous, std::vector<Run>& runs) const {
+        runs.clear();
+        std::size_t k = 0;
+        for (; k < previous.size() && previous[k].x1 <= b0; ++k)
+            runs.push_back(previous[k]);
+        const int from = k < previous.size() ? std::min(previous[k].x0, b0) : b0;
+        std::size_t i =
+            std::size_t(std::lower_bound(pieces.begin(), pieces.end(), from,
+                                         [](const RunPiece& p, int x) { return p.x0 < x; }) -
+                        pieces.begin());
+        while (i < pieces.size()) {
+            const int x = pieces[i].x0; // a run starts here
+            while (k < previous.size() && previous[k].x0 < x)
+                ++k;
+            if (x >= b1 && k < previous.size() && previous[k].x0 == x) {
+                runs.insert(runs.end(), previous.begin() + std::ptrdiff_t(k), previous.end());
+                return;
             }
-            r.x1 = pieces[i].x1;
-            ++i;
-            // The camera points' sum, moved to the world once per run (the transform is
-            // affine): Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
-            r.sum_n = t.n;
-            r.sum_z = t.z;
-            const double count = double(r.x1 - r.x0);
-            const glm::dvec3 pc(t.rx, ry * (m_st.perspective ? t.z : count), t.z);
-            r.sum_p = glm::dvec3(c2w * glm::dvec4(pc, count));
+            Run r = run_from(y, pieces, i);
+            if (k < previous.size() && previous[k].x0 == r.x0 && previous[k].x1 == r.x1) {
+                r.plane = previous[k].plane;
+                r.orientation = previous[k].orientation;
+            }
             runs.push_back(r);
         }
     }
@@ -365,6 +375,32 @@ public:
     void label(SegmentationRuns& s, const Rect* changed);
 
 private:
+    /// The run of row y that starts with piece i, and i moved past its pieces.
+    Run run_from(int y, const std::vector<RunPiece>& pieces, std::size_t& i) const {
+        const auto& k = m_g.camera.intrinsics();
+        const auto& c2w = m_g.camera.camera_to_world();
+        const double ry = -(y + 0.5 - k.cy) / k.fy;
+        Run r;
+        r.x0 = pieces[i].x0;
+        RunSums t = pieces[i].sums;
+        while (pieces[i].continues && i + 1 < pieces.size()) {
+            ++i;
+            t.n += pieces[i].sums.n;
+            t.z += pieces[i].sums.z;
+            t.rx += pieces[i].sums.rx;
+        }
+        r.x1 = pieces[i].x1;
+        ++i;
+        // The camera points' sum, moved to the world once per run (the transform is affine):
+        // Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
+        r.sum_n = t.n;
+        r.sum_z = t.z;
+        const double count = double(r.x1 - r.x0);
+        const glm::dvec3 pc(t.rx, ry * (m_st.perspective ? t.z : count), t.z);
+        r.sum_p = glm::dvec3(c2w * glm::dvec4(pc, count));
+        return r;
+    }
+
     /// Writes the ids of row y's runs, inside `changed` and wherever a run's plane or
     /// orientation is another than the one its pixels hold.
     void relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
@@ -680,17 +716,7 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
                 pieces.insert(at, fresh.begin(), fresh.end());
                 auto& runs = s.runs[std::size_t(y)];
                 previous.swap(runs);
-                seg.assemble_runs(y, pieces, runs);
-                // A run of the same pixels as before holds the labels it held.
-                std::size_t k = 0;
-                for (Run& r : runs) {
-                    while (k < previous.size() && previous[k].x0 < r.x0)
-                        ++k;
-                    if (k < previous.size() && previous[k].x0 == r.x0 && previous[k].x1 == r.x1) {
-                        r.plane = previous[k].plane;
-                        r.orientation = previous[k].orientation;
-                    }
-                }
+                seg.reassemble_runs(y, pieces, b0, b1, previous, runs);
             }
         },
         g.options.threads);
