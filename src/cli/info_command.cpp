@@ -109,7 +109,7 @@ json pixel_json(const EPix& e, int x, int y) {
                             : json{{"normal", vec_json(g.planes[plane].normal)},
                                    {"distance", g.planes[plane].distance},
                                    {"pixels", g.planes[plane].pixels}};
-    j["orientation_id"] = g.orientation_id.at(x, y);
+    j["orientation_id"] = g.orientation_at(x, y);
     j["curvature"] = g.curvature.at(x, y);
     j["edges"] = {{"silhouette", g.silhouette.at(x, y) / 255.0},
                   {"crease", g.crease.at(x, y) / 255.0},

@@ -6,12 +6,8 @@ namespace capriccio {
 
 void attach_geometry(Document& document, std::shared_ptr<const Geometry> geometry) {
     const Geometry& g = *geometry;
-    // Locks read 32-bit keys for every id kind; orientations are stored narrower.
-    Plane<std::uint32_t> orientation(g.orientation_id.width(), g.orientation_id.height(), 0u);
-    std::copy(g.orientation_id.pixels().begin(), g.orientation_id.pixels().end(),
-              orientation.pixels().begin());
     document.set_plane_ids(g.plane_id);
-    document.set_orientation_ids(std::move(orientation));
+    document.set_orientation_ids(orientation_ids(g));
     document.set_geometry(std::move(geometry));
 }
 

@@ -44,7 +44,6 @@ std::shared_ptr<Geometry> copy_geometry(const Geometry& g) {
                 copy->crease = g.crease;
                 copy->material_edge = g.material_edge;
                 copy->plane_id = g.plane_id;
-                copy->orientation_id = g.orientation_id;
                 copy->normal_disagrees = g.normal_disagrees;
             }
         },
@@ -67,12 +66,8 @@ void Document::adopt_geometry(std::shared_ptr<const Geometry> geometry) {
     if (!m_geometry)
         return;
     const Geometry& g = *m_geometry;
-    // Locks read 32-bit keys for every id kind; orientations are stored narrower.
-    Plane<std::uint32_t> orientation(g.width(), g.height(), 0u);
-    std::copy(g.orientation_id.pixels().begin(), g.orientation_id.pixels().end(),
-              orientation.pixels().begin());
     m_plane_ids = g.plane_id;
-    m_orientation_ids = std::move(orientation);
+    m_orientation_ids = orientation_ids(g);
 }
 
 model::ModelTarget Document::model_target(paint::WriteObserver* observer) {

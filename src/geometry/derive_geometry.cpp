@@ -163,7 +163,6 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
     g.crease = Plane<std::uint8_t>::for_overwrite(w, h);
     g.material_edge = Plane<std::uint8_t>::for_overwrite(w, h);
     g.plane_id = Plane<std::uint32_t>::for_overwrite(w, h);
-    g.orientation_id = Plane<std::uint16_t>::for_overwrite(w, h);
     if (g.normal_check.imported)
         g.normal_disagrees = Plane<std::uint8_t>::for_overwrite(w, h);
     derive_pixels(g, e, st, Rect::of_size(w, h));
@@ -176,6 +175,25 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
         g.segmentation.runs.reset(); // the fit rewrote the ids; an update derives in full
     }
     return g;
+}
+
+Plane<std::uint32_t> orientation_ids(const Geometry& g) {
+    Plane<std::uint32_t> out = Plane<std::uint32_t>::for_overwrite(g.width(), g.height());
+    std::vector<std::uint32_t> of_plane(g.planes.size());
+    for (std::size_t i = 0; i < g.planes.size(); ++i)
+        of_plane[i] = g.planes[i].orientation;
+    parallel_for(
+        0, g.height(),
+        [&](int y0, int y1) {
+            for (int y = y0; y < y1; ++y) {
+                const std::uint32_t* ids = g.plane_id.row(y).data();
+                std::uint32_t* o = out.row(y).data();
+                for (int x = 0; x < g.width(); ++x)
+                    o[x] = of_plane[ids[x]];
+            }
+        },
+        g.options.threads);
+    return out;
 }
 
 void update_geometry(Geometry& g, const EPix& e, Rect region) {

@@ -292,7 +292,6 @@ public:
                     for (int x = 0; x < m_w; ++x) {
                         std::uint32_t& id = g.plane_id.at(x, y);
                         id = id == 0 ? 0 : id_of[id - 1];
-                        g.orientation_id.at(x, y) = g.planes[id].orientation; // 0 for none
                         if (id != 0)
                             g.normal.at(x, y) = glm::vec3(g.planes[id].normal);
                     }

@@ -82,8 +82,8 @@ Plane<Rgba> inspection_image(const EPix& e, const Geometry& g, InspectionView vi
             }
             case InspectionView::Planes:
             case InspectionView::Orientations: {
-                const std::uint32_t id = view == InspectionView::Planes ? g.plane_id.at(x, y)
-                                                                        : g.orientation_id.at(x, y);
+                const std::uint32_t id =
+                    view == InspectionView::Planes ? g.plane_id.at(x, y) : g.orientation_at(x, y);
                 if (surface)
                     o = id == 0 ? Rgba{0.35f, 0.35f, 0.35f, 1} : id_colour(id);
                 break;

@@ -44,9 +44,8 @@ inline constexpr std::uint32_t kUnlabelled = ~std::uint32_t(0);
 /// A maximal run of connected flat pixels of a row, with its sums (camera points in the world).
 struct Run {
     int x0 = 0, x1 = 0;
-    /// The plane and orientation its pixels hold (kUnlabelled until its row is labelled).
+    /// The plane its pixels hold (kUnlabelled until its row is labelled).
     std::uint32_t plane = kUnlabelled;
-    std::uint16_t orientation = 0;
     glm::dvec3 sum_n{0.0}, sum_p{0.0};
     double sum_z = 0;
 };
@@ -248,7 +247,7 @@ double rad(double deg) {
     return deg * M_PI / 180.0;
 }
 
-/// What the pixels of a run outside a change hold: its new plane and orientation, others, or
+/// What the pixels of a run outside a change hold: its new plane, another, or
 /// unknown (a run made by the update: they hold those of the run they were part of).
 enum class Held : std::uint8_t { Same, Other, Unknown };
 
@@ -363,7 +362,6 @@ public:
             Run r = run_from(y, pieces, i);
             if (k < previous.size() && previous[k].x0 == r.x0 && previous[k].x1 == r.x1) {
                 r.plane = previous[k].plane;
-                r.orientation = previous[k].orientation;
             }
             runs.push_back(r);
         }
@@ -401,8 +399,8 @@ private:
         return r;
     }
 
-    /// Writes the ids of row y's runs, inside `changed` and wherever a run's plane or
-    /// orientation is another than the one its pixels hold.
+    /// Writes the ids of row y's runs, inside `changed` and wherever a run's plane is another
+    /// than the one its pixels hold.
     void relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
                      const Held* held, Rect changed);
 
@@ -508,8 +506,8 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
     }
     const std::vector<std::uint32_t> plane_of_seed = number_planes(m_g, std::move(found_planes));
 
-    // Per-pixel ids: of the changed rows, and of the rows where a run's plane or orientation is
-    // another than its pixels hold (every row when the numbering moved).
+    // Per-pixel ids: of the changed rows, and of the rows where a run's plane is another than
+    // its pixels hold (every row when the numbering moved).
     auto& plane_of_region = scratch.plane_of_region;
     plane_of_region.resize(regions.size());
     for (std::size_t i = 0; i < regions.size(); ++i)
@@ -528,13 +526,11 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
             Run& run = s.runs[std::size_t(y)][i];
             const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
             const std::uint32_t plane = plane_of_region[region_of[r]];
-            const std::uint16_t orientation = m_g.planes[plane].orientation;
-            const bool same = plane == run.plane && orientation == run.orientation;
+            const bool same = plane == run.plane;
             differs |= !same;
             held[r] = run.plane == kUnlabelled ? Held::Unknown : same ? Held::Same : Held::Other;
             plane_of_run[r] = plane;
             run.plane = plane;
-            run.orientation = orientation;
         }
         if (differs)
             rows.push_back(y);
@@ -554,37 +550,31 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
 void Segmenter::relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
                             const Held* held, Rect changed) {
     std::uint32_t* ids = m_g.plane_id.row(y).data();
-    std::uint16_t* orient = m_g.orientation_id.row(y).data();
     // Inside the change every pixel is written; outside it only flat pixels have ids, and the
     // part of a run on either side of the change was one run before (the links there are as
     // they were), all of whose pixels hold one id: the run's own when it is that run.
     const bool in_change = y >= changed.y0 && y < changed.y1;
     const int c0 = in_change ? changed.x0 : 0, c1 = in_change ? changed.x1 : 0;
-    auto fill = [&](int x0, int x1, std::uint32_t p, std::uint16_t o) {
-        std::fill(ids + x0, ids + x1, p);
-        std::fill(orient + x0, orient + x1, o);
-    };
+    auto fill = [&](int x0, int x1, std::uint32_t p) { std::fill(ids + x0, ids + x1, p); };
     int unwritten = c0; // the change's pixels before it are written
     for (std::size_t i = 0; i < runs.size(); ++i) {
         const std::uint32_t p = plane_of_run[i];
-        const std::uint16_t o = m_g.planes[p].orientation;
         auto write_if_changed = [&](int x0, int x1) {
-            if (x0 < x1 && held[i] != Held::Same &&
-                (held[i] == Held::Other || ids[x0] != p || orient[x0] != o))
-                fill(x0, x1, p, o);
+            if (x0 < x1 && held[i] != Held::Same && (held[i] == Held::Other || ids[x0] != p))
+                fill(x0, x1, p);
         };
         const Run& r = runs[i];
         write_if_changed(r.x0, std::min(r.x1, c0));
         write_if_changed(std::max(r.x0, c1), r.x1);
         const int a = std::max(r.x0, c0), b = std::min(r.x1, c1);
         if (a < b) {
-            fill(unwritten, a, 0, 0); // no run: no plane
-            fill(a, b, p, o);
+            fill(unwritten, a, 0); // no run: no plane
+            fill(a, b, p);
             unwritten = b;
         }
     }
     if (unwritten < c1)
-        fill(unwritten, c1, 0, 0);
+        fill(unwritten, c1, 0);
 }
 
 } // namespace

@@ -71,7 +71,7 @@ TEST(DocumentGeometry, OrientationFillPaintsEveryPlaneFacingThatWayAndNoOther) {
     const Geometry& g = *attach_geometry(doc); // the document keeps it
     // The bottom centre is the ground, facing up like the tops of the boxes.
     const int x = 160, y = 195;
-    const std::uint16_t up = g.orientation_id.at(x, y);
+    const std::uint16_t up = g.orientation_at(x, y);
     ASSERT_NE(up, 0);
     Operation fill;
     fill.kind = OperationKind::Fill;
@@ -83,7 +83,7 @@ TEST(DocumentGeometry, OrientationFillPaintsEveryPlaneFacingThatWayAndNoOther) {
     std::set<std::uint32_t> planes_painted;
     for (int py = 0; py < 200; ++py)
         for (int px = 0; px < 320; ++px) {
-            const bool facing = g.orientation_id.at(px, py) == up;
+            const bool facing = g.orientation_at(px, py) == up;
             EXPECT_EQ(pixel_changed(doc, px, py), facing) << px << "," << py;
             if (facing)
                 planes_painted.insert(g.plane_id.at(px, py));

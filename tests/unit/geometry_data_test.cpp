@@ -149,15 +149,11 @@ void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
         }
     EXPECT_GT(compared, surface * 3 / 4) << "the planes cover " << compared << " of " << surface;
     // Every plane of the table has kMinPlanePixels at least (outline pixels Blender blends are
-    // not counted here), and every pixel the orientation of its plane (0 for none).
+    // not counted here).
     for (std::size_t i = 1; i < g.planes.size(); ++i) {
         EXPECT_GE(g.planes[i].pixels, kMinPlanePixels) << "plane " << i;
         EXPECT_LE(count[i], g.planes[i].pixels) << "plane " << i;
     }
-    for (int y = 0; y < e.height(); ++y)
-        for (int x = 0; x < e.width(); ++x)
-            ASSERT_EQ(g.orientation_id.at(x, y), g.planes[g.plane_id.at(x, y)].orientation)
-                << x << "," << y;
     EXPECT_GE(double(within), share * double(compared)) << within << " of " << compared;
 }
 

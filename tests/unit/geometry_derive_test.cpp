@@ -122,7 +122,7 @@ TEST_P(GeometryOnSample, SkyIsItsOwnClass) {
             if (e.has_surface(x, y))
                 continue;
             ASSERT_EQ(g.plane_id.at(x, y), 0u);
-            ASSERT_EQ(g.orientation_id.at(x, y), 0u);
+            ASSERT_EQ(g.orientation_at(x, y), 0u);
             ASSERT_EQ(g.normal.at(x, y), glm::vec3(0.0f));
             ASSERT_EQ(g.silhouette.at(x, y), 0);
         }
@@ -322,7 +322,6 @@ TEST(GeometryPlanes, CurvedSurfacesHaveNoPlaneAndPlaneTableIsConsistent) {
             const std::uint32_t id = g.plane_id.at(x, y);
             ++count[id];
             bounds[id] = bounds[id].united(Rect{x, y, x + 1, y + 1});
-            EXPECT_EQ(g.orientation_id.at(x, y), g.planes[id].orientation);
             if (e.object->at(x, y) == sphere) {
                 ++sphere_px;
                 in_plane += id != 0;

@@ -64,7 +64,6 @@ TEST(SegmentPlanes, UpdateEqualsFullSegmentationForAnyChangedRectangle) {
         Geometry full = g;
         geometry_detail::segment_planes(full, e, st);
         ASSERT_TRUE(g.plane_id == full.plane_id) << r.x0 << "," << r.y0 << " " << r.width();
-        ASSERT_TRUE(g.orientation_id == full.orientation_id) << r.x0 << "," << r.y0;
         ASSERT_EQ(g.planes, full.planes) << r.x0 << "," << r.y0;
         ASSERT_EQ(g.orientations, full.orientations) << r.x0 << "," << r.y0;
     }

@@ -122,9 +122,8 @@ struct Geometry {
     /// 255 where a 4-neighbour has another material id, else 0.
     Plane<std::uint8_t> material_edge;
     /// Plane of each pixel: index into `planes`; 0 = none (background, or a curved surface).
+    /// A pixel's orientation is its plane's (`orientation_at`, `orientation_ids`).
     Plane<std::uint32_t> plane_id;
-    /// Orientation of each pixel (of its plane): index into `orientations`; 0 = none.
-    Plane<std::uint16_t> orientation_id;
     /// Plane table; entry 0 is "none". Ids are numbered by decreasing pixel count.
     std::vector<GeometryPlane> planes;
     /// Orientation table; entry 0 is "none".
@@ -134,10 +133,17 @@ struct Geometry {
     Plane<std::uint8_t> normal_disagrees;
     SegmentationMemo segmentation;
 
+    /// Orientation of pixel (x, y): index into `orientations`; 0 = none.
+    std::uint16_t orientation_at(int x, int y) const noexcept {
+        return planes[plane_id.at(x, y)].orientation;
+    }
     int width() const noexcept { return normal.width(); }
     int height() const noexcept { return normal.height(); }
     bool operator==(const Geometry&) const = default;
 };
+
+/// The orientation of every pixel, as 32-bit ids (the locks' key width).
+Plane<std::uint32_t> orientation_ids(const Geometry& geometry);
 
 /// Derives every buffer of `epix`. Throws ParameterError when the EPix has no depth plane of the
 /// camera's size.
