@@ -60,7 +60,7 @@ def fmt_ms(v):
 # comparison (<= or >=), the target value, and the unit of the figure.
 def figure(rows, spec):
     kind, *names = spec
-    values = [ms(rows, n) for n in names]
+    values = [ms(rows, n) for n in (names[:1] if kind == "counter" else names)]
     if any(v is None for v in values):
         return None
     if kind == "ms":
@@ -73,6 +73,8 @@ def figure(rows, spec):
         return values[0] / values[1]
     if kind == "median":  # the median_ms counter of a row that times each iteration
         return rows[names[0]].get("median_ms")
+    if kind == "counter":  # a counter of the row, by name
+        return rows[names[0]].get(names[1])
     if kind == "mpx":  # Mpixel/s counter of the row
         r = rows[names[0]]
         return r.get("Mpx/s") or r.get("Mpixel/s")
@@ -84,6 +86,7 @@ TARGETS = [
     (3, "full geometry derivation at 1920×1080", ("ms", "BM_DeriveGeometry/1920/1080"), "<=", 25, "ms"),
     (3, "full geometry derivation at 3840×2160", ("ms", "BM_DeriveGeometry/3840/2160"), "<=", 100, "ms"),
     (3, "incremental geometry update of 256×256", ("ms", "BM_UpdateGeometry256/3840/2160"), "<=", 2, "ms"),
+    (3, "derived buffers of 3840×2160 (kept runs included)", ("counter", "BM_DeriveGeometry/3840/2160", "MB"), "<=", 200, "MB"),
     (4, "one dab r32, plane + material lock, ink", ("us", "BM_Dab/32/1/2"), "<=", 3, "µs"),
     (4, "1000-dab stroke r64 on 3840×2160 with locks", ("ms", "BM_Stroke1000Dabs_r64_4K_Locked"), "<=", 15, "ms"),
     (4, "locked fill of 3840×2160 (random half) ÷ copy", ("ratio", "BM_LockedFill_4K_RandomHalf/1", "BM_CopyCanvas_4K"), "<=", 1.0, "×"),

@@ -14,13 +14,6 @@
 namespace capriccio {
 namespace {
 
-/// About the bytes a geometry holds, for the history's budget.
-std::size_t geometry_bytes(const Geometry& g) noexcept {
-    const std::size_t n = std::size_t(g.width()) * std::size_t(g.height());
-    return n * (sizeof(glm::vec3) + sizeof(float) + 3 + sizeof(std::uint32_t) +
-                sizeof(std::uint16_t) + 1);
-}
-
 /// A copy of `g` for the next step of the history, its big buffers copied on two threads at once:
 /// fresh memory costs a page fault per page, and at 3840 × 2160 faulting in one copy of a
 /// geometry took half a second on one thread.
@@ -31,6 +24,9 @@ std::shared_ptr<Geometry> copy_geometry(const Geometry& g) {
     copy->planes = g.planes;
     copy->orientations = g.orientations;
     copy->normal_check = g.normal_check;
+    // Shared until the update of the copy takes its own: a copy of the kept runs is a fraction
+    // of the segmentation of the whole image that their absence would cost.
+    copy->segmentation = g.segmentation;
     parallel_for(
         0, 2,
         [&](int b0, int b1) {

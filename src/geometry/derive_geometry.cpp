@@ -177,6 +177,14 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
     return g;
 }
 
+std::size_t geometry_bytes(const Geometry& g) noexcept {
+    auto bytes = [](const auto& plane) { return plane.size() * sizeof(*plane.data()); };
+    return bytes(g.normal) + bytes(g.curvature) + bytes(g.silhouette) + bytes(g.crease) +
+           bytes(g.material_edge) + bytes(g.plane_id) + bytes(g.normal_disagrees) +
+           g.planes.size() * sizeof(GeometryPlane) +
+           g.orientations.size() * sizeof(GeometryOrientation) + kept_bytes(g.segmentation);
+}
+
 Plane<std::uint32_t> orientation_ids(const Geometry& g) {
     Plane<std::uint32_t> out = Plane<std::uint32_t>::for_overwrite(g.width(), g.height());
     std::vector<std::uint32_t> of_plane(g.planes.size());

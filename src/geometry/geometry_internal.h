@@ -42,6 +42,9 @@ void derive_pixels(Geometry& g, const EPix& epix, const Setup& setup, Rect out);
 /// the new id of each entry of `planes`. Per-pixel ids are the caller's.
 std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane> planes);
 
+/// The bytes of the runs a segmentation keeps (0 when none).
+std::size_t kept_bytes(const SegmentationMemo& memo) noexcept;
+
 /// Redoes the plane and orientation segmentation of the whole image from g's per-pixel buffers,
 /// and keeps its runs in `g.segmentation` (when they are not too many).
 void segment_planes(Geometry& g, const EPix& epix, const Setup& setup);

@@ -31,23 +31,26 @@ struct RunSums {
     double z = 0, rx = 0;
 };
 
-/// A run's pixels within one block of kBlock columns; `continues`: the run goes on into the next
-/// block (whose first piece starts at this one's end).
+/// A run's pixels within one block of kBlock columns, their sums kept as floats (a few dozen
+/// pixels' worth, well within a float's precision; the kept runs are a few bytes a pixel);
+/// `continues`: the run goes on into the next block (whose first piece starts at this one's end).
 struct RunPiece {
-    int x0 = 0, x1 = 0;
-    bool continues = false;
-    RunSums sums;
+    std::int32_t x0 = 0;
+    std::uint32_t x1 : 31 = 0, continues : 1 = 0;
+    glm::vec3 n{0.0f};
+    float z = 0, rx = 0;
 };
 
 inline constexpr std::uint32_t kUnlabelled = ~std::uint32_t(0);
 
-/// A maximal run of connected flat pixels of a row, with its sums (camera points in the world).
+/// A maximal run of connected flat pixels of a row, with its sums (camera points in the world),
+/// kept as floats: a row's worth of pixels at most.
 struct Run {
     int x0 = 0, x1 = 0;
     /// The plane its pixels hold (kUnlabelled until its row is labelled).
     std::uint32_t plane = kUnlabelled;
-    glm::dvec3 sum_n{0.0}, sum_p{0.0};
-    double sum_z = 0;
+    glm::vec3 sum_n{0.0f}, sum_p{0.0f};
+    float sum_z = 0;
 };
 
 /// Runs i of a row and j of the next row are connected: some pixel of one is linked to the
@@ -79,8 +82,10 @@ namespace {
 /// Columns of a block of run pieces: an update rescans the blocks a change reaches.
 constexpr int kBlock = 64;
 /// The most the kept runs may take, in bytes a pixel of the image (or kKeptBytesAtLeast):
-/// a noisy depth of a few pixels a run would make them larger than the image's buffers.
-constexpr std::size_t kKeptBytesPerPixel = 2;
+/// a noisy depth of a few pixels a run would make them larger than the image's buffers. With
+/// the buffers' 23 bytes a pixel, a 3840 × 2160 geometry then holds at most 199 MB (issue 3:
+/// 200); the city sample's runs take 0.86 bytes a pixel there.
+constexpr std::size_t kKeptBytesPerPixel = 1;
 constexpr std::size_t kKeptBytesAtLeast = std::size_t(4) << 20;
 
 struct Region {
@@ -90,12 +95,13 @@ struct Region {
     Rect bounds;
     /// A region of its first run in raster order, which the others follow (rows in order).
     static Region of(const Run& r, int y) {
-        return {r.sum_n, r.sum_p, r.sum_z, std::size_t(r.x1 - r.x0), Rect{r.x0, y, r.x1, y + 1}};
+        return {glm::dvec3(r.sum_n), glm::dvec3(r.sum_p), double(r.sum_z), std::size_t(r.x1 - r.x0),
+                Rect{r.x0, y, r.x1, y + 1}};
     }
     void add_following(const Run& r, int y) {
-        sum_n += r.sum_n;
-        sum_p += r.sum_p;
-        sum_z += r.sum_z;
+        sum_n += glm::dvec3(r.sum_n);
+        sum_p += glm::dvec3(r.sum_p);
+        sum_z += double(r.sum_z);
         pixels += std::size_t(r.x1 - r.x0);
         bounds.x0 = std::min(bounds.x0, r.x0);
         bounds.x1 = std::max(bounds.x1, r.x1);
@@ -321,9 +327,13 @@ public:
                 while (x + 1 < end && right[x - b0])
                     ++x;
                 p.continues = x + 1 == end && end < m_w && right[x - b0];
-                p.x1 = ++x;
-                p.sums = m_st.perspective ? run_sums<true>(n, d, m_rx.data(), p.x0, p.x1)
-                                          : run_sums<false>(n, d, m_rx.data(), p.x0, p.x1);
+                p.x1 = std::uint32_t(++x) & 0x7fffffffu; // a width is under 2³¹
+                const RunSums t = m_st.perspective
+                                      ? run_sums<true>(n, d, m_rx.data(), p.x0, int(p.x1))
+                                      : run_sums<false>(n, d, m_rx.data(), p.x0, int(p.x1));
+                p.n = glm::vec3(t.n);
+                p.z = float(t.z);
+                p.rx = float(t.rx);
                 out.push_back(p);
             }
         }
@@ -380,22 +390,22 @@ private:
         const double ry = -(y + 0.5 - k.cy) / k.fy;
         Run r;
         r.x0 = pieces[i].x0;
-        RunSums t = pieces[i].sums;
+        RunSums t{glm::dvec3(pieces[i].n), double(pieces[i].z), double(pieces[i].rx)};
         while (pieces[i].continues && i + 1 < pieces.size()) {
             ++i;
-            t.n += pieces[i].sums.n;
-            t.z += pieces[i].sums.z;
-            t.rx += pieces[i].sums.rx;
+            t.n += glm::dvec3(pieces[i].n);
+            t.z += double(pieces[i].z);
+            t.rx += double(pieces[i].rx);
         }
-        r.x1 = pieces[i].x1;
+        r.x1 = int(pieces[i].x1);
         ++i;
         // The camera points' sum, moved to the world once per run (the transform is affine):
         // Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
-        r.sum_n = t.n;
-        r.sum_z = t.z;
+        r.sum_n = glm::vec3(t.n);
+        r.sum_z = float(t.z);
         const double count = double(r.x1 - r.x0);
         const glm::dvec3 pc(t.rx, ry * (m_st.perspective ? t.z : count), t.z);
-        r.sum_p = glm::dvec3(c2w * glm::dvec4(pc, count));
+        r.sum_p = glm::vec3(glm::dvec3(c2w * glm::dvec4(pc, count)));
         return r;
     }
 
@@ -578,6 +588,10 @@ void Segmenter::relabel_row(int y, const std::vector<Run>& runs, const std::uint
 }
 
 } // namespace
+
+std::size_t kept_bytes(const SegmentationMemo& memo) noexcept {
+    return memo.runs ? memo.runs->bytes() : 0;
+}
 
 std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane> planes) {
     std::vector<std::uint32_t> by_size(planes.size());

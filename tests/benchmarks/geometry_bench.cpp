@@ -64,13 +64,19 @@ void BM_PixelBuffers(benchmark::State& state) {
     set_pixels(state, w, h);
 }
 
-/// Everything: per-pixel buffers, planes, orientations.
+/// Everything: per-pixel buffers, planes, orientations; and the megabytes the result holds
+/// (issue 3: at most 200 at 3840×2160).
 void BM_DeriveGeometry(benchmark::State& state) {
     const int w = int(state.range(0)), h = int(state.range(1));
     const EPix& e = scene(w, h);
-    for (auto _ : state)
-        benchmark::DoNotOptimize(derive_geometry(e));
+    std::size_t bytes = 0;
+    for (auto _ : state) {
+        const Geometry g = derive_geometry(e);
+        bytes = geometry_bytes(g);
+        benchmark::DoNotOptimize(g.normal.data());
+    }
     set_pixels(state, w, h);
+    state.counters["MB"] = double(bytes) * 1e-6;
 }
 
 /// Everything from 16-bit depth: smoothing before differentiation, and the planes fitted to the

@@ -242,3 +242,32 @@ TEST(GeometryUpdate, ACopyKeepsTheRunsOfItsOwnImage) {
     update_geometry(copy, before, Rect{0, 0, 8, 8});
     EXPECT_TRUE(copy == derive_geometry(before, copy.options));
 }
+
+// Runs that would take more than a byte a pixel (at least 4 MiB) are not kept: a geometry holds
+// at most its buffers' 23 bytes a pixel and that (issue 3: 200 MB at 3840 × 2160). Its update
+// then segments the whole image again, with the same result.
+TEST(GeometryUpdate, TooManyRunsAreNotKeptAndTheUpdateStillEqualsAFullDerivation) {
+    SampleOptions so;
+    so.width = 1200;
+    so.height = 900;
+    EPix e = render_sample_scene("boxes", so);
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth; // no imported normals to check: 23 bytes a pixel
+    const Geometry kept = derive_geometry(e, o);
+    ASSERT_NE(kept.segmentation.runs, nullptr);
+    // Every third column a hole: runs of two pixels, a third of a run a pixel.
+    for (int y = 0; y < e.height(); ++y)
+        for (int x = 2; x < e.width(); x += 3)
+            e.depth.at(x, y) = std::numeric_limits<float>::infinity();
+    Geometry g = derive_geometry(e, o);
+    EXPECT_EQ(g.segmentation.runs, nullptr);
+    const std::size_t pixels = std::size_t(e.width()) * std::size_t(e.height());
+    auto tables = [](const Geometry& t) { return (t.planes.size() + t.orientations.size()) * 128; };
+    EXPECT_LE(geometry_bytes(g), 23 * pixels + tables(g));
+    EXPECT_LE(geometry_bytes(kept),
+              23 * pixels + std::max(pixels, std::size_t(4) << 20) + tables(kept));
+    const Rect r{300, 200, 400, 300};
+    paint(e, r);
+    update_geometry(g, e, r);
+    EXPECT_TRUE(g == derive_geometry(e, g.options));
+}

@@ -142,6 +142,9 @@ struct Geometry {
     bool operator==(const Geometry&) const = default;
 };
 
+/// The bytes a geometry holds: its buffers, tables and kept runs.
+std::size_t geometry_bytes(const Geometry& geometry) noexcept;
+
 /// The orientation of every pixel, as 32-bit ids (the locks' key width).
 Plane<std::uint32_t> orientation_ids(const Geometry& geometry);
 
