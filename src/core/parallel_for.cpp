@@ -20,6 +20,24 @@ int resolve_thread_count(int threads) noexcept {
 
 namespace {
 
+/// The first exception of a call's bands, given to its caller.
+class FirstFailure {
+public:
+    void capture() noexcept {
+        const std::lock_guard lock(m_mutex);
+        if (!m_failure)
+            m_failure = std::current_exception();
+    }
+    void rethrow() const {
+        if (m_failure)
+            std::rethrow_exception(m_failure);
+    }
+
+private:
+    std::mutex m_mutex;
+    std::exception_ptr m_failure;
+};
+
 /// The bands of one parallel_for call, taken in turn by whichever thread is free.
 struct Job {
     const std::function<void(int)>* band = nullptr;
@@ -27,8 +45,7 @@ struct Job {
     std::atomic<int> next{0};     ///< the next band to take
     std::atomic<int> finished{0}; ///< bands done
     std::atomic<int> active{0};   ///< workers that took the job and have not let go of it
-    std::mutex failure_mutex;
-    std::exception_ptr failure;
+    FirstFailure failure;
 };
 
 /// Spins until `done()` or `limit` has passed; whether done.
@@ -62,11 +79,16 @@ public:
     /// Runs bands 0 … bands − 1 of `band` on the pool's threads and the caller's, and
     /// returns true when they are done; false, running nothing, when the pool is in use.
     bool try_run(int bands, const std::function<void(int)>& band) {
-        if (t_worker || m_workers == 0)
+        // (A band on the calling thread may call again: it must not try the lock it holds.)
+        if (t_worker || t_calling || m_workers == 0)
             return false;
         std::unique_lock busy(m_busy, std::try_to_lock);
         if (!busy.owns_lock())
             return false;
+        t_calling = true;
+        struct Done {
+            ~Done() { t_calling = false; }
+        } done_calling;
         Job job;
         job.band = &band;
         job.bands = bands;
@@ -93,17 +115,20 @@ public:
                 break;
             }
         }
-        if (job.failure)
-            std::rethrow_exception(job.failure);
+        job.failure.rethrow();
         return true;
     }
 
 private:
     static constexpr std::chrono::microseconds kWorkerSpin{300}, kCallerSpin{5000};
 
-    explicit WorkerPool(int workers) : m_workers(std::max(0, workers)) {
-        for (int i = 0; i < m_workers; ++i)
-            std::thread([this] { work(); }).detach();
+    explicit WorkerPool(int workers) {
+        // A thread that cannot be started leaves the pool with those that were.
+        try {
+            for (; m_workers < workers; ++m_workers)
+                std::thread([this] { work(); }).detach();
+        } catch (...) {
+        }
     }
 
     void work() {
@@ -135,19 +160,17 @@ private:
             try {
                 (*job.band)(b);
             } catch (...) {
-                const std::lock_guard lock(job.failure_mutex);
-                if (!job.failure)
-                    job.failure = std::current_exception();
+                job.failure.capture();
             }
-            if (job.finished.fetch_add(1, std::memory_order_acq_rel) + 1 == job.bands) {
-                { const std::lock_guard lock(m_mutex); } // the caller waits or checks under it
-                m_done.notify_all();
-            }
+            // The caller sees this; a worker that finishes the last band notifies it when it
+            // lets go of the job.
+            job.finished.fetch_add(1, std::memory_order_acq_rel);
         }
     }
 
-    static thread_local bool t_worker;
-    const int m_workers;
+    static thread_local bool t_worker;  ///< this thread is one of the pool's
+    static thread_local bool t_calling; ///< this thread is running a call on the pool
+    int m_workers = 0;
     std::mutex m_busy; ///< held by the one call using the pool
     std::mutex m_mutex;
     std::condition_variable m_wake, m_done;
@@ -156,18 +179,16 @@ private:
 };
 
 thread_local bool WorkerPool::t_worker = false;
+thread_local bool WorkerPool::t_calling = false;
 
 /// Runs the bands on threads started for this call.
 void run_on_new_threads(int bands, const std::function<void(int)>& band) {
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
+    FirstFailure failure;
     auto run = [&](int b) {
         try {
             band(b);
         } catch (...) {
-            const std::lock_guard lock(failure_mutex);
-            if (!failure)
-                failure = std::current_exception();
+            failure.capture();
         }
     };
     std::vector<std::thread> workers;
@@ -177,8 +198,7 @@ void run_on_new_threads(int bands, const std::function<void(int)>& band) {
     run(0); // the calling thread takes the first band
     for (auto& w : workers)
         w.join();
-    if (failure)
-        std::rethrow_exception(failure);
+    failure.rethrow();
 }
 
 } // namespace

@@ -169,11 +169,12 @@ Geometry derive_geometry(const EPix& e, const GeometryOptions& options) {
     if (g.normal_check.imported)
         std::tie(g.normal_check.compared, g.normal_check.disagreeing) =
             normal_check_counts(g, Rect::of_size(w, h));
-    segment_planes(g, e, st);
-    if (fits_planes(g, st)) {
+    // The fit rewrites the ids, and an update of such a geometry derives it in full: no runs
+    // are kept for it.
+    const bool fit = fits_planes(g, st);
+    segment_planes(g, e, st, !fit);
+    if (fit)
         fit_planes(g, e, st);
-        g.segmentation.runs.reset(); // the fit rewrote the ids; an update derives in full
-    }
     return g;
 }
 

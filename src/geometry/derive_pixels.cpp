@@ -579,8 +579,8 @@ private:
             span.template operator()<false>(o1, x1, nullptr);
     }
 
-    /// The stored buffers of row y: normal, curvature, silhouette, crease, material edge and
-    /// the disagreement of the imported normals.
+    /// The stored buffers of row y but its normals (normals_row stores them): curvature,
+    /// silhouette, crease, material edge and the disagreement of the imported normals.
     template <bool Imported, bool Persp>
     void stored_row(int y) {
         const Setup st = m_st; // a copy: stores through the rows cannot change it

@@ -45,9 +45,9 @@ std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane>
 /// The bytes of the runs a segmentation keeps (0 when none).
 std::size_t kept_bytes(const SegmentationMemo& memo) noexcept;
 
-/// Redoes the plane and orientation segmentation of the whole image from g's per-pixel buffers,
-/// and keeps its runs in `g.segmentation` (when they are not too many).
-void segment_planes(Geometry& g, const EPix& epix, const Setup& setup);
+/// Redoes the plane and orientation segmentation of the whole image from g's per-pixel buffers;
+/// with `keep`, keeps its runs in `g.segmentation` for updates (when they are not too many).
+void segment_planes(Geometry& g, const EPix& epix, const Setup& setup, bool keep = true);
 
 /// Redoes the segmentation after g's per-pixel buffers (and the depth) changed inside `changed`
 /// only: the kept runs are scanned again there, joined over the whole image, and the ids that

@@ -6,7 +6,8 @@
 // The runs are kept (SegmentationRuns) so that an update redoes only what a change reaches: a
 // run's sums are those of its pieces in blocks of kBlock columns, added in order, so the pieces
 // of the blocks a change does not touch are reused as they are, and the result stays that of a
-// full segmentation bit for bit. The links between rows are kept as bits.
+// full segmentation bit for bit. The links between rows are kept too: the runs each run of a
+// row is connected to in the next, and the pixels' links as bits.
 #include "capriccio/core/parallel_for.h"
 #include "core/simd_clones.h"
 #include "geometry/geometry_internal.h"
@@ -43,14 +44,14 @@ struct RunPiece {
 
 inline constexpr std::uint32_t kUnlabelled = ~std::uint32_t(0);
 
-/// A maximal run of connected flat pixels of a row, with its sums (camera points in the world),
-/// kept as floats: a row's worth of pixels at most.
+/// A maximal run of connected flat pixels of a row, with its sums kept as floats (a row's
+/// worth of pixels at most): world normals, and camera points, which lie within the depth of
+/// the camera (world points may lie far from the world's origin).
 struct Run {
     int x0 = 0, x1 = 0;
     /// The plane its pixels hold (kUnlabelled until its row is labelled).
     std::uint32_t plane = kUnlabelled;
-    glm::vec3 sum_n{0.0f}, sum_p{0.0f};
-    float sum_z = 0;
+    glm::vec3 sum_n{0.0f}, sum_pc{0.0f};
 };
 
 /// Runs i of a row and j of the next row are connected: some pixel of one is linked to the
@@ -88,20 +89,20 @@ constexpr int kBlock = 64;
 constexpr std::size_t kKeptBytesPerPixel = 1;
 constexpr std::size_t kKeptBytesAtLeast = std::size_t(4) << 20;
 
+/// Sums over connected runs: world normals, camera points (z is the depth: −z in orthographic
+/// and perspective alike is along the view), pixels and bounds.
 struct Region {
-    glm::dvec3 sum_n{0.0}, sum_p{0.0};
-    double sum_z = 0;
+    glm::dvec3 sum_n{0.0}, sum_pc{0.0};
     std::size_t pixels = 0;
     Rect bounds;
     /// A region of its first run in raster order, which the others follow (rows in order).
     static Region of(const Run& r, int y) {
-        return {glm::dvec3(r.sum_n), glm::dvec3(r.sum_p), double(r.sum_z), std::size_t(r.x1 - r.x0),
+        return {glm::dvec3(r.sum_n), glm::dvec3(r.sum_pc), std::size_t(r.x1 - r.x0),
                 Rect{r.x0, y, r.x1, y + 1}};
     }
     void add_following(const Run& r, int y) {
         sum_n += glm::dvec3(r.sum_n);
-        sum_p += glm::dvec3(r.sum_p);
-        sum_z += double(r.sum_z);
+        sum_pc += glm::dvec3(r.sum_pc);
         pixels += std::size_t(r.x1 - r.x0);
         bounds.x0 = std::min(bounds.x0, r.x0);
         bounds.x1 = std::max(bounds.x1, r.x1);
@@ -109,8 +110,7 @@ struct Region {
     }
     void add(const Region& o) {
         sum_n += o.sum_n;
-        sum_p += o.sum_p;
-        sum_z += o.sum_z;
+        sum_pc += o.sum_pc;
         pixels += o.pixels;
         bounds = bounds.united(o.bounds);
     }
@@ -249,6 +249,13 @@ void link_runs(const SegmentationRuns& s, int y, std::vector<RunLink>& out) {
     }
 }
 
+/// The index of the first of a row's pieces that starts at or after column x.
+std::size_t first_piece_from(const std::vector<RunPiece>& pieces, int x) noexcept {
+    return std::size_t(std::lower_bound(pieces.begin(), pieces.end(), x,
+                                        [](const RunPiece& p, int c) { return p.x0 < c; }) -
+                       pieces.begin());
+}
+
 double rad(double deg) {
     return deg * M_PI / 180.0;
 }
@@ -264,7 +271,16 @@ struct LabelScratch {
     std::vector<Held> held;
     std::vector<int> rows;
     std::vector<Region> regions;
+    std::size_t bytes() const noexcept {
+        return (first.capacity() + parent.capacity() + region_of.capacity() + order.capacity() +
+                seed_of_region.capacity() + plane_of_region.capacity() + plane_of_run.capacity()) *
+                   sizeof(std::uint32_t) +
+               held.capacity() + rows.capacity() * sizeof(int) +
+               regions.capacity() * sizeof(Region);
+    }
 };
+/// The most the label stage's buffers keep between calls (a city at 3840 × 2160 needs 1 MB).
+constexpr std::size_t kScratchBytesKept = std::size_t(16) << 20;
 
 /// One segmentation of a geometry: its thresholds, and the stages that a full segmentation and
 /// an update share.
@@ -339,28 +355,19 @@ public:
         }
     }
 
-    /// The runs of row y: its pieces joined where they continue, their sums added in order.
-    void assemble_runs(int y, const std::vector<RunPiece>& pieces, std::vector<Run>& runs) const {
-        runs.clear();
-        for (std::size_t i = 0; i < pieces.size();)
-            runs.push_back(run_from(y, pieces, i));
-    }
-
-    /// The runs of row y after the pieces of its blocks [b0, b1) were scanned again, from its
-    /// runs before (`previous`): those that end by b0 are as they were (their pieces are, and
-    /// so is the break after them), and so is every run from the first that starts at or past
-    /// b1 where one started before. Runs of the same pixels as before keep their labels.
-    void reassemble_runs(int y, const std::vector<RunPiece>& pieces, int b0, int b1,
-                         const std::vector<Run>& previous, std::vector<Run>& runs) const {
+    /// The runs of row y, its pieces joined where they continue (their sums added in order),
+    /// after the pieces of its blocks [b0, b1) were scanned, given its runs before
+    /// (`previous`, none for a new row): those that end by b0 are as they were (their pieces
+    /// are, and so is the break after them), and so is every run from the first that starts at
+    /// or past b1 where one started before. Runs of the same pixels as before keep their labels.
+    void assemble_runs(int y, const std::vector<RunPiece>& pieces, int b0, int b1,
+                       const std::vector<Run>& previous, std::vector<Run>& runs) const {
         runs.clear();
         std::size_t k = 0;
         for (; k < previous.size() && previous[k].x1 <= b0; ++k)
             runs.push_back(previous[k]);
         const int from = k < previous.size() ? std::min(previous[k].x0, b0) : b0;
-        std::size_t i =
-            std::size_t(std::lower_bound(pieces.begin(), pieces.end(), from,
-                                         [](const RunPiece& p, int x) { return p.x0 < x; }) -
-                        pieces.begin());
+        std::size_t i = first_piece_from(pieces, from);
         while (i < pieces.size()) {
             const int x = pieces[i].x0; // a run starts here
             while (k < previous.size() && previous[k].x0 < x)
@@ -386,7 +393,6 @@ private:
     /// The run of row y that starts with piece i, and i moved past its pieces.
     Run run_from(int y, const std::vector<RunPiece>& pieces, std::size_t& i) const {
         const auto& k = m_g.camera.intrinsics();
-        const auto& c2w = m_g.camera.camera_to_world();
         const double ry = -(y + 0.5 - k.cy) / k.fy;
         Run r;
         r.x0 = pieces[i].x0;
@@ -399,14 +405,17 @@ private:
         }
         r.x1 = int(pieces[i].x1);
         ++i;
-        // The camera points' sum, moved to the world once per run (the transform is affine):
-        // Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
+        // The camera points' sum: Σ rx·z (rx in orthographic) and Σ z; ry is the row's.
         r.sum_n = glm::vec3(t.n);
-        r.sum_z = float(t.z);
         const double count = double(r.x1 - r.x0);
-        const glm::dvec3 pc(t.rx, ry * (m_st.perspective ? t.z : count), t.z);
-        r.sum_p = glm::vec3(glm::dvec3(c2w * glm::dvec4(pc, count)));
+        r.sum_pc = glm::vec3(glm::dvec3(t.rx, ry * (m_st.perspective ? t.z : count), t.z));
         return r;
+    }
+
+    /// The sum of a region's world points: its camera points' moved once (the transform is
+    /// affine).
+    glm::dvec3 world_sum(const Region& r) const {
+        return glm::dvec3(m_g.camera.camera_to_world() * glm::dvec4(r.sum_pc, double(r.pixels)));
     }
 
     /// Writes the ids of row y's runs, inside `changed` and wherever a run's plane is another
@@ -425,7 +434,7 @@ private:
 
 void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
     const int h = m_h;
-    const auto& runs = s.runs;
+    auto& runs = s.runs;
     // Reused between calls: fresh buffers of their sizes cost page faults on every update.
     static thread_local LabelScratch scratch;
     // Union-find over runs; the root of a region is its first run in raster order.
@@ -486,8 +495,8 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
         const Region& r = regions[i];
         const glm::dvec3 m = glm::normalize(r.sum_n);
         const double n = double(r.pixels);
-        const double dist = glm::dot(m, r.sum_p) / n;
-        const double z = r.sum_z / n;
+        const double dist = glm::dot(m, world_sum(r)) / n;
+        const double z = r.sum_pc.z / n;
         const double footprint = (m_st.perspective ? z : 1.0) * m_footprint_scale;
         const double tol = footprint + 3.0 * m_g.options.depth_quantum;
         std::uint32_t found = 0;
@@ -510,7 +519,7 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
         const Region& t = seeds[k].total;
         GeometryPlane& p = found_planes[k];
         p.normal = glm::normalize(t.sum_n);
-        p.distance = glm::dot(p.normal, t.sum_p) / double(t.pixels);
+        p.distance = glm::dot(p.normal, world_sum(t)) / double(t.pixels);
         p.pixels = t.pixels;
         p.bounds = t.bounds;
     }
@@ -532,8 +541,8 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
     const Rect c = changed ? *changed : all;
     for (int y = 0; y < h; ++y) {
         bool differs = y >= c.y0 && y < c.y1;
-        for (std::size_t i = 0; i < s.runs[std::size_t(y)].size(); ++i) {
-            Run& run = s.runs[std::size_t(y)][i];
+        for (std::size_t i = 0; i < runs[std::size_t(y)].size(); ++i) {
+            Run& run = runs[std::size_t(y)][i];
             const std::uint32_t r = first[std::size_t(y)] + std::uint32_t(i);
             const std::uint32_t plane = plane_of_region[region_of[r]];
             const bool same = plane == run.plane;
@@ -551,10 +560,12 @@ void Segmenter::label(SegmentationRuns& s, const Rect* changed) {
             for (int i = i0; i < i1; ++i) {
                 const int y = rows[std::size_t(i)];
                 const std::size_t f = first[std::size_t(y)];
-                relabel_row(y, s.runs[std::size_t(y)], plane_of_run.data() + f, held.data() + f, c);
+                relabel_row(y, runs[std::size_t(y)], plane_of_run.data() + f, held.data() + f, c);
             }
         },
         m_g.options.threads, 64);
+    if (scratch.bytes() > kScratchBytesKept) // a noisy image's: not kept for the next
+        scratch = LabelScratch{};
 }
 
 void Segmenter::relabel_row(int y, const std::vector<Run>& runs, const std::uint32_t* plane_of_run,
@@ -623,8 +634,20 @@ std::vector<std::uint32_t> number_planes(Geometry& g, std::vector<GeometryPlane>
     return id_of;
 }
 
-void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
+namespace {
+
+/// Keeps `s` with the geometry when it is within its budget, else keeps none.
+void keep_runs(Geometry& g, std::shared_ptr<SegmentationRuns> s) {
+    const std::size_t budget = std::max(
+        kKeptBytesAtLeast, kKeptBytesPerPixel * std::size_t(g.width()) * std::size_t(g.height()));
+    g.segmentation.runs = s->bytes() <= budget ? std::move(s) : nullptr;
+}
+
+} // namespace
+
+void segment_planes(Geometry& g, const EPix& e, const Setup& st, bool keep) {
     const int w = g.width(), h = g.height();
+    g.segmentation.runs.reset();
     Segmenter seg(g, e, st);
     auto s = std::make_shared<SegmentationRuns>();
     s->pieces.resize(std::size_t(h));
@@ -647,7 +670,7 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
                 }
                 auto& pieces = s->pieces[std::size_t(y)];
                 seg.scan_pieces(y, 0, w, flat.data(), link.data(), pieces);
-                seg.assemble_runs(y, pieces, s->runs[std::size_t(y)]);
+                seg.assemble_runs(y, pieces, 0, w, {}, s->runs[std::size_t(y)]);
             }
         },
         g.options.threads);
@@ -660,11 +683,8 @@ void segment_planes(Geometry& g, const EPix& e, const Setup& st) {
         },
         g.options.threads);
     seg.label(*s, nullptr);
-    if (s->bytes() <=
-        std::max(kKeptBytesAtLeast, kKeptBytesPerPixel * std::size_t(w) * std::size_t(h)))
-        g.segmentation.runs = std::move(s);
-    else
-        g.segmentation.runs.reset();
+    if (keep)
+        keep_runs(g, std::move(s));
 }
 
 void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
@@ -672,7 +692,9 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
     changed = changed.intersected(Rect::of_size(w, h));
     if (changed.empty())
         return;
-    auto& kept = g.segmentation.runs;
+    // Taken from the geometry while they are changed: if the update throws, it keeps none (the
+    // next update segments the whole image again) rather than runs half updated.
+    std::shared_ptr<SegmentationRuns> kept = std::move(g.segmentation.runs);
     // A change over much of the image is as quick to segment again in full.
     if (!kept || std::size_t(changed.width()) * std::size_t(changed.height()) * 4 >
                      std::size_t(w) * std::size_t(h)) {
@@ -713,14 +735,13 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
                 fresh.clear();
                 seg.scan_pieces(y, b0, b1, flat_row(y), link.data(), fresh);
                 auto& pieces = s.pieces[std::size_t(y)];
-                auto by_start = [](const RunPiece& p, int x) { return p.x0 < x; };
-                const auto lo = std::lower_bound(pieces.begin(), pieces.end(), b0, by_start);
-                const auto hi = std::lower_bound(lo, pieces.end(), b1, by_start);
+                const auto lo = pieces.begin() + std::ptrdiff_t(first_piece_from(pieces, b0));
+                const auto hi = pieces.begin() + std::ptrdiff_t(first_piece_from(pieces, b1));
                 const auto at = pieces.erase(lo, hi);
                 pieces.insert(at, fresh.begin(), fresh.end());
                 auto& runs = s.runs[std::size_t(y)];
                 previous.swap(runs);
-                seg.reassemble_runs(y, pieces, b0, b1, previous, runs);
+                seg.assemble_runs(y, pieces, b0, b1, previous, runs);
             }
         },
         g.options.threads);
@@ -733,6 +754,7 @@ void update_planes(Geometry& g, const EPix& e, const Setup& st, Rect changed) {
         },
         g.options.threads);
     seg.label(s, &changed);
+    keep_runs(g, std::move(kept)); // changes can make more runs than the budget
 }
 
 } // namespace capriccio::geometry_detail

@@ -271,3 +271,32 @@ TEST(GeometryUpdate, TooManyRunsAreNotKeptAndTheUpdateStillEqualsAFullDerivation
     update_geometry(g, e, r);
     EXPECT_TRUE(g == derive_geometry(e, g.options));
 }
+
+// The budget holds after updates too: holes painted region by region multiply the runs (the
+// reviewer's case: 36 bytes a pixel after a hundred updates, before the updates checked it).
+TEST(GeometryUpdate, UpdatesThatMultiplyTheRunsKeepWithinTheBudget) {
+    SampleOptions so;
+    so.width = 1200;
+    so.height = 900;
+    EPix e = render_sample_scene("boxes", so);
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    Geometry g = derive_geometry(e, o);
+    ASSERT_NE(g.segmentation.runs, nullptr);
+    const std::size_t pixels = std::size_t(e.width()) * std::size_t(e.height());
+    const std::size_t budget = 23 * pixels + std::max(pixels, std::size_t(4) << 20);
+    bool dropped = false;
+    for (int step = 0; step < 60; ++step) {
+        const Rect r{(step % 10) * 110 + 20, (step / 10) * 140 + 20, 0, 0};
+        const Rect area{r.x0, r.y0, r.x0 + 100, r.y0 + 100};
+        for (int y = area.y0; y < area.y1; ++y)
+            for (int x = area.x0 + 2; x < area.x1; x += 3)
+                e.depth.at(x, y) = std::numeric_limits<float>::infinity();
+        update_geometry(g, e, area);
+        ASSERT_LE(geometry_bytes(g), budget + (g.planes.size() + g.orientations.size()) * 128)
+            << "step " << step;
+        dropped |= g.segmentation.runs == nullptr;
+    }
+    EXPECT_TRUE(dropped); // the runs outgrew the budget on the way
+    EXPECT_TRUE(g == derive_geometry(e, g.options));
+}

@@ -1,6 +1,6 @@
 #pragma once
-/// What the z-buffer knows: per-pixel normals, plane and orientation ids, curvature and edge
-/// strengths, derived once from an EPix and updated locally after a change.
+/// What the z-buffer knows: per-pixel normals, plane ids (and through them orientations),
+/// curvature and edge strengths, derived once from an EPix and updated locally after a change.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
