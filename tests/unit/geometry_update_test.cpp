@@ -243,58 +243,71 @@ TEST(GeometryUpdate, ACopyKeepsTheRunsOfItsOwnImage) {
     EXPECT_TRUE(copy == derive_geometry(before, copy.options));
 }
 
+namespace {
+
+/// The boxes at 1200 × 900 with their normals from the depth (no imported normals to check: the
+/// buffers take 23 bytes a pixel).
+EPix large_boxes() {
+    SampleOptions so;
+    so.width = 1200;
+    so.height = 900;
+    return render_sample_scene("boxes", so);
+}
+
+GeometryOptions from_depth() {
+    GeometryOptions o;
+    o.normal_source = NormalSource::Depth;
+    return o;
+}
+
+/// The most a geometry of `pixels` may hold: the buffers, the kept runs' budget (a byte a pixel,
+/// at least 4 MiB; 0 where none may be kept), and its tables.
+std::size_t bytes_allowed(const Geometry& g, bool runs) {
+    const std::size_t pixels = std::size_t(g.width()) * std::size_t(g.height());
+    return 23 * pixels + (runs ? std::max(pixels, std::size_t(4) << 20) : 0) +
+           (g.planes.size() + g.orientations.size()) * 128;
+}
+
+/// Holes in every third column of `r`: runs of two pixels, a third of a run a pixel.
+void cut_columns(EPix& e, Rect r) {
+    for (int y = r.y0; y < r.y1; ++y)
+        for (int x = r.x0 + 2; x < r.x1; x += 3)
+            e.depth.at(x, y) = std::numeric_limits<float>::infinity();
+}
+
+} // namespace
+
 // Runs that would take more than a byte a pixel (at least 4 MiB) are not kept: a geometry holds
 // at most its buffers' 23 bytes a pixel and that (issue 3: 200 MB at 3840 × 2160). Its update
 // then segments the whole image again, with the same result.
 TEST(GeometryUpdate, TooManyRunsAreNotKeptAndTheUpdateStillEqualsAFullDerivation) {
-    SampleOptions so;
-    so.width = 1200;
-    so.height = 900;
-    EPix e = render_sample_scene("boxes", so);
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth; // no imported normals to check: 23 bytes a pixel
-    const Geometry kept = derive_geometry(e, o);
+    EPix e = large_boxes();
+    const Geometry kept = derive_geometry(e, from_depth());
     ASSERT_NE(kept.segmentation.runs, nullptr);
-    // Every third column a hole: runs of two pixels, a third of a run a pixel.
-    for (int y = 0; y < e.height(); ++y)
-        for (int x = 2; x < e.width(); x += 3)
-            e.depth.at(x, y) = std::numeric_limits<float>::infinity();
-    Geometry g = derive_geometry(e, o);
+    EXPECT_LE(geometry_bytes(kept), bytes_allowed(kept, true));
+    cut_columns(e, Rect::of_size(e.width(), e.height()));
+    Geometry g = derive_geometry(e, from_depth());
     EXPECT_EQ(g.segmentation.runs, nullptr);
-    const std::size_t pixels = std::size_t(e.width()) * std::size_t(e.height());
-    auto tables = [](const Geometry& t) { return (t.planes.size() + t.orientations.size()) * 128; };
-    EXPECT_LE(geometry_bytes(g), 23 * pixels + tables(g));
-    EXPECT_LE(geometry_bytes(kept),
-              23 * pixels + std::max(pixels, std::size_t(4) << 20) + tables(kept));
+    EXPECT_LE(geometry_bytes(g), bytes_allowed(g, false));
     const Rect r{300, 200, 400, 300};
     paint(e, r);
     update_geometry(g, e, r);
     EXPECT_TRUE(g == derive_geometry(e, g.options));
 }
 
-// The budget holds after updates too: holes painted region by region multiply the runs (the
+// The budget holds after updates too: holes cut region by region multiply the runs (the
 // reviewer's case: 36 bytes a pixel after a hundred updates, before the updates checked it).
 TEST(GeometryUpdate, UpdatesThatMultiplyTheRunsKeepWithinTheBudget) {
-    SampleOptions so;
-    so.width = 1200;
-    so.height = 900;
-    EPix e = render_sample_scene("boxes", so);
-    GeometryOptions o;
-    o.normal_source = NormalSource::Depth;
-    Geometry g = derive_geometry(e, o);
+    EPix e = large_boxes();
+    Geometry g = derive_geometry(e, from_depth());
     ASSERT_NE(g.segmentation.runs, nullptr);
-    const std::size_t pixels = std::size_t(e.width()) * std::size_t(e.height());
-    const std::size_t budget = 23 * pixels + std::max(pixels, std::size_t(4) << 20);
     bool dropped = false;
     for (int step = 0; step < 60; ++step) {
-        const Rect r{(step % 10) * 110 + 20, (step / 10) * 140 + 20, 0, 0};
-        const Rect area{r.x0, r.y0, r.x0 + 100, r.y0 + 100};
-        for (int y = area.y0; y < area.y1; ++y)
-            for (int x = area.x0 + 2; x < area.x1; x += 3)
-                e.depth.at(x, y) = std::numeric_limits<float>::infinity();
+        const int x0 = (step % 10) * 110 + 20, y0 = (step / 10) * 140 + 20;
+        const Rect area{x0, y0, x0 + 100, y0 + 100};
+        cut_columns(e, area);
         update_geometry(g, e, area);
-        ASSERT_LE(geometry_bytes(g), budget + (g.planes.size() + g.orientations.size()) * 128)
-            << "step " << step;
+        ASSERT_LE(geometry_bytes(g), bytes_allowed(g, true)) << "step " << step;
         dropped |= g.segmentation.runs == nullptr;
     }
     EXPECT_TRUE(dropped); // the runs outgrew the budget on the way
