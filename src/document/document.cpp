@@ -108,7 +108,9 @@ struct Document::Painting {
                   accumulate ? d.m_accumulation : d.m_scratch, *colour, operation.paint,
                   // Fills record from several threads at once: they go to the recorder itself.
                   live_stroke ? static_cast<paint::WriteObserver*>(&marks) : &recorder),
-          dabber(operation.brush, operation.seed) {}
+          dabber(operation.brush, operation.seed) {
+        surface.set_threads(d.m_settings.threads);
+    }
 
     std::unique_ptr<paint::ColourSource> colour;
     bool accumulate;

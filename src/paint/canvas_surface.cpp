@@ -12,6 +12,8 @@ namespace {
 
 constexpr int kFillTile = 64;  // fills work in the history's 64 × 64 tiles
 constexpr int kSpanGroup = 16; // pixels in the widest vector (AVX-512 floats)
+/// Dabs of this many rows or more spread their rows over threads.
+constexpr int kThreadedDabRows = 64;
 
 /// Updates the effect each pixel has received and gives what this dab or fill adds (see
 /// CanvasSurface). `mask` in, `effect` out; branch-free.
@@ -89,43 +91,60 @@ void CanvasSurface::draw_dab(const Dab& dab) {
         m_observer->before_write(b);
     m_touched = m_touched.united(b);
     const std::size_t n = std::size_t(b.width()) + 2 * kSpanGroup;
-    if (m_row_a.size() < n) {
-        m_row_a.resize(n);
-        m_row_b.resize(n);
-        m_row_c.resize(n);
-        m_row_colour.resize(n);
+    // One span of a uniform colour serves every row (spans start at 0 in the buffer).
+    const bool uniform = colour_source().uniform();
+    if (uniform) {
+        if (m_uniform_colour.size() < n)
+            m_uniform_colour.resize(n);
+        colour_source().colour_row(b.y0, 0, int(n), m_uniform_colour.data());
     }
     // A paper dab covers a disc: each row only needs the span where the coverage may be
     // non-zero. Outside it the coverage is 0, which leaves the stroke alpha and the canvas
     // exactly as they are, so skipping those pixels changes no byte. The span is widened by a
     // pixel on each side to stay clear of rounding.
     const float reach = f.radius_px * f.edge + 1.0f;
-    // One span of a uniform colour serves every row (spans start at 0 in the buffer).
-    const bool uniform = colour_source().uniform();
-    if (uniform)
-        colour_source().colour_row(b.y0, 0, int(n), m_row_colour.data());
-    for (int y = b.y0; y < b.y1; ++y) {
-        int x0 = b.x0, x1 = b.x1;
-        if (!f.perspective) {
-            const float dy = float(y) + 0.5f - f.cy;
-            const float h2 = reach * reach - dy * dy;
-            if (h2 <= 0.0f)
-                continue;
-            const float half = std::sqrt(h2) + 1.0f;
-            x0 = std::max(x0, int(std::floor(f.cx - half)));
-            x1 = std::min(x1, int(std::ceil(f.cx + half)));
-            if (x0 >= x1)
-                continue;
-            // Whole groups of pixels where the image allows: the added pixels have coverage 0
-            // too, and the row loops then have no scalar remainder (a third of a small dab's
-            // time before).
-            x0 &= ~(kSpanGroup - 1);
-            x1 = std::min(m_canvas.width(), (x1 + kSpanGroup - 1) & ~(kSpanGroup - 1));
+    auto rows = [&](int y0, int y1) {
+        // Per thread, kept between dabs (the pool's threads live on).
+        struct Rows {
+            std::vector<float> coverage, mask, effect;
+            std::vector<Rgba> colour;
+        };
+        static thread_local Rows r;
+        if (r.coverage.size() < n) {
+            r.coverage.resize(n);
+            r.mask.resize(n);
+            r.effect.resize(n);
+            r.colour.resize(n);
         }
-        dab_coverage_row(f, y, x0, x1, m_row_a.data());
-        composite_span(y, x0, x1, m_row_a.data(), dab.opacity, dab.flow, m_row_b.data(),
-                       m_row_c.data(), m_row_colour.data(), uniform);
-    }
+        Rgba* colour = uniform ? m_uniform_colour.data() : r.colour.data();
+        for (int y = y0; y < y1; ++y) {
+            int x0 = b.x0, x1 = b.x1;
+            if (!f.perspective) {
+                const float dy = float(y) + 0.5f - f.cy;
+                const float h2 = reach * reach - dy * dy;
+                if (h2 <= 0.0f)
+                    continue;
+                const float half = std::sqrt(h2) + 1.0f;
+                x0 = std::max(x0, int(std::floor(f.cx - half)));
+                x1 = std::min(x1, int(std::ceil(f.cx + half)));
+                if (x0 >= x1)
+                    continue;
+                // Whole groups of pixels where the image allows: the added pixels have coverage
+                // 0 too, and the row loops then have no scalar remainder (a third of a small
+                // dab's time before).
+                x0 &= ~(kSpanGroup - 1);
+                x1 = std::min(m_canvas.width(), (x1 + kSpanGroup - 1) & ~(kSpanGroup - 1));
+            }
+            dab_coverage_row(f, y, x0, x1, r.coverage.data());
+            composite_span(y, x0, x1, r.coverage.data(), dab.opacity, dab.flow, r.mask.data(),
+                           r.effect.data(), colour, uniform);
+        }
+    };
+    // Large dabs on two or more threads: a band costs a few µs to hand over.
+    if (m_threads != 1 && b.height() >= kThreadedDabRows)
+        parallel_for(b.y0, b.y1, rows, m_threads, kThreadedDabRows / 2);
+    else
+        rows(b.y0, b.y1);
 }
 
 void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alpha) {

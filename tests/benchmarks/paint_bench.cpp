@@ -70,6 +70,7 @@ void BM_Stroke1000Dabs_r64_4K_Locked(benchmark::State& state) {
     std::size_t dabs = 0;
     for (auto _ : state) {
         CanvasSurface surface(e, sources, canvas, alpha, colour, op.paint, nullptr);
+        surface.set_threads(0); // as the document paints: every core for a large dab's rows
         surface.begin_stroke(op.samples.front().x, op.samples.front().y);
         const auto list = stroke_to_dabs(op.brush, op.samples, 0, surface);
         for (std::size_t i = 0; i < 1000 && i < list.size(); ++i)

@@ -281,3 +281,39 @@ TEST(PaintSurface, AFillThatDiscardsTheStrokeAlphaPaintsWhatOneRaisingItFromZero
         }
     }
 }
+
+// Large dabs spread their rows over threads (CanvasSurface::set_threads): the rows are disjoint,
+// so a stroke of them gives the same canvas and stroke alpha on one thread as on several, with a
+// uniform colour and with the input's own (erase), on paper and in perspective.
+TEST(CanvasSurface, LargeDabsGiveTheSameBytesOnOneThreadAsOnSeveral) {
+    const EPix e = render_sample_scene("city", {.width = 400, .height = 300});
+    const LockSources sources = LockSources::from(e);
+    const FlatColour colour({0.8f, 0.3f, 0.2f, 1});
+    for (PaintMode mode : {PaintMode::Ink, PaintMode::Erase})
+        for (BrushSpace space : {BrushSpace::Paper, BrushSpace::Perspective}) {
+            const Brush brush{.space = space,
+                              .radius = space == BrushSpace::Paper ? 70.0f : 2.0f,
+                              .hardness = 0.4f,
+                              .opacity = 0.7f,
+                              .flow = 0.5f,
+                              .spacing = 0.2f};
+            std::vector<StrokeSample> samples;
+            for (int i = 0; i <= 20; ++i)
+                samples.push_back({.x = 60.0f + 14.0f * float(i), .y = 120.0f + 4.0f * float(i)});
+            auto paint = [&](int threads) {
+                Plane<Rgba> canvas = e.colour;
+                Plane<float> alpha(e.width(), e.height(), 0.0f);
+                CanvasSurface surface(e, sources, canvas, alpha, colour,
+                                      {.mode = mode, .locks = {.material = true}}, nullptr);
+                surface.set_threads(threads);
+                surface.begin_stroke(samples.front().x, samples.front().y);
+                for (const Dab& d : stroke_to_dabs(brush, samples, 0, surface))
+                    surface.draw_dab(d);
+                return std::pair{canvas, alpha};
+            };
+            const auto one = paint(1), three = paint(3);
+            EXPECT_TRUE(one.first == three.first) << paint_mode_name(mode);
+            EXPECT_TRUE(one.second == three.second) << paint_mode_name(mode);
+            EXPECT_FALSE(one.first == e.colour); // the stroke painted
+        }
+}

@@ -42,6 +42,10 @@ public:
                   Plane<float>& stroke_alpha, const ColourSource& colour,
                   const PaintSettings& settings, WriteObserver* observer);
 
+    /// Threads a dab's rows may use (0 or less: every core; 1 until set). The rows are
+    /// disjoint, so the result does not depend on it.
+    void set_threads(int threads) noexcept { m_threads = threads; }
+
     void begin_stroke(float x, float y) override;
     void draw_dab(const Dab& dab) override;
     Rgba sample_colour(int x, int y) const override;
@@ -77,8 +81,8 @@ private:
     WriteObserver* m_observer;
     CapturedLock m_lock;
     Rect m_touched;
-    std::vector<float> m_row_a, m_row_b, m_row_c;
-    std::vector<Rgba> m_row_colour;
+    int m_threads = 1;
+    std::vector<Rgba> m_uniform_colour; ///< a span of a uniform source's colour, for every row
 };
 
 } // namespace capriccio::paint
