@@ -91,11 +91,11 @@ void CanvasSurface::draw_dab(const Dab& dab) {
         m_observer->before_write(b);
     m_touched = m_touched.united(b);
     const std::size_t n = std::size_t(b.width()) + 2 * kSpanGroup;
-    // One span of a uniform colour serves every row (spans start at 0 in the buffer).
+    // One span of a uniform colour serves every row of every dab (spans start at 0 in the
+    // buffer): the surface's source is fixed, so it is written again only when it grows.
     const bool uniform = colour_source().uniform();
-    if (uniform) {
-        if (m_uniform_colour.size() < n)
-            m_uniform_colour.resize(n);
+    if (uniform && m_uniform_colour.size() < n) {
+        m_uniform_colour.resize(n);
         colour_source().colour_row(b.y0, 0, int(n), m_uniform_colour.data());
     }
     // A paper dab covers a disc: each row only needs the span where the coverage may be

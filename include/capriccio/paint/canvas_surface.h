@@ -82,7 +82,7 @@ private:
     CapturedLock m_lock;
     Rect m_touched;
     int m_threads = 1;
-    std::vector<Rgba> m_uniform_colour; ///< a span of a uniform source's colour, for every row
+    std::vector<Rgba> m_uniform_colour; ///< a span of a uniform source's colour, for every dab
 };
 
 } // namespace capriccio::paint
