@@ -20,12 +20,45 @@
 namespace capriccio::geometry_detail {
 namespace {
 
+/// Planes found among the pixels of no plane take this many at least: fewer would find facets
+/// in the noise of curved surfaces.
+constexpr std::size_t kMinFoundPixels = 4 * kMinPlanePixels;
+
 /// Weighted least-squares sums for depth = f(rx, ry) on one plane: perspective fits s = 1 / z
 /// = a·rx + b·ry + c, orthographic z = a·rx + b·ry + c (both exact on a plane).
 struct FitSums {
     glm::dmat3 ata{0.0};
     glm::dvec3 atb{0.0};
     std::size_t pixels = 0;
+};
+
+/// The weighted least-squares sums of one fit, a pixel at a time. Quantisation is uniform in
+/// z, so in s = 1 / z its noise is q / z²: each sample weighs z⁴ (normalised by the reference
+/// depth), the inverse of its variance.
+struct FitAccumulator {
+    // The six distinct sums of the symmetric normal matrix.
+    double sxx = 0, sxy = 0, sx = 0, syy = 0, sy = 0, s1 = 0;
+    glm::dvec3 atb{0.0}, sum_p{0.0};
+    std::size_t pixels = 0;
+
+    void add(double z, double rx, double ry, bool persp, double inv_ref) noexcept {
+        const double zr = z * inv_ref;
+        const double wt = persp ? (zr * zr) * (zr * zr) : 1.0;
+        const double b = persp ? 1.0 / z : z;
+        const double wx = wt * rx, wy = wt * ry;
+        sxx += wx * rx;
+        sxy += wx * ry;
+        sx += wx;
+        syy += wy * ry;
+        sy += wy;
+        s1 += wt;
+        atb += glm::dvec3(wx * b, wy * b, wt * b);
+        sum_p += persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
+        ++pixels;
+    }
+    FitSums sums() const {
+        return {glm::dmat3(sxx, sxy, sx, sxy, syy, sy, sx, sy, s1), atb, pixels};
+    }
 };
 
 /// The fitted function's coefficients (a, b, c), or false when the pixels do not fix them:
@@ -46,7 +79,7 @@ public:
     PlaneFitter(Geometry& g, const EPix& e, const Setup& st)
         : m_g(g), m_e(e), m_w(g.width()), m_h(g.height()), m_persp(st.perspective),
           m_q(g.options.depth_quantum), m_ref(g.options.reference_depth), m_noise_deg(st.noise_deg),
-          m_k(g.camera.intrinsics()),
+          m_radius(st.radius), m_k(g.camera.intrinsics()),
           m_n2w(glm::transpose(glm::inverse(glm::dmat3(g.camera.camera_to_world())))) {
         resize(g.planes.size());
         // The camera ray of each column and row, as camera_point computes them.
@@ -56,13 +89,15 @@ public:
             m_ry.push_back(-(y + 0.5 - m_k.cy) / m_k.fy);
     }
 
-    /// Fits `planes` in three rounds: all their pixels, then those within 4
-    /// and 1 quanta of the previous fit, so that a segment that took in a strip of another
-    /// surface is fitted to its own; then pixels off the fit leave the plane, and so do those
-    /// of a plane the pixels do not fix (a line of pixels).
+    /// Fits `planes` in four rounds: all their pixels, then those within 4, 1 and 0.6 quanta
+    /// of the previous fit, so that a segment that took in a strip of another surface is
+    /// fitted to its own (a plane's own pixels lie within half a quantum of it, so the last
+    /// round leaves out most of a surface beside it that keeps within a quantum); then pixels
+    /// off the fit leave the plane, and so do those of a plane the pixels do not fix (a line
+    /// of pixels).
     void fit(const std::vector<std::uint32_t>& planes) {
         list_pixels(planes);
-        for (double thr : {std::numeric_limits<double>::infinity(), 4.0 * m_q, m_q})
+        for (double thr : {std::numeric_limits<double>::infinity(), 4.0 * m_q, m_q, 0.6 * m_q})
             fit_round(thr);
         for (const std::uint32_t i : planes)
             if (m_fitted[i])
@@ -101,11 +136,11 @@ public:
         }
     }
 
-    /// Gives each connected region of pixels of no plane (4-neighbours with normals within
-    /// 45°, across no silhouette and into no crease of 13° plus twice the normals' expected
-    /// noise) a new plane id and fits those; a region stays a plane when most of its pixels
-    /// (60%, and kMinPlanePixels at least) lie on its fit: a thin face does, a curved surface
-    /// does not.
+    /// Finds planes among the pixels of no plane. Each connected region of them (4-neighbours
+    /// with normals within 45°, across no silhouette and into no crease of 13° plus twice the
+    /// normals' expected noise) gives its planes one at a time (extract_planes): a thin face
+    /// is one, a face beside another (a side wall under its roof, where the noisy normals join
+    /// them) is one each, and a curved surface gives none.
     void discover() {
         // A crease that a region of one plane does not cross: without it a thin face joined
         // its neighbours through the pixels the smoothing bent. Where the normals are noisy
@@ -113,14 +148,10 @@ public:
         const double crease_deg = std::min(90.0, 13.0 + 2.0 * m_noise_deg);
         const double crease_strength = 255.0 * std::sqrt(1.0 - std::cos(crease_deg * M_PI / 180.0));
         const int region_crease = int(std::min(255.0, std::ceil(crease_strength)));
-        const std::uint32_t first = std::uint32_t(m_abc.size());
         const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
-        std::vector<std::size_t> region_size;
         std::vector<std::uint32_t> queue;
-        // Regions too small to found a plane get no id: noisy depth would otherwise give one
-        // to nearly every pixel, and a table entry to each.
         std::vector<std::uint8_t> seen(std::size_t(m_w) * std::size_t(m_h), 0);
-        std::uint32_t next = first;
+        m_free.assign(seen.size(), 0);
         for (int y = 0; y < m_h; ++y)
             for (int x = 0; x < m_w; ++x) {
                 if (seen[index(x, y)] || m_g.plane_id.at(x, y) != 0 ||
@@ -142,28 +173,87 @@ public:
                         queue.push_back(index(qx, qy));
                     });
                 }
-                if (queue.size() < kMinPlanePixels)
-                    continue;
-                const std::uint32_t id = next++;
-                for (const std::uint32_t i : queue)
-                    m_g.plane_id.pixels()[i] = id;
-                region_size.push_back(queue.size());
+                // Regions too small to found a plane get none: noisy depth would otherwise
+                // give one to nearly every pixel, and a table entry to each.
+                if (queue.size() >= kMinFoundPixels)
+                    extract_planes(queue);
             }
-        resize(next);
-        m_g.planes.resize(next);
-        std::vector<std::uint32_t> found(next - first);
-        std::iota(found.begin(), found.end(), first);
-        fit(found);
-        // Keep the regions most of which lie on their fit.
-        std::vector<std::size_t> on(next, 0);
-        for (const std::uint32_t i : m_g.plane_id.pixels())
-            on[i] += i >= first;
-        for (std::uint32_t i = first; i < next; ++i) {
-            const std::size_t n = region_size[i - first];
-            m_fitted[i] = m_fitted[i] && on[i] >= kMinPlanePixels && 10 * on[i] >= 6 * n;
+    }
+
+    /// Takes planes from `region` (pixels of no plane) one at a time, largest first: of the
+    /// fit to all its pixels left and the fits to windows around seeds spread over them, the
+    /// one most of them lie on; grown over the connected pixels on it and fitted again until it
+    /// stops growing. Stops when the best takes fewer than kMinFoundPixels, or under 30% of
+    /// the pixels left.
+    void extract_planes(std::vector<std::uint32_t> region) {
+        constexpr int kSeeds = 16, kMaxPlanes = 32, kMaxRegrowths = 4;
+        constexpr std::size_t kScoreSamples = 4096;
+        const int half = std::max(3, m_radius);
+        for (const std::uint32_t p : region)
+            m_free[p] = 1;
+        std::sort(region.begin(), region.end()); // raster order: the seeds spread over it
+        std::vector<std::uint32_t> support, grown;
+        for (int found = 0; found < kMaxPlanes && region.size() >= kMinFoundPixels; ++found) {
+            // The candidates, scored on a sample of the region.
+            const std::size_t step = std::max<std::size_t>(1, region.size() / kScoreSamples);
+            glm::dvec3 best(0.0), abc(0.0), mean(0.0);
+            std::size_t best_score = 0;
+            for (int c = 0; c <= kSeeds; ++c) {
+                if (c == 0) {
+                    support = region;
+                } else {
+                    const auto [sx, sy] =
+                        position(region[region.size() * std::size_t(c - 1) / kSeeds]);
+                    support.clear();
+                    for (int y = std::max(0, sy - half); y <= std::min(m_h - 1, sy + half); ++y)
+                        for (int x = std::max(0, sx - half); x <= std::min(m_w - 1, sx + half); ++x)
+                            if (m_free[index(x, y)])
+                                support.push_back(index(x, y));
+                }
+                if (!fit_pixels(support, abc, mean))
+                    continue;
+                std::size_t score = 0;
+                for (std::size_t k = 0; k < region.size(); k += step) {
+                    const auto [x, y] = position(region[k]);
+                    score += on_fit(abc, x, y);
+                }
+                if (score > best_score) {
+                    best_score = score;
+                    best = abc;
+                    grown = support;
+                }
+            }
+            if (best_score == 0)
+                break;
+            abc = best;
+            std::size_t before = 0;
+            for (int round = 0; round < kMaxRegrowths && grown.size() > before; ++round) {
+                before = grown.size();
+                grow_on_fit(abc, grown);
+                if (!fit_pixels(grown, abc, mean))
+                    break;
+            }
+            grow_on_fit(abc, grown);
+            // A plane takes 30% of the pixels left at least: each face of a region of a few
+            // does, one of the many facets of a curved surface (those within the tolerance of a
+            // fit) does not.
+            if (grown.size() < kMinFoundPixels || 10 * grown.size() < 3 * region.size())
+                break;
+            const std::uint32_t id = std::uint32_t(m_abc.size());
+            resize(id + 1);
+            m_g.planes.resize(id + 1);
+            m_abc[id] = abc;
+            m_mean[id] = mean;
+            m_fitted[id] = 1;
+            world_plane(id);
+            for (const std::uint32_t p : grown) {
+                m_g.plane_id.pixels()[p] = id;
+                m_free[p] = 0;
+            }
+            std::erase_if(region, [&](std::uint32_t p) { return !m_free[p]; });
         }
-        for (std::uint32_t& i : m_g.plane_id.pixels())
-            i = i >= first && !m_fitted[i] ? 0 : i;
+        for (const std::uint32_t p : region)
+            m_free[p] = 0;
     }
 
     /// Joins each plane to a larger plane on which 90% of its pixels lie, a neighbour (a band
@@ -325,14 +415,67 @@ private:
     }
     double rx_of(int x) const noexcept { return m_rx[std::size_t(x)]; }
     double ry_of(int y) const noexcept { return m_ry[std::size_t(y)]; }
-    double plane_depth(std::uint32_t i, double rx, double ry) const noexcept {
-        const double v = m_abc[i].x * rx + m_abc[i].y * ry + m_abc[i].z;
-        return m_persp ? 1.0 / v : v;
+    /// Whether the pixel's depth lies within the quantisation (0.75 quanta) of fit abc's.
+    bool on_fit(const glm::dvec3& abc, int x, int y) const noexcept {
+        return !off_fit(abc, m_e.depth.at(x, y), rx_of(x), ry_of(y), 0.75 * m_q);
     }
-    /// Whether the pixel's depth lies within the quantisation (0.75 quanta) of plane i's.
-    bool on_plane(std::uint32_t i, int x, int y) const noexcept {
-        const double z = m_e.depth.at(x, y);
-        return std::abs(z - plane_depth(i, rx_of(x), ry_of(y))) <= 0.75 * m_q;
+    bool on_plane(std::uint32_t i, int x, int y) const noexcept { return on_fit(m_abc[i], x, y); }
+
+    /// Fits `abc` (and the mean of the pixels fitted) to the depth of `pixels` in the rounds
+    /// of `fit`; false when they do not fix a plane.
+    bool fit_pixels(const std::vector<std::uint32_t>& pixels, glm::dvec3& abc,
+                    glm::dvec3& mean) const {
+        const double inv_ref = 1.0 / m_ref;
+        bool fitted = false;
+        for (double thr : {std::numeric_limits<double>::infinity(), 4.0 * m_q, m_q, 0.6 * m_q}) {
+            FitAccumulator acc;
+            for (const std::uint32_t p : pixels) {
+                const auto [x, y] = position(p);
+                const double z = m_e.depth.pixels()[p];
+                if (!fitted || !off_fit(abc, z, rx_of(x), ry_of(y), thr))
+                    acc.add(z, rx_of(x), ry_of(y), m_persp, inv_ref);
+            }
+            glm::dvec3 solved;
+            if (solve(acc.sums(), solved)) {
+                abc = solved;
+                mean = acc.sum_p / double(acc.pixels);
+                fitted = true;
+            } else if (!fitted) {
+                return false;
+            }
+        }
+        return true;
+    }
+
+    /// Replaces `pixels` with the free pixels on fit `abc` that connect (4-neighbours whose
+    /// normals are within 45° of the fit's) to those of them on it.
+    void grow_on_fit(const glm::dvec3& abc, std::vector<std::uint32_t>& pixels) {
+        const glm::vec3 n(glm::normalize(m_n2w * camera_normal(abc)));
+        const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
+        constexpr std::uint8_t kFree = 1, kTaken = 2;
+        std::vector<std::uint32_t> out;
+        for (const std::uint32_t p : pixels) {
+            const auto [x, y] = position(p);
+            if (m_free[p] == kFree && on_fit(abc, x, y)) {
+                m_free[p] = kTaken;
+                out.push_back(p);
+            }
+        }
+        for (std::size_t head = 0; head < out.size(); ++head) {
+            const auto [x, y] = position(out[head]);
+            for_neighbours(x, y, [&](int qx, int qy) {
+                const std::uint32_t q = index(qx, qy);
+                if (m_free[q] != kFree ||
+                    !(std::abs(glm::dot(m_g.normal.at(qx, qy), n)) >= cos_crease) ||
+                    !on_fit(abc, qx, qy))
+                    return;
+                m_free[q] = kTaken;
+                out.push_back(q);
+            });
+        }
+        for (const std::uint32_t p : out)
+            m_free[p] = kFree;
+        pixels = std::move(out);
     }
 
     /// Lists the pixels of `planes` (m_start, m_list: raster order within a plane) and deals the
@@ -384,17 +527,20 @@ private:
             int(m_groups.size()), 1);
     }
 
+    /// Whether depth z at ray (rx, ry) lies further than `thr` from the fit `abc`.
+    bool off_fit(const glm::dvec3& abc, double z, double rx, double ry, double thr) const noexcept {
+        const double v = abc.x * rx + abc.y * ry + abc.z; // s or z of the fit
+        // |z − 1/v| ≤ thr as |z·v − 1| ≤ thr·|v|, without a division.
+        return m_persp ? !(std::abs(z * v - 1.0) <= thr * std::abs(v)) : !(std::abs(z - v) <= thr);
+    }
+
     /// One round of the fit of the listed planes, over their pixels within `thr` of the
-    /// previous fit. Quantisation is uniform in z, so in s = 1 / z its noise is q / z²: each
-    /// sample weighs z⁴ (normalised by the reference depth), the inverse of its variance.
+    /// previous fit.
     void fit_round(double thr) {
         const double inv_ref = 1.0 / m_ref;
         const bool trimmed = thr < std::numeric_limits<double>::infinity();
         for_planes([&](std::uint32_t i) {
-            // The six distinct sums of the symmetric normal matrix, accumulated by row.
-            double sxx = 0, sxy = 0, sx = 0, syy = 0, sy = 0, s1 = 0;
-            glm::dvec3 atb(0.0), sum_p(0.0);
-            std::size_t pixels = 0;
+            FitAccumulator acc;
             const bool was_fitted = m_fitted[i] != 0;
             const glm::dvec3 abc = m_abc[i];
             const float* depth = m_e.depth.pixels().data();
@@ -410,32 +556,15 @@ private:
                 }
                 const double z = depth[p];
                 const double rx = m_rx[p - row_start], ry = m_ry[y];
-                const double v = abc.x * rx + abc.y * ry + abc.z; // s or z of the previous fit
-                // |z − 1/v| ≤ thr as |z·v − 1| ≤ thr·|v|, without a division.
-                const bool off = m_persp ? !(std::abs(z * v - 1.0) <= thr * std::abs(v))
-                                         : !(std::abs(z - v) <= thr);
-                if (was_fitted && trimmed && off)
+                if (was_fitted && trimmed && off_fit(abc, z, rx, ry, thr))
                     continue;
-                const double zr = z * inv_ref;
-                const double wt = m_persp ? (zr * zr) * (zr * zr) : 1.0;
-                const double b = m_persp ? 1.0 / z : z;
-                const double wx = wt * rx, wy = wt * ry;
-                sxx += wx * rx;
-                sxy += wx * ry;
-                sx += wx;
-                syy += wy * ry;
-                sy += wy;
-                s1 += wt;
-                atb += glm::dvec3(wx * b, wy * b, wt * b);
-                sum_p += m_persp ? glm::dvec3(rx * z, ry * z, z) : glm::dvec3(rx, ry, z);
-                ++pixels;
+                acc.add(z, rx, ry, m_persp, inv_ref);
             }
-            const FitSums f{glm::dmat3(sxx, sxy, sx, sxy, syy, sy, sx, sy, s1), atb, pixels};
             // A trimmed round that keeps too few pixels to fix a plane keeps the previous fit.
             glm::dvec3 solved;
-            if (solve(f, solved)) {
+            if (solve(acc.sums(), solved)) {
                 m_abc[i] = solved;
-                m_mean[i] = sum_p / double(pixels);
+                m_mean[i] = acc.sum_p / double(acc.pixels);
                 m_fitted[i] = 1;
             } else if (!was_fitted) {
                 m_fitted[i] = 0;
@@ -443,13 +572,17 @@ private:
         });
     }
 
+    /// The unit camera-space normal of fit abc, either way. On the plane n·p = d (camera
+    /// space): perspective s = (n·(rx, ry, 1)) / d, so n is along (a, b, c); orthographic
+    /// z = a·rx + b·ry + c, so n is along (−a, −b, 1).
+    glm::dvec3 camera_normal(const glm::dvec3& abc) const {
+        return glm::normalize(m_persp ? abc : glm::dvec3(-abc.x, -abc.y, 1.0));
+    }
+
     /// Plane i's world equation from its fit.
     void world_plane(std::uint32_t i) {
-        // On the plane n·p = d (camera space): perspective s = (n·(rx, ry, 1)) / d, so n is
-        // along (a, b, c); orthographic z = a·rx + b·ry + c, so n is along (−a, −b, 1).
-        glm::dvec3 n = m_persp ? m_abc[i] : glm::dvec3(-m_abc[i].x, -m_abc[i].y, 1.0);
+        glm::dvec3 n = camera_normal(m_abc[i]);
         const glm::dvec3 mean = m_mean[i];
-        n = glm::normalize(n);
         if (glm::dot(n, m_persp ? mean : glm::dvec3(0, 0, 1)) > 0)
             n = -n; // facing the camera
         const glm::dvec3 nw = glm::normalize(m_n2w * n);
@@ -464,6 +597,7 @@ private:
     bool m_persp;
     double m_q, m_ref;
     double m_noise_deg; ///< expected normal noise of the smoothed depth, degrees
+    int m_radius;       ///< the normals' smoothing radius
     Intrinsics m_k;
     glm::dmat3 m_n2w;
     std::vector<double> m_rx, m_ry;
@@ -475,6 +609,7 @@ private:
     std::vector<std::size_t> m_start;                 ///< plane i's pixels: m_list[m_start[i] …]
     std::vector<std::uint32_t> m_list;                ///< pixel indices, by plane
     std::vector<std::vector<std::uint32_t>> m_groups; ///< listed planes, one group a thread
+    std::vector<std::uint8_t> m_free; ///< per pixel: of the region extract_planes works on
 };
 
 } // namespace

@@ -126,8 +126,8 @@ TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
 namespace {
 
 /// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
-/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.98 % (perspective) and
-/// 99.93 % (orthographic); 8-bit 94.8 % and 89.4 %.
+/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.90 % (perspective) and
+/// 99.92 % (orthographic); 8-bit 95.0 % and 87.2 %.
 void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
     std::size_t compared = 0, within = 0, surface = 0;
     std::vector<std::size_t> count(g.planes.size(), 0);
@@ -187,8 +187,11 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
 }
 
 // Known gap (issue 3), at the issue's thresholds: from 8-bit depth the normals agree within 3°
-// on 86.9 % (perspective) and 88.5 % (orthographic), and several faces find no plane. Run with
-// --gtest_also_run_disabled_tests to see the current figures.
+// on 93.2 % (perspective) and 88.5 % (orthographic). Most of the rest is on the round columns,
+// one or two depth levels deep in perspective, which a plane or the smoothed depth cannot
+// follow; and in perspective the basin's top (88 %), a gable end (89 %) and a roof's edge face
+// (35 %) fall short of 90 % on one plane. Run with --gtest_also_run_disabled_tests to see the
+// current figures.
 TEST_P(BlenderGeometry, DISABLED_QuantisedTo8Bits) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
     const EPix e = court(GetParam(), 8);

@@ -3,6 +3,7 @@
 // depth jumps and no crease on a flat face.
 #include "capriccio/geometry/geometry.h"
 #include "capriccio/samples/sample_scenes.h"
+#include "quantised_depth.h"
 
 #include <algorithm>
 #include <cmath>
@@ -379,5 +380,58 @@ TEST(GeometryCurvature, SphereWithinTenPercentOfOneOverR) {
             }
         ASSERT_GT(n, 500u);
         EXPECT_GE(double(within), 0.99 * double(n)) << within << " of " << n;
+    }
+}
+
+namespace {
+
+/// The share of the faces' pixels (away from their outlines, faces of 200 such pixels or more)
+/// that lie in the plane holding most of their face.
+double face_coverage(const EPix& e, const Geometry& g) {
+    std::map<long, std::map<std::uint32_t, std::size_t>> ids_of_face;
+    for (int y = 0; y < e.height(); ++y)
+        for (int x = 0; x < e.width(); ++x) {
+            const long f = face_of(e, x, y);
+            if (f >= 0 &&
+                window_all(e, x, y, 1, [&](int qx, int qy) { return face_of(e, qx, qy) == f; }))
+                ++ids_of_face[f][g.plane_id.at(x, y)];
+        }
+    std::size_t total = 0, covered = 0;
+    for (const auto& [face, ids] : ids_of_face) {
+        std::size_t pixels = 0, best = 0;
+        for (const auto& [id, n] : ids) {
+            pixels += n;
+            best = id != 0 ? std::max(best, n) : best;
+        }
+        if (pixels >= 200) {
+            total += pixels;
+            covered += best;
+        }
+    }
+    return total ? double(covered) / double(total) : 0.0;
+}
+
+} // namespace
+
+// Coarsely quantised depth makes the smoothed normals so noisy that whole buildings join one
+// region of them: each face is found in it by its own fit to the depth (extract_planes).
+// Measured: orthographic 8-bit boxes 97.2 %, city 77.9 %, courtyard 91.7 %, and perspective
+// 10-bit city 95.3 %; before, when a region that did not lie on one plane gave none, 69.3 %,
+// 33.1 %, 80.5 % and 68.0 %.
+TEST(GeometryPlanes, FacesOfCoarselyQuantisedDepthFindTheirPlanes) {
+    struct Case {
+        const char* scene;
+        bool ortho;
+        int bits;
+        double coverage;
+    };
+    for (const Case c : {Case{"boxes", true, 8, 0.95}, Case{"city", true, 8, 0.75},
+                         Case{"courtyard", true, 8, 0.89}, Case{"city", false, 10, 0.92}}) {
+        SCOPED_TRACE(std::string(c.scene) + (c.ortho ? " ortho " : " persp ") +
+                     std::to_string(c.bits) + " bits");
+        const EPix e = test::quantised(render(c.scene, c.ortho, 640, 400), c.bits);
+        const Geometry g = from_depth(e);
+        ASSERT_GT(g.options.smoothing_radius, 0); // the depth is found to be quantised
+        EXPECT_GE(face_coverage(e, g), c.coverage);
     }
 }
