@@ -628,6 +628,7 @@ void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
     fitter.discover();
     fitter.merge();
     fitter.grow();
+    fit_cylinders(g, e, st);
     fitter.finish();
 }
 

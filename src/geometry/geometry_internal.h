@@ -63,4 +63,9 @@ bool fits_planes(const Geometry& g, const Setup& setup);
 /// image: `update_geometry` derives such a geometry again in full.
 void fit_planes(Geometry& g, const EPix& epix, const Setup& setup);
 
+/// Finds round columns among the fitted planes of quantised depth: neighbouring facets that
+/// one cylinder explains give its pixels its normals and no plane (fit_cylinders.cpp). Run by
+/// fit_planes before it counts and numbers the planes.
+void fit_cylinders(Geometry& g, const EPix& epix, const Setup& setup);
+
 } // namespace capriccio::geometry_detail

@@ -186,14 +186,15 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
-// Known gap (issue 3), at the issue's thresholds: from 8-bit depth the normals agree within 3°
-// on 93.2 % (perspective) and 88.5 % (orthographic). Most of the rest is on the round columns,
-// one or two depth levels deep in perspective, which a plane or the smoothed depth cannot
-// follow; and in perspective the basin's top (88 %), a gable end (89 %) and a roof's edge face
-// (35 %) fall short of 90 % on one plane. Run with --gtest_also_run_disabled_tests to see the
-// current figures.
-TEST_P(BlenderGeometry, DISABLED_QuantisedTo8Bits) {
+// At the issue's thresholds: from 8-bit orthographic depth the normals agree within 3° on
+// 99.0 % (88.5 % before the columns were fitted as cylinders), and every face is its own plane.
+// Perspective is a known gap (issue 3): 93.2 %. There the round columns are one or two depth
+// levels deep and join the entablature's plane, which tilts it; and the basin's top (88 %), a
+// gable end (89 %) and a roof's edge face (35 %) fall short of 90 % on one plane.
+TEST_P(BlenderGeometry, QuantisedTo8Bits) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
+    if (GetParam() == "court_persp.exr")
+        GTEST_SKIP() << "known gap (issue 3): 8-bit perspective depth gives 93.2 % within 3°";
     const EPix e = court(GetParam(), 8);
     const Geometry g = from_depth(e);
     const NormalAgreement a = compare_normals(e, g, 3.0);

@@ -435,3 +435,31 @@ TEST(GeometryPlanes, FacesOfCoarselyQuantisedDepthFindTheirPlanes) {
         EXPECT_GE(face_coverage(e, g), c.coverage);
     }
 }
+
+// A round column of quantised depth is found as a few planar facets side by side, each off the
+// column's normals by up to half its angle; fit_cylinders fits the cylinder that they and
+// their neighbours lie on. Measured on the side of the boxes' cylinder from 12-bit orthographic
+// depth: 81.5 % of its pixels within 3° and 19 % on a plane (three thin strips by its outline),
+// against 61.7 % and 38 % with the facets' normals.
+TEST(GeometryCurvature, QuantisedColumnsTakeTheirCylindersNormals) {
+    const EPix e = test::quantised(render("boxes", true, 640, 400), 12);
+    const Geometry g = from_depth(e);
+    ASSERT_GT(g.options.smoothing_radius, 0); // the depth is found to be quantised
+    const std::uint32_t cylinder = e.objects.find("Cylinder");
+    const double c = std::cos(3.0 * M_PI / 180.0);
+    std::size_t side = 0, within = 0, in_plane = 0;
+    for (int y = 0; y < e.height(); ++y)
+        for (int x = 0; x < e.width(); ++x) {
+            const glm::dvec3 n(e.normal->at(x, y));
+            // The curved side, away from its outline.
+            if (e.object->at(x, y) != cylinder || std::abs(n.z) > 0.5 ||
+                g.silhouette.at(x, y) >= kEdgeThreshold)
+                continue;
+            ++side;
+            within += glm::dot(glm::dvec3(g.normal.at(x, y)), n) >= c;
+            in_plane += g.plane_id.at(x, y) != 0;
+        }
+    ASSERT_GT(side, 2000u);
+    EXPECT_GE(double(within), 0.78 * double(side)) << within << " of " << side;
+    EXPECT_LE(double(in_plane), 0.25 * double(side)) << in_plane << " of " << side;
+}

@@ -1,0 +1,420 @@
+// Round columns of quantised depth: where the depth is a staircase of a few levels, a column
+// is found as two or three planar facets side by side, and each facet's normal is off the
+// column's by up to half its angle. Here two neighbouring facets give a cylinder (its axis
+// along both, its circle fitted to their depth across the axis); it is grown over the
+// connected pixels whose depth lies on it, takes the facets it explains, and gives each of
+// its pixels its normal and no plane (a curved surface has none).
+#include "geometry/geometry_internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+namespace capriccio::geometry_detail {
+namespace {
+
+/// A cylinder in camera space: the line through `centre` along unit `axis`, and its radius.
+struct Cylinder {
+    glm::dvec3 axis{0.0}, centre{0.0};
+    double radius = 0;
+};
+
+/// The circle is fitted to this many of its pixels at most.
+constexpr std::size_t kFitSamples = 8192;
+/// A facet takes part in a cylinder when this share of its pixels lies on it.
+constexpr double kFacetShare = 0.8;
+/// A cylinder's pixels turn this far around its axis at least: a larger radius over a narrow
+/// arc is a plane, or planes meeting at a shallow crease.
+constexpr double kMinArcDeg = 60.0;
+/// Facets of a column are this far apart in angle at least, and at most.
+constexpr double kMinFacetAngleDeg = 10.0, kMaxFacetAngleDeg = 80.0;
+
+class CylinderFitter {
+public:
+    CylinderFitter(Geometry& g, const EPix& e, const Setup& st)
+        : m_g(g), m_e(e), m_w(g.width()), m_h(g.height()), m_persp(st.perspective),
+          m_q(g.options.depth_quantum), m_n2w(st.normal_to_world),
+          m_w2n(glm::inverse(glm::dmat3(st.normal_to_world))) {
+        const Intrinsics k = g.camera.intrinsics();
+        for (int x = 0; x < m_w; ++x)
+            m_rx.push_back((x + 0.5 - k.cx) / k.fx);
+        for (int y = 0; y < m_h; ++y)
+            m_ry.push_back(-(y + 0.5 - k.cy) / k.fy);
+        label_facets();
+    }
+
+    /// Tries the neighbouring facet pairs, largest first; each facet joins one cylinder at most.
+    void run() {
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs(m_border.begin(),
+                                                                   m_border.end());
+        auto pair_size = [&](std::uint64_t key) {
+            return m_size[key >> 32] + m_size[key & 0xffffffffu];
+        };
+        std::sort(pairs.begin(), pairs.end(), [&](const auto& a, const auto& b) {
+            return pair_size(a.first) != pair_size(b.first)
+                       ? pair_size(a.first) > pair_size(b.first)
+                       : a.first < b.first;
+        });
+        const double cos_min = std::cos(kMinFacetAngleDeg * M_PI / 180.0);
+        const double cos_max = std::cos(kMaxFacetAngleDeg * M_PI / 180.0);
+        for (const auto& [key, border] : pairs) {
+            const std::uint32_t a = std::uint32_t(key >> 32), b = std::uint32_t(key & 0xffffffffu);
+            if (m_used[a] || m_used[b] || border < 4 || m_size[a] < kMinPlanePixels ||
+                m_size[b] < kMinPlanePixels)
+                continue;
+            const glm::dvec3 na = m_normal[a], nb = m_normal[b];
+            const double c = std::abs(glm::dot(na, nb));
+            if (c > cos_min || c < cos_max)
+                continue;
+            try_pair(a, b, glm::normalize(glm::cross(na, nb)));
+        }
+    }
+
+private:
+    std::uint32_t index(int x, int y) const noexcept {
+        return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
+    }
+    std::pair<int, int> position(std::uint32_t p) const noexcept {
+        return {int(p % std::uint32_t(m_w)), int(p / std::uint32_t(m_w))};
+    }
+    /// The ray of pixel p: origin and direction, so that its point at depth z is o + z·d.
+    std::pair<glm::dvec3, glm::dvec3> ray(std::uint32_t p) const noexcept {
+        const auto [x, y] = position(p);
+        const double rx = m_rx[std::size_t(x)], ry = m_ry[std::size_t(y)];
+        return m_persp ? std::pair{glm::dvec3(0.0), glm::dvec3(rx, ry, 1.0)}
+                       : std::pair{glm::dvec3(rx, ry, 0.0), glm::dvec3(0.0, 0.0, 1.0)};
+    }
+    glm::dvec3 point(std::uint32_t p) const noexcept {
+        const auto [o, d] = ray(p);
+        return o + double(m_e.depth.pixels()[p]) * d;
+    }
+    bool edge(std::uint32_t p) const noexcept {
+        return m_g.silhouette.pixels()[p] >= kEdgeThreshold;
+    }
+
+    /// Facets: the 4-connected pieces of each plane, with their camera-space normals, sizes
+    /// and the borders between them (pixel pairs across no silhouette).
+    void label_facets() {
+        const auto ids = m_g.plane_id.pixels();
+        m_facet.assign(ids.size(), kNone);
+        std::vector<std::uint32_t> queue;
+        for (std::uint32_t p = 0; p < ids.size(); ++p) {
+            if (ids[p] == 0 || m_facet[p] != kNone)
+                continue;
+            const std::uint32_t f = std::uint32_t(m_size.size());
+            m_start.push_back(m_list.size());
+            m_size.push_back(0);
+            m_normal.push_back(glm::normalize(m_w2n * m_g.planes[ids[p]].normal));
+            m_facet[p] = f;
+            queue.assign(1, p);
+            for (std::size_t head = 0; head < queue.size(); ++head) {
+                ++m_size[f];
+                m_list.push_back(queue[head]);
+                const auto [x, y] = position(queue[head]);
+                for_neighbours(x, y, [&](std::uint32_t q) {
+                    if (ids[q] == ids[p] && m_facet[q] == kNone) {
+                        m_facet[q] = f;
+                        queue.push_back(q);
+                    }
+                });
+            }
+        }
+        m_start.push_back(m_list.size());
+        m_used.assign(m_size.size(), 0);
+        m_mark.assign(ids.size(), 0);
+        m_done.assign(ids.size(), 0);
+        for (int y = 0; y < m_h; ++y)
+            for (int x = 0; x < m_w; ++x) {
+                const std::uint32_t p = index(x, y);
+                auto border = [&](std::uint32_t q) {
+                    const std::uint32_t a = m_facet[p], b = m_facet[q];
+                    if (a == kNone || b == kNone || a == b || edge(p) || edge(q))
+                        return;
+                    ++m_border[(std::uint64_t(std::min(a, b)) << 32) | std::max(a, b)];
+                };
+                if (x + 1 < m_w)
+                    border(index(x + 1, y));
+                if (y + 1 < m_h)
+                    border(index(x, y + 1));
+            }
+        m_adjacent.assign(m_size.size(), {});
+        for (const auto& [key, n] : m_border) {
+            m_adjacent[key >> 32].push_back(std::uint32_t(key & 0xffffffffu));
+            m_adjacent[key & 0xffffffffu].push_back(std::uint32_t(key >> 32));
+        }
+        for (auto& list : m_adjacent)
+            std::sort(list.begin(), list.end());
+    }
+
+    template <class F>
+    void for_neighbours(int x, int y, F f) const {
+        if (x + 1 < m_w)
+            f(index(x + 1, y));
+        if (x > 0)
+            f(index(x - 1, y));
+        if (y + 1 < m_h)
+            f(index(x, y + 1));
+        if (y > 0)
+            f(index(x, y - 1));
+    }
+
+    /// The circle across `axis` that the points of `pixels` lie nearest (Kåsa's algebraic fit,
+    /// about their mean); false when they do not fix one.
+    bool fit_circle(const std::vector<std::uint32_t>& pixels, const glm::dvec3& axis,
+                    Cylinder& out) const {
+        if (pixels.size() < 3)
+            return false;
+        const glm::dvec3 e1 = glm::normalize(
+            glm::cross(axis, std::abs(axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+        const glm::dvec3 e2 = glm::cross(axis, e1);
+        glm::dvec3 mean(0.0);
+        for (const std::uint32_t p : pixels)
+            mean += point(p);
+        mean /= double(pixels.size());
+        glm::dmat3 ata(0.0);
+        glm::dvec3 atb(0.0);
+        for (const std::uint32_t p : pixels) {
+            const glm::dvec3 d = point(p) - mean;
+            const glm::dvec3 row(glm::dot(d, e1), glm::dot(d, e2), 1.0);
+            const double rr = row.x * row.x + row.y * row.y;
+            ata += glm::outerProduct(row, row);
+            atb -= rr * row;
+        }
+        if (!(std::abs(glm::determinant(ata)) > 1e-12 * ata[0][0] * ata[1][1] * ata[2][2]))
+            return false;
+        const glm::dvec3 def = glm::inverse(ata) * atb;
+        const double cu = -0.5 * def.x, cv = -0.5 * def.y;
+        const double r2 = cu * cu + cv * cv - def.z;
+        if (!(r2 > 0) || !std::isfinite(r2))
+            return false;
+        out.axis = axis;
+        out.centre = mean + cu * e1 + cv * e2;
+        out.radius = std::sqrt(r2);
+        return true;
+    }
+
+    /// Refines `c`'s circle (its axis kept) to the least squares of the depth errors along
+    /// the pixels' rays, by Gauss-Newton from its algebraic fit; the pixels whose ray misses
+    /// it, or whose error is over a quantum once it is near, are left out.
+    void refine_circle(const std::vector<std::uint32_t>& pixels, Cylinder& c) const {
+        const glm::dvec3 e1 = glm::normalize(glm::cross(
+            c.axis, std::abs(c.axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
+        const glm::dvec3 e2 = glm::cross(c.axis, e1);
+        auto moved = [&](const glm::dvec3& step) {
+            Cylinder m = c;
+            m.centre += step.x * e1 + step.y * e2;
+            m.radius += step.z;
+            return m;
+        };
+        const double h = 1e-4 * std::max(c.radius, 1e-3);
+        for (int iteration = 0; iteration < 8; ++iteration) {
+            const double limit = iteration < 2 ? std::numeric_limits<double>::infinity() : m_q;
+            glm::dmat3 jtj(0.0);
+            glm::dvec3 jtr(0.0);
+            const Cylinder cu = moved({h, 0, 0}), cv = moved({0, h, 0}), cr = moved({0, 0, h});
+            for (const std::uint32_t p : pixels) {
+                const double z = m_e.depth.pixels()[p];
+                const double t = depth_on(c, p);
+                const glm::dvec3 j((depth_on(cu, p) - t) / h, (depth_on(cv, p) - t) / h,
+                                   (depth_on(cr, p) - t) / h);
+                const double r = z - t;
+                if (!std::isfinite(r) || !std::isfinite(j.x + j.y + j.z) || !(std::abs(r) <= limit))
+                    continue;
+                jtj += glm::outerProduct(j, j);
+                jtr += r * j;
+            }
+            if (!(std::abs(glm::determinant(jtj)) > 0))
+                return;
+            const glm::dvec3 step = glm::inverse(jtj) * jtr;
+            if (!std::isfinite(step.x + step.y + step.z))
+                return;
+            c = moved(step);
+            if (!(c.radius > 0))
+                return;
+        }
+    }
+
+    /// The depth at which pixel p's ray meets the near side of `c`; NaN when it misses.
+    double depth_on(const Cylinder& c, std::uint32_t p) const noexcept {
+        const auto [o, d] = ray(p);
+        auto across = [&](const glm::dvec3& v) { return v - glm::dot(v, c.axis) * c.axis; };
+        const glm::dvec3 oc = across(o - c.centre), dc = across(d);
+        const double a = glm::dot(dc, dc), b = 2.0 * glm::dot(oc, dc),
+                     k = glm::dot(oc, oc) - c.radius * c.radius;
+        const double disc = b * b - 4.0 * a * k;
+        if (!(disc >= 0) || !(a > 0))
+            return std::numeric_limits<double>::quiet_NaN();
+        return (-b - std::sqrt(disc)) / (2.0 * a);
+    }
+    bool on(const Cylinder& c, std::uint32_t p) const noexcept {
+        return std::abs(depth_on(c, p) - double(m_e.depth.pixels()[p])) <= 0.75 * m_q;
+    }
+
+    /// The pixels on `c` connected (across no silhouette) to those of `seed` on it, less the
+    /// facets (or pieces of used facets) of which under kFacetShare lie on it; the facets it
+    /// takes in `taken`.
+    std::vector<std::uint32_t> grow(const Cylinder& c, const std::vector<std::uint32_t>& seed,
+                                    std::vector<std::uint32_t>& taken) {
+        std::vector<std::uint32_t> out;
+        for (const std::uint32_t p : seed)
+            if (!m_mark[p] && !m_done[p] && on(c, p)) {
+                m_mark[p] = 1;
+                out.push_back(p);
+            }
+        for (std::size_t head = 0; head < out.size(); ++head) {
+            const auto [x, y] = position(out[head]);
+            for_neighbours(x, y, [&](std::uint32_t q) {
+                if (m_mark[q] || m_done[q] || edge(q) ||
+                    m_g.normal.pixels()[q] == glm::vec3(0.0f) ||
+                    (m_facet[q] != kNone && m_used[m_facet[q]]) || !on(c, q))
+                    return;
+                m_mark[q] = 1;
+                out.push_back(q);
+            });
+        }
+        std::unordered_map<std::uint32_t, std::size_t> count;
+        for (const std::uint32_t p : out) {
+            m_mark[p] = 0;
+            if (m_facet[p] != kNone)
+                ++count[m_facet[p]];
+        }
+        taken.clear();
+        for (const auto& [f, n] : count)
+            if (double(n) >= kFacetShare * double(m_size[f]))
+                taken.push_back(f);
+        std::sort(taken.begin(), taken.end());
+        std::erase_if(out, [&](std::uint32_t p) {
+            return m_facet[p] != kNone &&
+                   !std::binary_search(taken.begin(), taken.end(), m_facet[p]);
+        });
+        return out;
+    }
+
+    /// The facets of a column seen from the pair (a, b): the two, and their neighbours that
+    /// face across the same axis (within 5°) and turn from both by kMinFacetAngleDeg at least
+    /// (the facet on the pair's other side).
+    std::vector<std::uint32_t> seed_facets(std::uint32_t a, std::uint32_t b,
+                                           const glm::dvec3& axis) const {
+        const double sin_axis = std::sin(5.0 * M_PI / 180.0);
+        const double cos_min = std::cos(kMinFacetAngleDeg * M_PI / 180.0);
+        std::vector<std::uint32_t> facets{a, b};
+        for (const std::uint32_t ab : {a, b})
+            for (const std::uint32_t f : m_adjacent[ab]) {
+                const glm::dvec3 n = m_normal[f];
+                if (f != a && f != b && !m_used[f] && std::abs(glm::dot(n, axis)) < sin_axis &&
+                    std::abs(glm::dot(n, m_normal[a])) < cos_min &&
+                    std::abs(glm::dot(n, m_normal[b])) < cos_min &&
+                    std::find(facets.begin(), facets.end(), f) == facets.end())
+                    facets.push_back(f);
+            }
+        return facets;
+    }
+
+    /// The angle around c's axis that the points where the pixels' rays meet it span,
+    /// degrees (the rays that miss it left out).
+    double arc_deg(const Cylinder& c, const std::vector<std::uint32_t>& pixels) const {
+        std::vector<glm::dvec3> across;
+        glm::dvec3 mid(0.0);
+        for (const std::uint32_t p : pixels) {
+            const auto [o, d] = ray(p);
+            const double t = depth_on(c, p);
+            if (!std::isfinite(t))
+                continue;
+            const glm::dvec3 v = o + t * d - c.centre;
+            across.push_back(v - glm::dot(v, c.axis) * c.axis);
+            mid += glm::normalize(across.back());
+        }
+        if (!(glm::length(mid) > 0))
+            return 0.0;
+        const glm::dvec3 u = glm::normalize(mid), v = glm::cross(c.axis, u);
+        double lo = 0, hi = 0;
+        for (const glm::dvec3& w : across) {
+            const double angle = std::atan2(glm::dot(w, v), glm::dot(w, u));
+            lo = std::min(lo, angle);
+            hi = std::max(hi, angle);
+        }
+        return (hi - lo) * 180.0 / M_PI;
+    }
+
+    /// The circle of the pixels (at most kFitSamples of them, evenly spread), refined.
+    bool fit(const std::vector<std::uint32_t>& pixels, const glm::dvec3& axis, Cylinder& c) const {
+        std::vector<std::uint32_t> sample;
+        const std::size_t step = pixels.size() / kFitSamples + 1;
+        for (std::size_t i = 0; i < pixels.size(); i += step)
+            sample.push_back(pixels[i]);
+        if (!fit_circle(sample, axis, c))
+            return false;
+        refine_circle(sample, c);
+        return true;
+    }
+
+    void try_pair(std::uint32_t a, std::uint32_t b, const glm::dvec3& axis) {
+        std::vector<std::uint32_t> seed;
+        for (const std::uint32_t f : seed_facets(a, b, axis))
+            seed.insert(seed.end(), m_list.begin() + std::ptrdiff_t(m_start[f]),
+                        m_list.begin() + std::ptrdiff_t(m_start[f + 1]));
+        Cylinder c;
+        // A seed whose fit turns little around its axis is a plane's (or planes'), and is not
+        // grown: that would cost as much as the plane is large. (The seed's facets may be a
+        // third of the cylinder's arc.)
+        if (!fit(seed, axis, c) || arc_deg(c, seed) < kMinArcDeg / 3)
+            return;
+        std::vector<std::uint32_t> taken;
+        std::vector<std::uint32_t> pixels = grow(c, seed, taken);
+        // Fitted again to all it took, and grown again from them.
+        if (!fit(pixels, axis, c))
+            return;
+        pixels = grow(c, pixels, taken);
+        if (taken.size() < 2 || !std::binary_search(taken.begin(), taken.end(), a) ||
+            !std::binary_search(taken.begin(), taken.end(), b) ||
+            pixels.size() < 4 * kMinPlanePixels || arc_deg(c, pixels) < kMinArcDeg)
+            return;
+        for (const std::uint32_t f : taken)
+            m_used[f] = 1;
+        for (const std::uint32_t p : pixels) {
+            const auto [o, d] = ray(p);
+            const glm::dvec3 on_surface = o + depth_on(c, p) * d;
+            const glm::dvec3 v = on_surface - c.centre;
+            glm::dvec3 n = glm::normalize(v - glm::dot(v, c.axis) * c.axis);
+            if (glm::dot(n, m_persp ? on_surface : glm::dvec3(0, 0, 1)) > 0)
+                n = -n; // facing the camera
+            m_g.normal.pixels()[p] = glm::vec3(glm::normalize(glm::dmat3(m_n2w) * n));
+            m_g.plane_id.pixels()[p] = 0;
+            m_done[p] = 1;
+        }
+    }
+
+    static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+    Geometry& m_g;
+    const EPix& m_e;
+    int m_w, m_h;
+    bool m_persp;
+    double m_q;
+    glm::mat3 m_n2w;
+    glm::dmat3 m_w2n;
+    std::vector<double> m_rx, m_ry;
+    std::vector<std::uint32_t> m_facet;                        ///< per pixel: its facet, or kNone
+    std::vector<std::size_t> m_size;                           ///< per facet: pixels
+    std::vector<glm::dvec3> m_normal;                          ///< per facet: camera-space normal
+    std::vector<std::uint8_t> m_used;                          ///< per facet: taken by a cylinder
+    std::unordered_map<std::uint64_t, std::uint32_t> m_border; ///< facet pair → border pixels
+    std::vector<std::vector<std::uint32_t>> m_adjacent;        ///< per facet: its neighbours
+    std::vector<std::size_t> m_start;  ///< facet f's pixels: m_list[m_start[f] …]
+    std::vector<std::uint32_t> m_list; ///< pixels, by facet
+    std::vector<std::uint8_t> m_mark;  ///< per pixel: scratch of grow
+    std::vector<std::uint8_t> m_done;  ///< per pixel: taken by a cylinder
+};
+
+} // namespace
+
+void fit_cylinders(Geometry& g, const EPix& e, const Setup& st) {
+    CylinderFitter(g, e, st).run();
+}
+
+} // namespace capriccio::geometry_detail
