@@ -25,6 +25,13 @@ struct Cylinder {
     double radius = 0;
 };
 
+/// Strips of a column inside a plane: runs of this many pixels at most, over this many rows.
+constexpr int kMaxStripWidth = 64;
+constexpr std::size_t kMinStripRows = 8;
+/// Beyond a column's outline (this many silhouette pixels at most) the surface is farther by
+/// this share of its depth (and 4 quanta) at least.
+constexpr int kMaxOutline = 3;
+constexpr float kFartherShare = 0.05f;
 /// The circle is fitted to this many of its pixels at most.
 constexpr std::size_t kFitSamples = 8192;
 /// A facet takes part in a cylinder when this share of its pixels lies on it.
@@ -202,7 +209,7 @@ private:
     /// Refines `c`'s circle (its axis kept) to the least squares of the depth errors along
     /// the pixels' rays, by Gauss-Newton from its algebraic fit; the pixels whose ray misses
     /// it, or whose error is over a quantum once it is near, are left out.
-    void refine_circle(const std::vector<std::uint32_t>& pixels, Cylinder& c) const {
+    bool refine_circle(const std::vector<std::uint32_t>& pixels, Cylinder& c) const {
         const glm::dvec3 e1 = glm::normalize(glm::cross(
             c.axis, std::abs(c.axis.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0)));
         const glm::dvec3 e2 = glm::cross(c.axis, e1);
@@ -230,14 +237,15 @@ private:
                 jtr += r * j;
             }
             if (!(std::abs(glm::determinant(jtj)) > 0))
-                return;
+                return c.radius > 0;
             const glm::dvec3 step = glm::inverse(jtj) * jtr;
             if (!std::isfinite(step.x + step.y + step.z))
-                return;
+                return c.radius > 0;
             c = moved(step);
             if (!(c.radius > 0))
-                return;
+                return false;
         }
+        return true;
     }
 
     /// The depth at which pixel p's ray meets the near side of `c`; NaN when it misses.
@@ -252,8 +260,11 @@ private:
             return std::numeric_limits<double>::quiet_NaN();
         return (-b - std::sqrt(disc)) / (2.0 * a);
     }
+    /// Whether pixel p's depth lies on `c`: within the quantisation, or a hundredth of its
+    /// radius (a column modelled with flat facets is that far from its cylinder).
     bool on(const Cylinder& c, std::uint32_t p) const noexcept {
-        return std::abs(depth_on(c, p) - double(m_e.depth.pixels()[p])) <= 0.75 * m_q;
+        return std::abs(depth_on(c, p) - double(m_e.depth.pixels()[p])) <=
+               std::max(0.75 * m_q, 0.01 * c.radius);
     }
 
     /// The pixels on `c` connected (across no silhouette) to those of `seed` on it, less the
@@ -342,16 +353,21 @@ private:
         return (hi - lo) * 180.0 / M_PI;
     }
 
-    /// The circle of the pixels (at most kFitSamples of them, evenly spread), refined.
-    bool fit(const std::vector<std::uint32_t>& pixels, const glm::dvec3& axis, Cylinder& c) const {
+    /// At most kFitSamples of `pixels`, evenly spread.
+    static std::vector<std::uint32_t> sample_of(const std::vector<std::uint32_t>& pixels) {
         std::vector<std::uint32_t> sample;
         const std::size_t step = pixels.size() / kFitSamples + 1;
         for (std::size_t i = 0; i < pixels.size(); i += step)
             sample.push_back(pixels[i]);
-        if (!fit_circle(sample, axis, c))
-            return false;
-        refine_circle(sample, c);
-        return true;
+        return sample;
+    }
+    /// The circle of the pixels (a sample of them), fitted and refined.
+    bool fit(const std::vector<std::uint32_t>& pixels, const glm::dvec3& axis, Cylinder& c) const {
+        const std::vector<std::uint32_t> sample = sample_of(pixels);
+        return fit_circle(sample, axis, c) && refine_circle(sample, c);
+    }
+    bool refine(const std::vector<std::uint32_t>& pixels, Cylinder& c) const {
+        return refine_circle(sample_of(pixels), c);
     }
 
     void try_pair(std::uint32_t a, std::uint32_t b, const glm::dvec3& axis) {
@@ -377,6 +393,11 @@ private:
             return;
         for (const std::uint32_t f : taken)
             m_used[f] = 1;
+        take(c, pixels);
+    }
+
+    /// Gives `pixels` the normals of `c` and no plane.
+    void take(const Cylinder& c, const std::vector<std::uint32_t>& pixels) {
         for (const std::uint32_t p : pixels) {
             const auto [o, d] = ray(p);
             const glm::dvec3 on_surface = o + depth_on(c, p) * d;
@@ -385,11 +406,162 @@ private:
             if (glm::dot(n, m_persp ? on_surface : glm::dvec3(0, 0, 1)) > 0)
                 n = -n; // facing the camera
             m_g.normal.pixels()[p] = glm::vec3(glm::normalize(glm::dmat3(m_n2w) * n));
+            if (const std::uint32_t id = m_g.plane_id.pixels()[p]; id != 0)
+                m_changed.push_back(id);
             m_g.plane_id.pixels()[p] = 0;
             m_done[p] = 1;
         }
     }
 
+    struct Run {
+        int y, x0, x1; // pixels x0 … x1 − 1
+        std::uint32_t strip;
+    };
+
+    /// The circle across `axis` as wide as the runs, its front at their middles.
+    bool strip_circle(const std::vector<const Run*>& runs, const glm::dvec3& axis,
+                      Cylinder& c) const {
+        const Intrinsics k = m_g.camera.intrinsics();
+        double radius = 0;
+        glm::dvec3 centre(0.0);
+        for (const Run* r : runs) {
+            const std::uint32_t middle = index((r->x0 + r->x1) / 2, r->y);
+            const auto [o, d] = ray(middle);
+            const double z = m_e.depth.pixels()[middle];
+            const double half = 0.5 * double(r->x1 - r->x0) * (m_persp ? z : 1.0) / k.fx;
+            glm::dvec3 back = d - glm::dot(d, axis) * axis;
+            if (!(glm::length(back) > 0))
+                return false;
+            back = glm::normalize(back);
+            radius += half;
+            centre += o + z * d + half * back;
+        }
+        c.axis = axis;
+        c.radius = radius / double(runs.size());
+        c.centre = centre / double(runs.size());
+        return c.radius > 0 && std::isfinite(c.radius);
+    }
+
+public:
+    /// Columns inside a plane (where the depth is a level or two deep, the segmentation joins
+    /// a column to what it stands under): narrow runs of one facet between two jumps to
+    /// farther surfaces, stacked over rows into strips; each strip whose pixels lie on one
+    /// cylinder along it takes its normals.
+    void try_strips() {
+        const float jump = float(4.0 * m_q);
+        std::vector<Run> runs, previous, current;
+        std::vector<std::uint32_t> parent;
+        auto find = [&](std::uint32_t i) {
+            while (parent[i] != i)
+                i = parent[i] = parent[parent[i]];
+            return i;
+        };
+        const auto depth = m_e.depth.pixels();
+        for (int y = 0; y < m_h; ++y) {
+            current.clear();
+            for (int x = 0; x < m_w;) {
+                // A run: surface pixels off silhouettes, between two silhouettes beyond which
+                // the surface is farther (or the sky).
+                auto inside = [&](int qx) {
+                    const std::uint32_t p = index(qx, y);
+                    return m_g.normal.pixels()[p] != glm::vec3(0.0f) && !m_done[p] && !edge(p);
+                };
+                if (!inside(x)) {
+                    ++x;
+                    continue;
+                }
+                int x1 = x + 1;
+                while (x1 < m_w && inside(x1))
+                    ++x1;
+                const float middle = depth[index((x + x1) / 2, y)];
+                // The first pixel past the silhouette band from `from` in direction `step`.
+                auto farther = [&](int from, int step) {
+                    int qx = from;
+                    for (int k = 0; k < kMaxOutline && qx >= 0 && qx < m_w && !inside(qx); ++k)
+                        qx += step;
+                    if (qx < 0 || qx >= m_w || m_g.normal.pixels()[index(qx, y)] == glm::vec3(0.0f))
+                        return true;
+                    return depth[index(qx, y)] > middle * (1.0f + kFartherShare) + jump;
+                };
+                if (x1 - x >= 4 && x1 - x <= kMaxStripWidth && farther(x - 1, -1) &&
+                    farther(x1, 1)) {
+                    Run r{y, x, x1, std::uint32_t(parent.size())};
+                    parent.push_back(r.strip);
+                    for (const Run& above : previous)
+                        if (above.x0 < r.x1 && r.x0 < above.x1 &&
+                            std::abs(depth[index((above.x0 + above.x1) / 2, above.y)] - middle) <=
+                                middle * kFartherShare + jump) {
+                            const std::uint32_t a = find(above.strip), b = find(r.strip);
+                            parent[std::max(a, b)] = std::min(a, b);
+                        }
+                    current.push_back(r);
+                    runs.push_back(r);
+                }
+                x = x1;
+            }
+            std::swap(previous, current);
+        }
+        std::unordered_map<std::uint32_t, std::vector<const Run*>> strips;
+        for (const Run& r : runs)
+            strips[find(r.strip)].push_back(&r);
+        std::vector<std::uint32_t> order;
+        for (const auto& [id, list] : strips)
+            order.push_back(id);
+        std::sort(order.begin(), order.end());
+        for (const std::uint32_t id : order) {
+            const auto& list = strips[id];
+            std::size_t width = 0;
+            for (const Run* r : list)
+                width += std::size_t(r->x1 - r->x0);
+            // A column's strip is long: twice as many rows as it is wide at least.
+            if (list.size() < kMinStripRows || 2 * width > list.size() * list.size())
+                continue;
+            // The axis: the line through the runs' middle points.
+            std::vector<std::uint32_t> pixels;
+            std::vector<glm::dvec3> middles;
+            for (const Run* r : list) {
+                for (int x = r->x0; x < r->x1; ++x)
+                    pixels.push_back(index(x, r->y));
+                middles.push_back(point(index((r->x0 + r->x1) / 2, r->y)));
+            }
+            glm::dvec3 mean(0.0);
+            for (const glm::dvec3& m : middles)
+                mean += m;
+            mean /= double(middles.size());
+            glm::dmat3 cov(0.0);
+            for (const glm::dvec3& m : middles)
+                cov += glm::outerProduct(m - mean, m - mean);
+            glm::dvec3 axis = middles.back() - middles.front(); // power iteration's start
+            for (int i = 0; i < 32 && glm::length(axis) > 0; ++i)
+                axis = glm::normalize(cov * axis);
+            if (!(glm::length(axis) > 0.5))
+                continue;
+            // Two starts for the circle: the algebraic fit, and the circle as wide as the
+            // strip behind its middle (where the depth is a level or two deep, that is the
+            // better one); the one more pixels lie on wins.
+            auto count_on = [&](const Cylinder& c) {
+                std::size_t n = 0;
+                for (const std::uint32_t p : pixels)
+                    n += on(c, p);
+                return n;
+            };
+            Cylinder c, wide;
+            const bool algebraic = fit(pixels, axis, c);
+            if (strip_circle(list, axis, wide) && refine(pixels, wide) &&
+                (!algebraic || count_on(wide) > count_on(c)))
+                c = wide;
+            else if (!algebraic)
+                continue;
+            const std::size_t on_it = count_on(c);
+            if (double(on_it) < kFacetShare * double(pixels.size()) ||
+                arc_deg(c, pixels) < kMinArcDeg)
+                continue;
+            std::erase_if(pixels, [&](std::uint32_t p) { return !on(c, p); });
+            take(c, pixels);
+        }
+    }
+
+private:
     static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
     Geometry& m_g;
     const EPix& m_e;
@@ -409,12 +581,21 @@ private:
     std::vector<std::uint32_t> m_list; ///< pixels, by facet
     std::vector<std::uint8_t> m_mark;  ///< per pixel: scratch of grow
     std::vector<std::uint8_t> m_done;  ///< per pixel: taken by a cylinder
+
+public:
+    std::vector<std::uint32_t> m_changed; ///< the planes cylinders took pixels from
 };
 
 } // namespace
 
-void fit_cylinders(Geometry& g, const EPix& e, const Setup& st) {
-    CylinderFitter(g, e, st).run();
+std::vector<std::uint32_t> fit_cylinders(Geometry& g, const EPix& e, const Setup& st) {
+    CylinderFitter fitter(g, e, st);
+    fitter.try_strips();
+    fitter.run();
+    std::vector<std::uint32_t> changed = std::move(fitter.m_changed);
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    return changed;
 }
 
 } // namespace capriccio::geometry_detail

@@ -628,7 +628,9 @@ void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
     fitter.discover();
     fitter.merge();
     fitter.grow();
-    fit_cylinders(g, e, st);
+    // The planes that lost a column are fitted again to what is left of them.
+    if (const auto changed = fit_cylinders(g, e, st); !changed.empty())
+        fitter.fit(changed);
     fitter.finish();
 }
 

@@ -64,8 +64,9 @@ bool fits_planes(const Geometry& g, const Setup& setup);
 void fit_planes(Geometry& g, const EPix& epix, const Setup& setup);
 
 /// Finds round columns among the fitted planes of quantised depth: neighbouring facets that
-/// one cylinder explains give its pixels its normals and no plane (fit_cylinders.cpp). Run by
-/// fit_planes before it counts and numbers the planes.
-void fit_cylinders(Geometry& g, const EPix& epix, const Setup& setup);
+/// one cylinder explains, or a strip in front that lies on one, give its pixels its normals
+/// and no plane (fit_cylinders.cpp). Run by fit_planes before it counts and numbers the
+/// planes; returns the planes that lost pixels, in order.
+std::vector<std::uint32_t> fit_cylinders(Geometry& g, const EPix& epix, const Setup& setup);
 
 } // namespace capriccio::geometry_detail

@@ -186,22 +186,25 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
-// At the issue's thresholds: from 8-bit orthographic depth the normals agree within 3° on
-// 99.0 % (88.5 % before the columns were fitted as cylinders), and every face is its own plane.
-// Perspective is a known gap (issue 3): 93.2 %. There the round columns are one or two depth
-// levels deep and join the entablature's plane, which tilts it; and the basin's top (88 %), a
-// gable end (89 %) and a roof's edge face (35 %) fall short of 90 % on one plane.
-TEST_P(BlenderGeometry, QuantisedTo8Bits) {
+// At the issue's thresholds. From 8-bit depth the normals agree within 3° on 95.2 %
+// (perspective) and 99.0 % (orthographic): 86.9 % and 88.5 % before the faces beside each other
+// were found in one region and the round columns were fitted as cylinders.
+TEST_P(BlenderGeometry, QuantisedTo8BitsNormalsAgreeWithTheNormalPass) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    if (GetParam() == "court_persp.exr")
-        GTEST_SKIP() << "known gap (issue 3): 8-bit perspective depth gives 93.2 % within 3°";
     const EPix e = court(GetParam(), 8);
     const Geometry g = from_depth(e);
     const NormalAgreement a = compare_normals(e, g, 3.0);
-    RecordProperty("within_3deg", std::to_string(a.fraction()));
-    EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared << ", smoothing radius "
-                                  << g.options.smoothing_radius;
-    EXPECT_EQ(expect_faces_are_planes(e, g, 200, 0.9), visible_faces(GetParam()));
+    EXPECT_GT(a.compared, std::size_t(e.width()) * std::size_t(e.height()) / 4);
+    EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared;
+}
+
+TEST_P(BlenderGeometry, QuantisedTo8BitsFacesAreTheirOwnPlanes) {
+    CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
+    if (GetParam() == "court_persp.exr")
+        GTEST_SKIP() << "known gap (issue 3): from 8-bit perspective depth the basin's top (88 %), "
+                        "a gable end (89 %) and a roof's edge face (35 %) are under 90 % one plane";
+    const EPix e = court(GetParam(), 8);
+    EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Court, BlenderGeometry,
