@@ -113,25 +113,33 @@ public:
     }
 
     /// Grows the fitted planes over the neighbouring pixels of no plane whose depth lies on
-    /// them and whose own normal is not across a crease (45°).
-    void grow() {
+    /// them and whose own normal is not across a crease (45°); with `rim`, over `rim` pixels
+    /// whatever their normal (the smoothing bends the normals along an outline).
+    void grow(int rim = 0) {
         const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
         std::vector<std::uint32_t> queue;
+        std::vector<std::uint8_t> steps;
         for (int y = 0; y < m_h; ++y)
             for (int x = 0; x < m_w; ++x)
-                if (m_g.plane_id.at(x, y) != 0) // every plane left is fitted
+                if (m_g.plane_id.at(x, y) != 0) { // every plane left is fitted
                     queue.push_back(index(x, y));
+                    steps.push_back(0);
+                }
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const auto [x, y] = position(queue[head]);
             const std::uint32_t i = m_g.plane_id.at(x, y);
             const glm::vec3 pn(m_g.planes[i].normal);
+            const std::uint8_t step = steps[head];
+            if (rim > 0 && step >= rim)
+                continue;
             for_neighbours(x, y, [&](int qx, int qy) {
                 const glm::vec3 qn = m_g.normal.at(qx, qy);
                 if (m_g.plane_id.at(qx, qy) != 0 || qn == glm::vec3(0.0f) ||
-                    !(glm::dot(qn, pn) >= cos_crease) || !on_plane(i, qx, qy))
+                    (rim == 0 && !(glm::dot(qn, pn) >= cos_crease)) || !on_plane(i, qx, qy))
                     return;
                 m_g.plane_id.at(qx, qy) = i;
                 queue.push_back(index(qx, qy));
+                steps.push_back(std::uint8_t(step + 1));
             });
         }
     }
@@ -628,6 +636,9 @@ void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
     fitter.discover();
     fitter.merge();
     fitter.grow();
+    // The smoothing bends the normals along an outline: the pixels there that lie on a plane
+    // join it whatever their normal, two steps from it at most.
+    fitter.grow(2);
     // The planes that lost a column are fitted again to what is left of them.
     if (const auto changed = fit_cylinders(g, e, st); !changed.empty())
         fitter.fit(changed);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -41,21 +42,33 @@ NormalAgreement compare_normals(const EPix& e, const Geometry& g, double tol_deg
 }
 
 /// Each face (object id and Blender normal) of at least `min_px` pixels has one plane id on
-/// `share` of its pixels, and two faces of one object never share it. Returns the faces checked.
+/// `share` of its pixels, and two faces of one object never share it; with `min_interior`, only
+/// faces with that many pixels whose four neighbours are of the face are checked. Returns the
+/// faces checked.
 std::size_t expect_faces_are_planes(const EPix& e, const Geometry& g, std::size_t min_px,
-                                    double share) {
-    std::map<std::tuple<std::uint32_t, int, int, int>, std::map<std::uint32_t, std::size_t>> faces;
+                                    double share, std::size_t min_interior = 0) {
+    using Face = std::tuple<std::uint32_t, int, int, int>;
+    // Blender's pass averages the samples of a pixel: on an outline pixel the normal is a
+    // blend of two faces or is shortened by the background, and belongs to no face.
+    auto face_of = [&](int x, int y) -> std::optional<Face> {
+        const std::uint32_t o = e.object->at(x, y);
+        const glm::vec3 n = e.normal->at(x, y);
+        if (o == 0 || !e.has_surface(x, y) || std::abs(glm::dot(n, n) - 1.0f) > 0.02f)
+            return std::nullopt;
+        return Face{o, int(std::lround(n.x * 20)), int(std::lround(n.y * 20)),
+                    int(std::lround(n.z * 20))};
+    };
+    std::map<Face, std::map<std::uint32_t, std::size_t>> faces;
+    std::map<Face, std::size_t> interior; // pixels whose four neighbours are of their face
     for (int y = 0; y < e.height(); ++y)
         for (int x = 0; x < e.width(); ++x) {
-            const std::uint32_t o = e.object->at(x, y);
-            const glm::vec3 n = e.normal->at(x, y);
-            // Blender's pass averages the samples of a pixel: on an outline pixel the normal
-            // is a blend of two faces or is shortened by the background, and belongs to no face.
-            if (o == 0 || !e.has_surface(x, y) || std::abs(glm::dot(n, n) - 1.0f) > 0.02f)
+            const auto key = face_of(x, y);
+            if (!key)
                 continue;
-            const auto key = std::tuple{o, int(std::lround(n.x * 20)), int(std::lround(n.y * 20)),
-                                        int(std::lround(n.z * 20))};
-            ++faces[key][g.plane_id.at(x, y)];
+            ++faces[*key][g.plane_id.at(x, y)];
+            interior[*key] += x > 0 && y > 0 && x + 1 < e.width() && y + 1 < e.height() &&
+                              face_of(x - 1, y) == key && face_of(x + 1, y) == key &&
+                              face_of(x, y - 1) == key && face_of(x, y + 1) == key;
         }
     std::map<std::uint32_t, std::set<std::uint32_t>> planes_of_object;
     std::size_t checked = 0;
@@ -63,7 +76,7 @@ std::size_t expect_faces_are_planes(const EPix& e, const Geometry& g, std::size_
         std::size_t total = 0;
         for (const auto& [id, n] : ids)
             total += n;
-        if (total < min_px)
+        if (total < min_px || interior[key] < min_interior)
             continue;
         const auto best = std::max_element(ids.begin(), ids.end(),
                                            [](auto& a, auto& b) { return a.second < b.second; });
@@ -83,6 +96,12 @@ std::size_t expect_faces_are_planes(const EPix& e, const Geometry& g, std::size_
 /// the court's front, so it sees no side faces.
 std::size_t visible_faces(const std::string& file) {
     return file == "court_ortho.exr" ? 9 : 14;
+}
+
+/// The faces of visible_faces that are wider than a pixel or two (100 interior pixels): the
+/// perspective view's roof edge fascia (332 pixels, 52 interior) is not.
+std::size_t visible_wide_faces(const std::string& file) {
+    return file == "court_ortho.exr" ? 9 : 13;
 }
 
 /// The court file `file`, its depth quantised to `bits` bits (0: as Blender rendered it).
@@ -126,8 +145,8 @@ TEST_P(BlenderGeometry, WallsStepsAndColumnFacesAreTheirOwnPlanes) {
 namespace {
 
 /// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
-/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 99.90 % (perspective) and
-/// 99.92 % (orthographic); 8-bit 95.0 % and 87.2 %.
+/// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 100.0 % (perspective) and
+/// 99.90 % (orthographic); 8-bit 97.4 % and 99.8 % (the columns are no longer planes).
 void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
     std::size_t compared = 0, within = 0, surface = 0;
     std::vector<std::size_t> count(g.planes.size(), 0);
@@ -168,7 +187,7 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsPlanesHaveTheirFittedNormal) {
 TEST_P(BlenderGeometry, QuantisedTo8BitsPlanesHaveTheirFittedNormal) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
     const EPix e = court(GetParam(), 8);
-    expect_plane_pixels_agree(e, from_depth(e), 0.85);
+    expect_plane_pixels_agree(e, from_depth(e), 0.95);
 }
 
 TEST_P(BlenderGeometry, QuantisedTo16BitsNormalsAgreeWithTheNormalPass) {
@@ -186,7 +205,7 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
-// At the issue's thresholds. From 8-bit depth the normals agree within 3° on 95.2 %
+// At the issue's thresholds. From 8-bit depth the normals agree within 3° on 95.4 %
 // (perspective) and 99.0 % (orthographic): 86.9 % and 88.5 % before the faces beside each other
 // were found in one region and the round columns were fitted as cylinders.
 TEST_P(BlenderGeometry, QuantisedTo8BitsNormalsAgreeWithTheNormalPass) {
@@ -198,13 +217,14 @@ TEST_P(BlenderGeometry, QuantisedTo8BitsNormalsAgreeWithTheNormalPass) {
     EXPECT_GE(a.fraction(), 0.95) << a.within << " of " << a.compared;
 }
 
+// From 8-bit depth a face one or two pixels wide has no plane of its own: across it, its
+// depth is one level, and along it the pixels are a line (the roof's edge fascia: 117 of its
+// 332 pixels on one plane). Every wider face is its own plane.
 TEST_P(BlenderGeometry, QuantisedTo8BitsFacesAreTheirOwnPlanes) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
-    if (GetParam() == "court_persp.exr")
-        GTEST_SKIP() << "known gap (issue 3): from 8-bit perspective depth the basin's top (88 %), "
-                        "a gable end (89 %) and a roof's edge face (35 %) are under 90 % one plane";
     const EPix e = court(GetParam(), 8);
-    EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
+    EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9, 100),
+              visible_wide_faces(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Court, BlenderGeometry,

@@ -415,8 +415,8 @@ double face_coverage(const EPix& e, const Geometry& g) {
 
 // Coarsely quantised depth makes the smoothed normals so noisy that whole buildings join one
 // region of them: each face is found in it by its own fit to the depth (extract_planes).
-// Measured: orthographic 8-bit boxes 97.2 %, city 77.9 %, courtyard 91.7 %, and perspective
-// 10-bit city 95.3 %; before, when a region that did not lie on one plane gave none, 69.3 %,
+// Measured: orthographic 8-bit boxes 97.5 %, city 80.1 %, courtyard 92.3 %, and perspective
+// 10-bit city 96.3 %; before, when a region that did not lie on one plane gave none, 69.3 %,
 // 33.1 %, 80.5 % and 68.0 %.
 TEST(GeometryPlanes, FacesOfCoarselyQuantisedDepthFindTheirPlanes) {
     struct Case {
@@ -437,10 +437,10 @@ TEST(GeometryPlanes, FacesOfCoarselyQuantisedDepthFindTheirPlanes) {
 }
 
 // A round column of quantised depth is found as a few planar facets side by side, each off the
-// column's normals by up to half its angle; fit_cylinders fits the cylinder that they and
-// their neighbours lie on. Measured on the side of the boxes' cylinder from 12-bit orthographic
-// depth: 81.5 % of its pixels within 3° and 19 % on a plane (three thin strips by its outline),
-// against 61.7 % and 38 % with the facets' normals.
+// column's normals by up to half its angle; fit_cylinders fits the cylinder it lies on (here
+// from the strip it makes in front of farther surfaces). Measured on the side of the boxes'
+// cylinder from 12-bit orthographic depth: 99.9 % of its pixels within 3° and 0.1 % on a
+// plane, against 61.7 % and 38 % with the facets' normals.
 TEST(GeometryCurvature, QuantisedColumnsTakeTheirCylindersNormals) {
     const EPix e = test::quantised(render("boxes", true, 640, 400), 12);
     const Geometry g = from_depth(e);
@@ -460,6 +460,6 @@ TEST(GeometryCurvature, QuantisedColumnsTakeTheirCylindersNormals) {
             in_plane += g.plane_id.at(x, y) != 0;
         }
     ASSERT_GT(side, 2000u);
-    EXPECT_GE(double(within), 0.78 * double(side)) << within << " of " << side;
-    EXPECT_LE(double(in_plane), 0.25 * double(side)) << in_plane << " of " << side;
+    EXPECT_GE(double(within), 0.95 * double(side)) << within << " of " << side;
+    EXPECT_LE(double(in_plane), 0.02 * double(side)) << in_plane << " of " << side;
 }
