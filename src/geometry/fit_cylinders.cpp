@@ -1,9 +1,14 @@
-// Round columns of quantised depth: where the depth is a staircase of a few levels, a column
-// is found as two or three planar facets side by side, and each facet's normal is off the
-// column's by up to half its angle. Here two neighbouring facets give a cylinder (its axis
-// along both, its circle fitted to their depth across the axis); it is grown over the
-// connected pixels whose depth lies on it, takes the facets it explains, and gives each of
-// its pixels its normal and no plane (a curved surface has none).
+// Round columns of quantised depth. Where the depth is a staircase of a few levels, the plane
+// fitting finds a column as two or three planar facets side by side (each off the column's
+// normals by up to half its angle), or, a level or two deep, as part of the plane of what it
+// stands under. Two passes find its cylinder:
+// - strips: narrow runs between two silhouettes with farther surfaces beyond, stacked over
+//   rows; each strip whose pixels lie on one cylinder along it;
+// - facet pairs: two neighbouring facets give the axis (along both) and, with their
+//   neighbours facing across it, the circle; it is grown over the connected pixels on it and
+//   takes the facets it explains.
+// A cylinder's pixels get its normals and no plane (a curved surface has none). Circles are
+// fitted to the depth along the pixels' rays (Gauss-Newton from Kasa's algebraic fit).
 #include "geometry/geometry_internal.h"
 
 #include <algorithm>
@@ -32,6 +37,8 @@ constexpr std::size_t kMinStripRows = 8;
 /// this share of its depth (and 4 quanta) at least.
 constexpr int kMaxOutline = 3;
 constexpr float kFartherShare = 0.05f;
+/// Facet pairs tried at most, largest first: each costs a fit, and noise can make many.
+constexpr std::size_t kMaxPairs = 1024;
 /// The circle is fitted to this many of its pixels at most.
 constexpr std::size_t kFitSamples = 8192;
 /// A facet takes part in a cylinder when this share of its pixels lies on it.
@@ -57,7 +64,7 @@ public:
     }
 
     /// Tries the neighbouring facet pairs, largest first; each facet joins one cylinder at most.
-    void run() {
+    void try_facet_pairs() {
         std::vector<std::pair<std::uint64_t, std::uint32_t>> pairs(m_border.begin(),
                                                                    m_border.end());
         auto pair_size = [&](std::uint64_t key) {
@@ -70,11 +77,14 @@ public:
         });
         const double cos_min = std::cos(kMinFacetAngleDeg * M_PI / 180.0);
         const double cos_max = std::cos(kMaxFacetAngleDeg * M_PI / 180.0);
+        std::size_t tried = 0;
         for (const auto& [key, border] : pairs) {
             const std::uint32_t a = std::uint32_t(key >> 32), b = std::uint32_t(key & 0xffffffffu);
             if (m_used[a] || m_used[b] || border < 4 || m_size[a] < kMinPlanePixels ||
                 m_size[b] < kMinPlanePixels)
                 continue;
+            if (++tried > kMaxPairs)
+                break;
             const glm::dvec3 na = m_normal[a], nb = m_normal[b];
             const double c = std::abs(glm::dot(na, nb));
             if (c > cos_min || c < cos_max)
@@ -83,7 +93,150 @@ public:
         }
     }
 
+    /// Columns inside a plane (where the depth is a level or two deep, the plane fitting
+    /// joins a column to what it stands under): each long strip of narrow runs between two
+    /// silhouettes with farther surfaces beyond whose pixels lie on one cylinder along it.
+    void try_strips() {
+        std::vector<Run> runs;
+        const auto strips = collect_strips(runs);
+        std::vector<std::uint32_t> order;
+        for (const auto& [id, list] : strips)
+            order.push_back(id);
+        std::sort(order.begin(), order.end());
+        for (const std::uint32_t id : order)
+            try_strip(strips.at(id));
+    }
+
+    /// The planes that lost pixels to cylinders, in order.
+    std::vector<std::uint32_t> changed_planes() const {
+        std::vector<std::uint32_t> changed = m_changed;
+        std::sort(changed.begin(), changed.end());
+        changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+        return changed;
+    }
+
 private:
+    struct Run {
+        int y, x0, x1; // pixels x0 … x1 − 1
+        std::uint32_t strip;
+    };
+
+    /// The runs (into `runs`) of surface pixels off silhouettes between two silhouettes
+    /// beyond which the surface is farther (or the sky), 4 to kMaxStripWidth pixels wide,
+    /// joined over rows where they overlap at a like depth: strip id to its runs, top down.
+    std::unordered_map<std::uint32_t, std::vector<const Run*>>
+    collect_strips(std::vector<Run>& runs) const {
+        const float jump = float(4.0 * m_q);
+        std::vector<Run> previous, current;
+        std::vector<std::uint32_t> parent;
+        auto find = [&](std::uint32_t i) {
+            while (parent[i] != i)
+                i = parent[i] = parent[parent[i]];
+            return i;
+        };
+        const auto depth = m_e.depth.pixels();
+        for (int y = 0; y < m_h; ++y) {
+            current.clear();
+            for (int x = 0; x < m_w;) {
+                // A run: surface pixels off silhouettes, between two silhouettes beyond which
+                // the surface is farther (or the sky).
+                auto inside = [&](int qx) {
+                    const std::uint32_t p = index(qx, y);
+                    return m_g.normal.pixels()[p] != glm::vec3(0.0f) && !m_done[p] && !edge(p);
+                };
+                if (!inside(x)) {
+                    ++x;
+                    continue;
+                }
+                int x1 = x + 1;
+                while (x1 < m_w && inside(x1))
+                    ++x1;
+                const float middle = depth[index((x + x1) / 2, y)];
+                // The first pixel past the silhouette band from `from` in direction `step`.
+                auto farther = [&](int from, int step) {
+                    int qx = from;
+                    for (int k = 0; k < kMaxOutline && qx >= 0 && qx < m_w && !inside(qx); ++k)
+                        qx += step;
+                    if (qx < 0 || qx >= m_w || m_g.normal.pixels()[index(qx, y)] == glm::vec3(0.0f))
+                        return true;
+                    return depth[index(qx, y)] > middle * (1.0f + kFartherShare) + jump;
+                };
+                if (x1 - x >= 4 && x1 - x <= kMaxStripWidth && farther(x - 1, -1) &&
+                    farther(x1, 1)) {
+                    Run r{y, x, x1, std::uint32_t(parent.size())};
+                    parent.push_back(r.strip);
+                    for (const Run& above : previous)
+                        if (above.x0 < r.x1 && r.x0 < above.x1 &&
+                            std::abs(depth[index((above.x0 + above.x1) / 2, above.y)] - middle) <=
+                                middle * kFartherShare + jump) {
+                            const std::uint32_t a = find(above.strip), b = find(r.strip);
+                            parent[std::max(a, b)] = std::min(a, b);
+                        }
+                    current.push_back(r);
+                    runs.push_back(r);
+                }
+                x = x1;
+            }
+            std::swap(previous, current);
+        }
+        std::unordered_map<std::uint32_t, std::vector<const Run*>> strips;
+        for (const Run& r : runs)
+            strips[find(r.strip)].push_back(&r);
+        return strips;
+    }
+
+    /// Gives the strip's pixels on its cylinder that cylinder's normals, when the strip is
+    /// long and most of its pixels lie on one along it.
+    void try_strip(const std::vector<const Run*>& list) {
+        std::size_t width = 0;
+        for (const Run* r : list)
+            width += std::size_t(r->x1 - r->x0);
+        // A column's strip is long: twice as many rows as it is wide at least.
+        if (list.size() < kMinStripRows || 2 * width > list.size() * list.size())
+            return;
+        // The axis: the line through the runs' middle points.
+        std::vector<std::uint32_t> pixels;
+        std::vector<glm::dvec3> middles;
+        for (const Run* r : list) {
+            for (int x = r->x0; x < r->x1; ++x)
+                pixels.push_back(index(x, r->y));
+            middles.push_back(point(index((r->x0 + r->x1) / 2, r->y)));
+        }
+        glm::dvec3 mean(0.0);
+        for (const glm::dvec3& m : middles)
+            mean += m;
+        mean /= double(middles.size());
+        glm::dmat3 cov(0.0);
+        for (const glm::dvec3& m : middles)
+            cov += glm::outerProduct(m - mean, m - mean);
+        glm::dvec3 axis = middles.back() - middles.front(); // power iteration's start
+        for (int i = 0; i < 32 && glm::length(axis) > 0; ++i)
+            axis = glm::normalize(cov * axis);
+        if (!(glm::length(axis) > 0.5))
+            return;
+        // Two starts for the circle: the algebraic fit, and the circle as wide as the
+        // strip behind its middle (where the depth is a level or two deep, that is the
+        // better one); the one more pixels lie on wins.
+        auto count_on = [&](const Cylinder& c) {
+            std::size_t n = 0;
+            for (const std::uint32_t p : pixels)
+                n += on(c, p);
+            return n;
+        };
+        Cylinder c, wide;
+        const bool algebraic = fit(pixels, axis, c);
+        if (strip_circle(list, axis, wide) && refine(pixels, wide) &&
+            (!algebraic || count_on(wide) > count_on(c)))
+            c = wide;
+        else if (!algebraic)
+            return;
+        const std::size_t on_it = count_on(c);
+        if (double(on_it) < kFacetShare * double(pixels.size()) || arc_deg(c, pixels) < kMinArcDeg)
+            return;
+        std::erase_if(pixels, [&](std::uint32_t p) { return !on(c, p); });
+        take(c, pixels);
+    }
+
     std::uint32_t index(int x, int y) const noexcept {
         return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
     }
@@ -413,11 +566,6 @@ private:
         }
     }
 
-    struct Run {
-        int y, x0, x1; // pixels x0 … x1 − 1
-        std::uint32_t strip;
-    };
-
     /// The circle across `axis` as wide as the runs, its front at their middles.
     bool strip_circle(const std::vector<const Run*>& runs, const glm::dvec3& axis,
                       Cylinder& c) const {
@@ -442,126 +590,6 @@ private:
         return c.radius > 0 && std::isfinite(c.radius);
     }
 
-public:
-    /// Columns inside a plane (where the depth is a level or two deep, the segmentation joins
-    /// a column to what it stands under): narrow runs of one facet between two jumps to
-    /// farther surfaces, stacked over rows into strips; each strip whose pixels lie on one
-    /// cylinder along it takes its normals.
-    void try_strips() {
-        const float jump = float(4.0 * m_q);
-        std::vector<Run> runs, previous, current;
-        std::vector<std::uint32_t> parent;
-        auto find = [&](std::uint32_t i) {
-            while (parent[i] != i)
-                i = parent[i] = parent[parent[i]];
-            return i;
-        };
-        const auto depth = m_e.depth.pixels();
-        for (int y = 0; y < m_h; ++y) {
-            current.clear();
-            for (int x = 0; x < m_w;) {
-                // A run: surface pixels off silhouettes, between two silhouettes beyond which
-                // the surface is farther (or the sky).
-                auto inside = [&](int qx) {
-                    const std::uint32_t p = index(qx, y);
-                    return m_g.normal.pixels()[p] != glm::vec3(0.0f) && !m_done[p] && !edge(p);
-                };
-                if (!inside(x)) {
-                    ++x;
-                    continue;
-                }
-                int x1 = x + 1;
-                while (x1 < m_w && inside(x1))
-                    ++x1;
-                const float middle = depth[index((x + x1) / 2, y)];
-                // The first pixel past the silhouette band from `from` in direction `step`.
-                auto farther = [&](int from, int step) {
-                    int qx = from;
-                    for (int k = 0; k < kMaxOutline && qx >= 0 && qx < m_w && !inside(qx); ++k)
-                        qx += step;
-                    if (qx < 0 || qx >= m_w || m_g.normal.pixels()[index(qx, y)] == glm::vec3(0.0f))
-                        return true;
-                    return depth[index(qx, y)] > middle * (1.0f + kFartherShare) + jump;
-                };
-                if (x1 - x >= 4 && x1 - x <= kMaxStripWidth && farther(x - 1, -1) &&
-                    farther(x1, 1)) {
-                    Run r{y, x, x1, std::uint32_t(parent.size())};
-                    parent.push_back(r.strip);
-                    for (const Run& above : previous)
-                        if (above.x0 < r.x1 && r.x0 < above.x1 &&
-                            std::abs(depth[index((above.x0 + above.x1) / 2, above.y)] - middle) <=
-                                middle * kFartherShare + jump) {
-                            const std::uint32_t a = find(above.strip), b = find(r.strip);
-                            parent[std::max(a, b)] = std::min(a, b);
-                        }
-                    current.push_back(r);
-                    runs.push_back(r);
-                }
-                x = x1;
-            }
-            std::swap(previous, current);
-        }
-        std::unordered_map<std::uint32_t, std::vector<const Run*>> strips;
-        for (const Run& r : runs)
-            strips[find(r.strip)].push_back(&r);
-        std::vector<std::uint32_t> order;
-        for (const auto& [id, list] : strips)
-            order.push_back(id);
-        std::sort(order.begin(), order.end());
-        for (const std::uint32_t id : order) {
-            const auto& list = strips[id];
-            std::size_t width = 0;
-            for (const Run* r : list)
-                width += std::size_t(r->x1 - r->x0);
-            // A column's strip is long: twice as many rows as it is wide at least.
-            if (list.size() < kMinStripRows || 2 * width > list.size() * list.size())
-                continue;
-            // The axis: the line through the runs' middle points.
-            std::vector<std::uint32_t> pixels;
-            std::vector<glm::dvec3> middles;
-            for (const Run* r : list) {
-                for (int x = r->x0; x < r->x1; ++x)
-                    pixels.push_back(index(x, r->y));
-                middles.push_back(point(index((r->x0 + r->x1) / 2, r->y)));
-            }
-            glm::dvec3 mean(0.0);
-            for (const glm::dvec3& m : middles)
-                mean += m;
-            mean /= double(middles.size());
-            glm::dmat3 cov(0.0);
-            for (const glm::dvec3& m : middles)
-                cov += glm::outerProduct(m - mean, m - mean);
-            glm::dvec3 axis = middles.back() - middles.front(); // power iteration's start
-            for (int i = 0; i < 32 && glm::length(axis) > 0; ++i)
-                axis = glm::normalize(cov * axis);
-            if (!(glm::length(axis) > 0.5))
-                continue;
-            // Two starts for the circle: the algebraic fit, and the circle as wide as the
-            // strip behind its middle (where the depth is a level or two deep, that is the
-            // better one); the one more pixels lie on wins.
-            auto count_on = [&](const Cylinder& c) {
-                std::size_t n = 0;
-                for (const std::uint32_t p : pixels)
-                    n += on(c, p);
-                return n;
-            };
-            Cylinder c, wide;
-            const bool algebraic = fit(pixels, axis, c);
-            if (strip_circle(list, axis, wide) && refine(pixels, wide) &&
-                (!algebraic || count_on(wide) > count_on(c)))
-                c = wide;
-            else if (!algebraic)
-                continue;
-            const std::size_t on_it = count_on(c);
-            if (double(on_it) < kFacetShare * double(pixels.size()) ||
-                arc_deg(c, pixels) < kMinArcDeg)
-                continue;
-            std::erase_if(pixels, [&](std::uint32_t p) { return !on(c, p); });
-            take(c, pixels);
-        }
-    }
-
-private:
     static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
     Geometry& m_g;
     const EPix& m_e;
@@ -577,25 +605,21 @@ private:
     std::vector<std::uint8_t> m_used;                          ///< per facet: taken by a cylinder
     std::unordered_map<std::uint64_t, std::uint32_t> m_border; ///< facet pair → border pixels
     std::vector<std::vector<std::uint32_t>> m_adjacent;        ///< per facet: its neighbours
-    std::vector<std::size_t> m_start;  ///< facet f's pixels: m_list[m_start[f] …]
-    std::vector<std::uint32_t> m_list; ///< pixels, by facet
-    std::vector<std::uint8_t> m_mark;  ///< per pixel: scratch of grow
-    std::vector<std::uint8_t> m_done;  ///< per pixel: taken by a cylinder
-
-public:
-    std::vector<std::uint32_t> m_changed; ///< the planes cylinders took pixels from
+    std::vector<std::size_t> m_start;     ///< facet f's pixels: m_list[m_start[f] …]
+    std::vector<std::uint32_t> m_list;    ///< pixels, by facet
+    std::vector<std::uint8_t> m_mark;     ///< per pixel: scratch of grow
+    std::vector<std::uint8_t> m_done;     ///< per pixel: taken by a cylinder
+    std::vector<std::uint32_t> m_changed; ///< planes that lost pixels to cylinders
 };
 
 } // namespace
 
 std::vector<std::uint32_t> fit_cylinders(Geometry& g, const EPix& e, const Setup& st) {
     CylinderFitter fitter(g, e, st);
+    // Strips first: between silhouettes a column's cylinder is the better fixed.
     fitter.try_strips();
-    fitter.run();
-    std::vector<std::uint32_t> changed = std::move(fitter.m_changed);
-    std::sort(changed.begin(), changed.end());
-    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    return changed;
+    fitter.try_facet_pairs();
+    return fitter.changed_planes();
 }
 
 } // namespace capriccio::geometry_detail
