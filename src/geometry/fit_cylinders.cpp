@@ -61,6 +61,7 @@ public:
         for (int y = 0; y < m_h; ++y)
             m_ry.push_back(-(y + 0.5 - k.cy) / k.fy);
         label_facets();
+        m_changed.assign(g.planes.size(), 0);
     }
 
     /// Tries the neighbouring facet pairs, largest first; each facet joins one cylinder at most.
@@ -109,9 +110,10 @@ public:
 
     /// The planes that lost pixels to cylinders, in order.
     std::vector<std::uint32_t> changed_planes() const {
-        std::vector<std::uint32_t> changed = m_changed;
-        std::sort(changed.begin(), changed.end());
-        changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+        std::vector<std::uint32_t> changed;
+        for (std::uint32_t i = 0; i < m_changed.size(); ++i)
+            if (m_changed[i])
+                changed.push_back(i);
         return changed;
     }
 
@@ -137,6 +139,7 @@ private:
         const auto depth = m_e.depth.pixels();
         for (int y = 0; y < m_h; ++y) {
             current.clear();
+            std::size_t above = 0; // the first run above that may overlap the next run
             for (int x = 0; x < m_w;) {
                 // A run: surface pixels off silhouettes, between two silhouettes beyond which
                 // the surface is farther (or the sky).
@@ -152,6 +155,9 @@ private:
                 while (x1 < m_w && inside(x1))
                     ++x1;
                 const float middle = depth[index((x + x1) / 2, y)];
+                // How much farther counts, and how near two rows' runs are to join (orthographic
+                // depth may be negative).
+                const float margin = std::abs(middle) * kFartherShare + jump;
                 // The first pixel past the silhouette band from `from` in direction `step`.
                 auto farther = [&](int from, int step) {
                     int qx = from;
@@ -159,19 +165,22 @@ private:
                         qx += step;
                     if (qx < 0 || qx >= m_w || m_g.normal.pixels()[index(qx, y)] == glm::vec3(0.0f))
                         return true;
-                    return depth[index(qx, y)] > middle * (1.0f + kFartherShare) + jump;
+                    return depth[index(qx, y)] > middle + margin;
                 };
                 if (x1 - x >= 4 && x1 - x <= kMaxStripWidth && farther(x - 1, -1) &&
                     farther(x1, 1)) {
                     Run r{y, x, x1, std::uint32_t(parent.size())};
                     parent.push_back(r.strip);
-                    for (const Run& above : previous)
-                        if (above.x0 < r.x1 && r.x0 < above.x1 &&
-                            std::abs(depth[index((above.x0 + above.x1) / 2, above.y)] - middle) <=
-                                middle * kFartherShare + jump) {
-                            const std::uint32_t a = find(above.strip), b = find(r.strip);
+                    // The runs above are in x order, as this row's are found: one walk.
+                    while (above < previous.size() && previous[above].x1 <= r.x0)
+                        ++above;
+                    for (std::size_t k = above; k < previous.size() && previous[k].x0 < r.x1; ++k) {
+                        const Run& up = previous[k];
+                        if (std::abs(depth[index((up.x0 + up.x1) / 2, up.y)] - middle) <= margin) {
+                            const std::uint32_t a = find(up.strip), b = find(r.strip);
                             parent[std::max(a, b)] = std::min(a, b);
                         }
+                    }
                     current.push_back(r);
                     runs.push_back(r);
                 }
@@ -188,11 +197,13 @@ private:
     /// Gives the strip's pixels on its cylinder that cylinder's normals, when the strip is
     /// long and most of its pixels lie on one along it.
     void try_strip(const std::vector<const Run*>& list) {
-        std::size_t width = 0;
-        for (const Run* r : list)
-            width += std::size_t(r->x1 - r->x0);
-        // A column's strip is long: twice as many rows as it is wide at least.
-        if (list.size() < kMinStripRows || 2 * width > list.size() * list.size())
+        std::size_t width = 0, rows = 0;
+        for (std::size_t i = 0; i < list.size(); ++i) {
+            width += std::size_t(list[i]->x1 - list[i]->x0);
+            rows += i == 0 || list[i]->y != list[i - 1]->y; // the runs are top down
+        }
+        // A column's strip is long: twice as many rows as it is wide (on average) at least.
+        if (rows < kMinStripRows || 2 * width > rows * list.size())
             return;
         // The axis: the line through the runs' middle points.
         std::vector<std::uint32_t> pixels;
@@ -524,14 +535,20 @@ private:
     }
 
     void try_pair(std::uint32_t a, std::uint32_t b, const glm::dvec3& axis) {
+        // The seed: an even sample of the facets' pixels (kFitSamples), so that a pair with a
+        // large plane costs no more than a column's.
+        const std::vector<std::uint32_t> facets = seed_facets(a, b, axis);
+        std::size_t total = 0;
+        for (const std::uint32_t f : facets)
+            total += m_size[f];
+        const std::size_t step = total / kFitSamples + 1;
         std::vector<std::uint32_t> seed;
-        for (const std::uint32_t f : seed_facets(a, b, axis))
-            seed.insert(seed.end(), m_list.begin() + std::ptrdiff_t(m_start[f]),
-                        m_list.begin() + std::ptrdiff_t(m_start[f + 1]));
+        for (const std::uint32_t f : facets)
+            for (std::size_t i = m_start[f]; i < m_start[f + 1]; i += step)
+                seed.push_back(m_list[i]);
         Cylinder c;
         // A seed whose fit turns little around its axis is a plane's (or planes'), and is not
-        // grown: that would cost as much as the plane is large. (The seed's facets may be a
-        // third of the cylinder's arc.)
+        // grown. (The seed's facets may be a third of the cylinder's arc.)
         if (!fit(seed, axis, c) || arc_deg(c, seed) < kMinArcDeg / 3)
             return;
         std::vector<std::uint32_t> taken;
@@ -560,7 +577,7 @@ private:
                 n = -n; // facing the camera
             m_g.normal.pixels()[p] = glm::vec3(glm::normalize(glm::dmat3(m_n2w) * n));
             if (const std::uint32_t id = m_g.plane_id.pixels()[p]; id != 0)
-                m_changed.push_back(id);
+                m_changed[id] = 1;
             m_g.plane_id.pixels()[p] = 0;
             m_done[p] = 1;
         }
@@ -605,11 +622,11 @@ private:
     std::vector<std::uint8_t> m_used;                          ///< per facet: taken by a cylinder
     std::unordered_map<std::uint64_t, std::uint32_t> m_border; ///< facet pair → border pixels
     std::vector<std::vector<std::uint32_t>> m_adjacent;        ///< per facet: its neighbours
-    std::vector<std::size_t> m_start;     ///< facet f's pixels: m_list[m_start[f] …]
-    std::vector<std::uint32_t> m_list;    ///< pixels, by facet
-    std::vector<std::uint8_t> m_mark;     ///< per pixel: scratch of grow
-    std::vector<std::uint8_t> m_done;     ///< per pixel: taken by a cylinder
-    std::vector<std::uint32_t> m_changed; ///< planes that lost pixels to cylinders
+    std::vector<std::size_t> m_start;    ///< facet f's pixels: m_list[m_start[f] …]
+    std::vector<std::uint32_t> m_list;   ///< pixels, by facet
+    std::vector<std::uint8_t> m_mark;    ///< per pixel: scratch of grow
+    std::vector<std::uint8_t> m_done;    ///< per pixel: taken by a cylinder
+    std::vector<std::uint8_t> m_changed; ///< per plane: it lost pixels to a cylinder
 };
 
 } // namespace

@@ -118,18 +118,19 @@ public:
     void grow(int rim = 0) {
         const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
         std::vector<std::uint32_t> queue;
-        std::vector<std::uint8_t> steps;
+        std::vector<int> steps; // with `rim`: each queued pixel's steps from its plane
         for (int y = 0; y < m_h; ++y)
             for (int x = 0; x < m_w; ++x)
                 if (m_g.plane_id.at(x, y) != 0) { // every plane left is fitted
                     queue.push_back(index(x, y));
-                    steps.push_back(0);
+                    if (rim > 0)
+                        steps.push_back(0);
                 }
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const auto [x, y] = position(queue[head]);
             const std::uint32_t i = m_g.plane_id.at(x, y);
             const glm::vec3 pn(m_g.planes[i].normal);
-            const std::uint8_t step = steps[head];
+            const int step = rim > 0 ? steps[head] : 0;
             if (rim > 0 && step >= rim)
                 continue;
             for_neighbours(x, y, [&](int qx, int qy) {
@@ -139,7 +140,8 @@ public:
                     return;
                 m_g.plane_id.at(qx, qy) = i;
                 queue.push_back(index(qx, qy));
-                steps.push_back(std::uint8_t(step + 1));
+                if (rim > 0)
+                    steps.push_back(step + 1);
             });
         }
     }
@@ -188,11 +190,11 @@ public:
             }
     }
 
-    /// Takes planes from `region` (pixels of no plane) one at a time, largest first: of the
-    /// fit to all its pixels left and the fits to windows around seeds spread over them, the
-    /// one most of them lie on; grown over the connected pixels on it and fitted again until it
-    /// stops growing. Stops when the best takes fewer than kMinFoundPixels, or under 30% of
-    /// the pixels left.
+    /// Takes planes from `region` (pixels of no plane) one at a time: of the fit to all its
+    /// pixels left and the fits to windows around seeds spread over them, the one most of them
+    /// lie on; grown over the connected pixels on it (the largest piece of them) and fitted
+    /// again until it stops growing. Stops when the best takes fewer than kMinFoundPixels, or
+    /// under 30% of the pixels left.
     void extract_planes(std::vector<std::uint32_t> region) {
         constexpr int kSeeds = 16, kMaxPlanes = 32, kMaxRegrowths = 4;
         constexpr std::size_t kScoreSamples = 4096;
@@ -204,7 +206,7 @@ public:
         for (int found = 0; found < kMaxPlanes && region.size() >= kMinFoundPixels; ++found) {
             // The candidates, scored on a sample of the region.
             const std::size_t step = std::max<std::size_t>(1, region.size() / kScoreSamples);
-            glm::dvec3 best(0.0), abc(0.0), mean(0.0);
+            glm::dvec3 best(0.0), best_mean(0.0), abc(0.0), mean(0.0);
             std::size_t best_score = 0;
             for (int c = 0; c <= kSeeds; ++c) {
                 if (c == 0) {
@@ -228,20 +230,24 @@ public:
                 if (score > best_score) {
                     best_score = score;
                     best = abc;
+                    best_mean = mean;
                     grown = support;
                 }
             }
             if (best_score == 0)
                 break;
             abc = best;
+            mean = best_mean;
             std::size_t before = 0;
             for (int round = 0; round < kMaxRegrowths && grown.size() > before; ++round) {
                 before = grown.size();
                 grow_on_fit(abc, grown);
+                keep_largest_piece(grown);
                 if (!fit_pixels(grown, abc, mean))
                     break;
             }
             grow_on_fit(abc, grown);
+            keep_largest_piece(grown);
             // A plane takes 30% of the pixels left at least: each face of a region of a few
             // does, one of the many facets of a curved surface (those within the tolerance of a
             // fit) does not.
@@ -533,6 +539,37 @@ private:
                         body(i);
             },
             int(m_groups.size()), 1);
+    }
+
+    /// Keeps the largest 4-connected piece of `pixels` (free pixels of the region): the fit
+    /// to a whole region also crosses its other faces, in stripes apart from its own.
+    void keep_largest_piece(std::vector<std::uint32_t>& pixels) {
+        constexpr std::uint8_t kFree = 1, kListed = 2, kSeen = 3;
+        for (const std::uint32_t p : pixels)
+            m_free[p] = kListed;
+        std::vector<std::uint32_t> piece, largest;
+        for (const std::uint32_t start : pixels) {
+            if (m_free[start] != kListed)
+                continue;
+            m_free[start] = kSeen;
+            piece.assign(1, start);
+            for (std::size_t head = 0; head < piece.size(); ++head) {
+                const auto [x, y] = position(piece[head]);
+                for_neighbours(x, y, [&](int qx, int qy) {
+                    const std::uint32_t q = index(qx, qy);
+                    if (m_free[q] == kListed) {
+                        m_free[q] = kSeen;
+                        piece.push_back(q);
+                    }
+                });
+            }
+            if (piece.size() > largest.size())
+                std::swap(piece, largest);
+        }
+        for (const std::uint32_t p : pixels)
+            m_free[p] = kFree;
+        std::sort(largest.begin(), largest.end());
+        pixels = std::move(largest);
     }
 
     /// Whether depth z at ray (rx, ry) lies further than `thr` from the fit `abc`.

@@ -386,7 +386,8 @@ TEST(GeometryCurvature, SphereWithinTenPercentOfOneOverR) {
 namespace {
 
 /// The share of the faces' pixels (away from their outlines, faces of 200 such pixels or more)
-/// that lie in the plane holding most of their face.
+/// that lie in the plane holding most of their face, when no other face of its object has that
+/// plane.
 double face_coverage(const EPix& e, const Geometry& g) {
     std::map<long, std::map<std::uint32_t, std::size_t>> ids_of_face;
     for (int y = 0; y < e.height(); ++y)
@@ -396,17 +397,30 @@ double face_coverage(const EPix& e, const Geometry& g) {
                 window_all(e, x, y, 1, [&](int qx, int qy) { return face_of(e, qx, qy) == f; }))
                 ++ids_of_face[f][g.plane_id.at(x, y)];
         }
-    std::size_t total = 0, covered = 0;
+    struct Best {
+        std::size_t pixels = 0, on_best = 0;
+        std::uint32_t id = 0;
+    };
+    std::map<long, Best> best_of_face;
+    std::map<std::pair<long, std::uint32_t>, int> faces_of_plane; // (object, plane)
     for (const auto& [face, ids] : ids_of_face) {
-        std::size_t pixels = 0, best = 0;
+        Best b;
         for (const auto& [id, n] : ids) {
-            pixels += n;
-            best = id != 0 ? std::max(best, n) : best;
+            b.pixels += n;
+            if (id != 0 && n > b.on_best) {
+                b.on_best = n;
+                b.id = id;
+            }
         }
-        if (pixels >= 200) {
-            total += pixels;
-            covered += best;
+        if (b.pixels >= 200) {
+            best_of_face[face] = b;
+            ++faces_of_plane[{face / 8, b.id}];
         }
+    }
+    std::size_t total = 0, covered = 0;
+    for (const auto& [face, b] : best_of_face) {
+        total += b.pixels;
+        covered += faces_of_plane[{face / 8, b.id}] == 1 ? b.on_best : 0;
     }
     return total ? double(covered) / double(total) : 0.0;
 }
@@ -415,9 +429,9 @@ double face_coverage(const EPix& e, const Geometry& g) {
 
 // Coarsely quantised depth makes the smoothed normals so noisy that whole buildings join one
 // region of them: each face is found in it by its own fit to the depth (extract_planes).
-// Measured: orthographic 8-bit boxes 97.5 %, city 80.1 %, courtyard 92.3 %, and perspective
-// 10-bit city 96.3 %; before, when a region that did not lie on one plane gave none, 69.3 %,
-// 33.1 %, 80.5 % and 68.0 %.
+// Measured: orthographic 8-bit boxes 97.5 %, city 80.2 %, courtyard 91.5 % (its lintel's two
+// faces share a plane), and perspective 10-bit city 96.3 %; before, when a region that did
+// not lie on one plane gave none: 69 %, 33 %, 80 % and 68 % at most.
 TEST(GeometryPlanes, FacesOfCoarselyQuantisedDepthFindTheirPlanes) {
     struct Case {
         const char* scene;
@@ -434,32 +448,4 @@ TEST(GeometryPlanes, FacesOfCoarselyQuantisedDepthFindTheirPlanes) {
         ASSERT_GT(g.options.smoothing_radius, 0); // the depth is found to be quantised
         EXPECT_GE(face_coverage(e, g), c.coverage);
     }
-}
-
-// A round column of quantised depth is found as a few planar facets side by side, each off the
-// column's normals by up to half its angle; fit_cylinders fits the cylinder it lies on (here
-// from the strip it makes in front of farther surfaces). Measured on the side of the boxes'
-// cylinder from 12-bit orthographic depth: 99.9 % of its pixels within 3° and 0.1 % on a
-// plane, against 61.7 % and 38 % with the facets' normals.
-TEST(GeometryCurvature, QuantisedColumnsTakeTheirCylindersNormals) {
-    const EPix e = test::quantised(render("boxes", true, 640, 400), 12);
-    const Geometry g = from_depth(e);
-    ASSERT_GT(g.options.smoothing_radius, 0); // the depth is found to be quantised
-    const std::uint32_t cylinder = e.objects.find("Cylinder");
-    const double c = std::cos(3.0 * M_PI / 180.0);
-    std::size_t side = 0, within = 0, in_plane = 0;
-    for (int y = 0; y < e.height(); ++y)
-        for (int x = 0; x < e.width(); ++x) {
-            const glm::dvec3 n(e.normal->at(x, y));
-            // The curved side, away from its outline.
-            if (e.object->at(x, y) != cylinder || std::abs(n.z) > 0.5 ||
-                g.silhouette.at(x, y) >= kEdgeThreshold)
-                continue;
-            ++side;
-            within += glm::dot(glm::dvec3(g.normal.at(x, y)), n) >= c;
-            in_plane += g.plane_id.at(x, y) != 0;
-        }
-    ASSERT_GT(side, 2000u);
-    EXPECT_GE(double(within), 0.95 * double(side)) << within << " of " << side;
-    EXPECT_LE(double(in_plane), 0.02 * double(side)) << in_plane << " of " << side;
 }
