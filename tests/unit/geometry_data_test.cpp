@@ -205,7 +205,7 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
-// At the thresholds. From 8-bit depth the normals agree within 3° on 95.4 %
+// At the thresholds. From 8-bit depth the normals agree within 3° on 95.45 %
 // (perspective) and 99.0 % (orthographic): 86.9 % and 88.5 % before the faces beside each other
 // were found in one region and the round columns were fitted as cylinders.
 TEST_P(BlenderGeometry, QuantisedTo8BitsNormalsAgreeWithTheNormalPass) {
