@@ -119,13 +119,22 @@ public:
         const float cos_crease = float(std::cos(45.0 * M_PI / 180.0));
         std::vector<std::uint32_t> queue;
         std::vector<int> steps; // with `rim`: each queued pixel's steps from its plane
+        // The pixels of planes (every plane left is fitted) beside a pixel of none, in raster
+        // order: the others would claim nothing, so the claims are those of all of them.
         for (int y = 0; y < m_h; ++y)
-            for (int x = 0; x < m_w; ++x)
-                if (m_g.plane_id.at(x, y) != 0) { // every plane left is fitted
+            for (int x = 0; x < m_w; ++x) {
+                if (m_g.plane_id.at(x, y) == 0)
+                    continue;
+                bool beside_none = false;
+                for_neighbours(x, y, [&](int qx, int qy) {
+                    beside_none = beside_none || m_g.plane_id.at(qx, qy) == 0;
+                });
+                if (beside_none) {
                     queue.push_back(index(x, y));
                     if (rim > 0)
                         steps.push_back(0);
                 }
+            }
         for (std::size_t head = 0; head < queue.size(); ++head) {
             const auto [x, y] = position(queue[head]);
             const std::uint32_t i = m_g.plane_id.at(x, y);
