@@ -146,7 +146,7 @@ namespace {
 
 /// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
 /// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 100.0 % (perspective) and
-/// 99.90 % (orthographic); 8-bit 97.4 % and 99.8 % (the columns are no longer planes).
+/// 99.90 % (orthographic); 8-bit 97.7 % and 99.8 % (the columns are no longer planes).
 void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
     std::size_t compared = 0, within = 0, surface = 0;
     std::vector<std::size_t> count(g.planes.size(), 0);
