@@ -371,6 +371,101 @@ public:
         fit(joined);
     }
 
+    /// Gives a plane the orientation of a larger plane facing within 10° of it when 85% of its
+    /// pixels lie on a plane of that orientation too; the others leave it. A face only a level
+    /// or two of depth deep (an entablature's front) leaves its own tilt uncertain by degrees,
+    /// and pixels of a surface beside it (a column's top) tilt it further; the faces of a
+    /// building are mostly parallel to its larger ones.
+    void snap_orientations() {
+        const std::size_t n = m_abc.size();
+        std::vector<std::uint32_t> all;
+        for (std::uint32_t i = 1; i < n; ++i)
+            if (m_fitted[i])
+                all.push_back(i);
+        list_pixels(all);
+        auto size = [&](std::uint32_t i) { return m_start[i + 1] - m_start[i]; };
+        std::stable_sort(all.begin(), all.end(),
+                         [&](std::uint32_t a, std::uint32_t b) { return size(a) > size(b); });
+        constexpr std::size_t kReferences = 64;
+        const double cos_snap = std::cos(10.0 * M_PI / 180.0);
+        const double cos_same = std::cos(0.01 * M_PI / 180.0);
+        for (std::size_t k = 1; k < all.size(); ++k) {
+            const std::uint32_t i = all[k];
+            if (size(i) < kMinPlanePixels)
+                break;
+            const glm::dvec3 own = camera_normal(m_abc[i]);
+            std::size_t best_on = 0;
+            glm::dvec3 best(0.0);
+            for (std::size_t r = 0; r < std::min(k, kReferences); ++r) {
+                const glm::dvec3 ref = camera_normal(m_abc[all[r]]);
+                const double c = std::abs(glm::dot(own, ref));
+                if (c < cos_snap || c > cos_same)
+                    continue;
+                const glm::dvec3 abc = offset_fit(ref, i);
+                std::size_t on = 0;
+                for (std::size_t q = m_start[i]; q < m_start[i + 1]; ++q) {
+                    const auto [x, y] = position(m_list[q]);
+                    on += on_fit(abc, x, y);
+                }
+                if (on > best_on) {
+                    best_on = on;
+                    best = abc;
+                }
+            }
+            if (20 * best_on >= 17 * size(i)) {
+                m_abc[i] = best;
+                // The mean moved along its ray onto the new plane: a point of it.
+                const glm::dvec3 m = m_mean[i];
+                m_mean[i] = m_persp ? m / glm::dot(best, m)
+                                    : glm::dvec3(m.x, m.y, best.x * m.x + best.y * m.y + best.z);
+                world_plane(i);
+                for (std::size_t q = m_start[i]; q < m_start[i + 1]; ++q) {
+                    const auto [x, y] = position(m_list[q]);
+                    if (!on_plane(i, x, y))
+                        m_g.plane_id.pixels()[m_list[q]] = 0;
+                }
+            }
+        }
+    }
+
+    /// The fit of the plane of camera-space normal `n` that the most listed pixels of plane i
+    /// lie on: its offset is the middle of the densest window of theirs a quantum wide (a
+    /// plane's own pixels lie within half a quantum of it; a mean would lean towards the
+    /// surface beside it).
+    glm::dvec3 offset_fit(const glm::dvec3& n, std::uint32_t i) const {
+        auto fit_of = [&](double d) {
+            return m_persp ? n / d : glm::dvec3(-n.x / n.z, -n.y / n.z, d / n.z);
+        };
+        auto point = [&](std::uint32_t p) {
+            const auto [x, y] = position(p);
+            const double z = m_e.depth.pixels()[p];
+            return m_persp ? z * glm::dvec3(rx_of(x), ry_of(y), 1.0)
+                           : glm::dvec3(rx_of(x), ry_of(y), z);
+        };
+        std::vector<double> offsets;
+        double depth_to_offset = 0; // how an error in z scales into n·p: n·r (or n.z)
+        for (std::size_t q = m_start[i]; q < m_start[i + 1]; ++q) {
+            const glm::dvec3 p = point(m_list[q]);
+            offsets.push_back(glm::dot(n, p));
+            depth_to_offset += std::abs(m_persp ? glm::dot(n, p) / p.z : n.z);
+        }
+        if (offsets.empty())
+            return glm::dvec3(0.0);
+        depth_to_offset /= double(offsets.size());
+        std::sort(offsets.begin(), offsets.end());
+        const double width = 1.0 * m_q * depth_to_offset;
+        std::size_t best = 0, best_count = 0;
+        for (std::size_t lo = 0, hi = 0; lo < offsets.size(); ++lo) {
+            while (hi < offsets.size() && offsets[hi] <= offsets[lo] + width)
+                ++hi;
+            if (hi - lo > best_count) {
+                best_count = hi - lo;
+                best = lo;
+            }
+        }
+        return fit_of(offsets[best] + 0.5 * width);
+    }
+
     /// Counts and bounds, ids by size (planes left with fewer than kMinPlanePixels leave the
     /// table, their pixels on no plane), the planes' normals on their pixels, and orientation 0
     /// on every pixel of no plane (the segmentation's numbers are stale).
@@ -688,6 +783,7 @@ void fit_planes(Geometry& g, const EPix& e, const Setup& st) {
     // The planes that lost a column are fitted again to what is left of them.
     if (const auto changed = fit_cylinders(g, e, st); !changed.empty())
         fitter.fit(changed);
+    fitter.snap_orientations();
     fitter.finish();
 }
 

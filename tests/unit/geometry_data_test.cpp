@@ -146,7 +146,7 @@ namespace {
 
 /// Where quantised depth gives a plane, its pixels carry the plane's normal fitted to their
 /// depth: within 3° of Blender's on `share` of them. Measured: 16-bit 100.0 % (perspective) and
-/// 99.90 % (orthographic); 8-bit 97.7 % and 99.8 % (the columns are no longer planes).
+/// 99.90 % (orthographic); 8-bit 99.3 % and 99.8 % (the columns are no longer planes).
 void expect_plane_pixels_agree(const EPix& e, const Geometry& g, double share) {
     std::size_t compared = 0, within = 0, surface = 0;
     std::vector<std::size_t> count(g.planes.size(), 0);
@@ -205,9 +205,10 @@ TEST_P(BlenderGeometry, QuantisedTo16BitsFacesAreTheirOwnPlanes) {
     EXPECT_EQ(expect_faces_are_planes(e, from_depth(e), 200, 0.9), visible_faces(GetParam()));
 }
 
-// At the thresholds. From 8-bit depth the normals agree within 3° on 95.45 %
+// At the thresholds. From 8-bit depth the normals agree within 3° on 96.6 %
 // (perspective) and 99.0 % (orthographic): 86.9 % and 88.5 % before the faces beside each other
-// were found in one region and the round columns were fitted as cylinders.
+// were found in one region, the round columns were fitted as cylinders and the planes took
+// the orientation of larger parallel ones.
 TEST_P(BlenderGeometry, QuantisedTo8BitsNormalsAgreeWithTheNormalPass) {
     CAPRICCIO_REQUIRE_DATA("blender/" + GetParam());
     const EPix e = court(GetParam(), 8);
