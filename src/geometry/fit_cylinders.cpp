@@ -49,17 +49,12 @@ constexpr double kMinArcDeg = 60.0;
 /// Facets of a column are this far apart in angle at least, and at most.
 constexpr double kMinFacetAngleDeg = 10.0, kMaxFacetAngleDeg = 80.0;
 
-class CylinderFitter {
+class CylinderFitter : PixelGrid {
 public:
     CylinderFitter(Geometry& g, const EPix& e, const Setup& st)
-        : m_g(g), m_e(e), m_w(g.width()), m_h(g.height()), m_persp(st.perspective),
+        : PixelGrid(g.camera, st.perspective), m_g(g), m_e(e), m_persp(st.perspective),
           m_q(g.options.depth_quantum), m_n2w(st.normal_to_world),
           m_w2n(glm::inverse(glm::dmat3(st.normal_to_world))) {
-        const Intrinsics k = g.camera.intrinsics();
-        for (int x = 0; x < m_w; ++x)
-            m_rx.push_back((x + 0.5 - k.cx) / k.fx);
-        for (int y = 0; y < m_h; ++y)
-            m_ry.push_back(-(y + 0.5 - k.cy) / k.fy);
         label_facets();
         m_changed.assign(g.planes.size(), 0);
     }
@@ -248,22 +243,8 @@ private:
         take(c, pixels);
     }
 
-    std::uint32_t index(int x, int y) const noexcept {
-        return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
-    }
-    std::pair<int, int> position(std::uint32_t p) const noexcept {
-        return {int(p % std::uint32_t(m_w)), int(p / std::uint32_t(m_w))};
-    }
-    /// The ray of pixel p: origin and direction, so that its point at depth z is o + z·d.
-    std::pair<glm::dvec3, glm::dvec3> ray(std::uint32_t p) const noexcept {
-        const auto [x, y] = position(p);
-        const double rx = m_rx[std::size_t(x)], ry = m_ry[std::size_t(y)];
-        return m_persp ? std::pair{glm::dvec3(0.0), glm::dvec3(rx, ry, 1.0)}
-                       : std::pair{glm::dvec3(rx, ry, 0.0), glm::dvec3(0.0, 0.0, 1.0)};
-    }
     glm::dvec3 point(std::uint32_t p) const noexcept {
-        const auto [o, d] = ray(p);
-        return o + double(m_e.depth.pixels()[p]) * d;
+        return camera_point(p, m_e.depth.pixels()[p]);
     }
     bool edge(std::uint32_t p) const noexcept {
         return m_g.silhouette.pixels()[p] >= kEdgeThreshold;
@@ -288,7 +269,8 @@ private:
                 ++m_size[f];
                 m_list.push_back(queue[head]);
                 const auto [x, y] = position(queue[head]);
-                for_neighbours(x, y, [&](std::uint32_t q) {
+                for_neighbours(x, y, [&](int qx, int qy) {
+                    const std::uint32_t q = index(qx, qy);
                     if (ids[q] == ids[p] && m_facet[q] == kNone) {
                         m_facet[q] = f;
                         queue.push_back(q);
@@ -321,18 +303,6 @@ private:
         }
         for (auto& list : m_adjacent)
             std::sort(list.begin(), list.end());
-    }
-
-    template <class F>
-    void for_neighbours(int x, int y, F f) const {
-        if (x + 1 < m_w)
-            f(index(x + 1, y));
-        if (x > 0)
-            f(index(x - 1, y));
-        if (y + 1 < m_h)
-            f(index(x, y + 1));
-        if (y > 0)
-            f(index(x, y - 1));
     }
 
     /// The circle across `axis` that the points of `pixels` lie nearest (Kåsa's algebraic fit,
@@ -444,7 +414,8 @@ private:
             }
         for (std::size_t head = 0; head < out.size(); ++head) {
             const auto [x, y] = position(out[head]);
-            for_neighbours(x, y, [&](std::uint32_t q) {
+            for_neighbours(x, y, [&](int qx, int qy) {
+                const std::uint32_t q = index(qx, qy);
                 if (m_mark[q] || m_done[q] || edge(q) ||
                     m_g.normal.pixels()[q] == glm::vec3(0.0f) ||
                     (m_facet[q] != kNone && m_used[m_facet[q]]) || !on(c, q))
@@ -610,12 +581,10 @@ private:
     static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
     Geometry& m_g;
     const EPix& m_e;
-    int m_w, m_h;
     bool m_persp;
     double m_q;
     glm::mat3 m_n2w;
     glm::dmat3 m_w2n;
-    std::vector<double> m_rx, m_ry;
     std::vector<std::uint32_t> m_facet;                        ///< per pixel: its facet, or kNone
     std::vector<std::size_t> m_size;                           ///< per facet: pixels
     std::vector<glm::dvec3> m_normal;                          ///< per facet: camera-space normal

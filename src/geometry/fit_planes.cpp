@@ -74,19 +74,14 @@ bool solve(const FitSums& f, glm::dvec3& abc) {
 }
 
 /// The stages of the fit over one geometry; plane ids index `abc`, `fitted` and `sums`.
-class PlaneFitter {
+class PlaneFitter : PixelGrid {
 public:
     PlaneFitter(Geometry& g, const EPix& e, const Setup& st)
-        : m_g(g), m_e(e), m_w(g.width()), m_h(g.height()), m_persp(st.perspective),
+        : PixelGrid(g.camera, st.perspective), m_g(g), m_e(e), m_persp(st.perspective),
           m_q(g.options.depth_quantum), m_ref(g.options.reference_depth), m_noise_deg(st.noise_deg),
-          m_radius(st.radius), m_k(g.camera.intrinsics()),
+          m_radius(st.radius),
           m_n2w(glm::transpose(glm::inverse(glm::dmat3(g.camera.camera_to_world())))) {
         resize(g.planes.size());
-        // The camera ray of each column and row, as camera_point computes them.
-        for (int x = 0; x < m_w; ++x)
-            m_rx.push_back((x + 0.5 - m_k.cx) / m_k.fx);
-        for (int y = 0; y < m_h; ++y)
-            m_ry.push_back(-(y + 0.5 - m_k.cy) / m_k.fy);
     }
 
     /// Fits `planes` in four rounds: all their pixels, then those within 4, 1 and 0.6 quanta
@@ -436,12 +431,7 @@ public:
         auto fit_of = [&](double d) {
             return m_persp ? n / d : glm::dvec3(-n.x / n.z, -n.y / n.z, d / n.z);
         };
-        auto point = [&](std::uint32_t p) {
-            const auto [x, y] = position(p);
-            const double z = m_e.depth.pixels()[p];
-            return m_persp ? z * glm::dvec3(rx_of(x), ry_of(y), 1.0)
-                           : glm::dvec3(rx_of(x), ry_of(y), z);
-        };
+        auto point = [&](std::uint32_t p) { return camera_point(p, m_e.depth.pixels()[p]); };
         std::vector<double> offsets;
         double depth_to_offset = 0; // how an error in z scales into n·p: n·r (or n.z)
         for (std::size_t q = m_start[i]; q < m_start[i + 1]; ++q) {
@@ -513,26 +503,6 @@ private:
         m_fitted.resize(n, 0);
         m_mean.resize(n, glm::dvec3(0.0));
     }
-    std::uint32_t index(int x, int y) const noexcept {
-        return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
-    }
-    std::pair<int, int> position(std::uint32_t p) const noexcept {
-        return {int(p % std::uint32_t(m_w)), int(p / std::uint32_t(m_w))};
-    }
-    /// Calls f(qx, qy) for the 4-neighbours of (x, y) inside the image.
-    template <class F>
-    void for_neighbours(int x, int y, F f) const {
-        if (x + 1 < m_w)
-            f(x + 1, y);
-        if (x > 0)
-            f(x - 1, y);
-        if (y + 1 < m_h)
-            f(x, y + 1);
-        if (y > 0)
-            f(x, y - 1);
-    }
-    double rx_of(int x) const noexcept { return m_rx[std::size_t(x)]; }
-    double ry_of(int y) const noexcept { return m_ry[std::size_t(y)]; }
     /// Whether the pixel's depth lies within the quantisation (0.75 quanta) of fit abc's.
     bool on_fit(const glm::dvec3& abc, int x, int y) const noexcept {
         return !off_fit(abc, m_e.depth.at(x, y), rx_of(x), ry_of(y), 0.75 * m_q);
@@ -704,7 +674,7 @@ private:
                     ++y;
                 }
                 const double z = depth[p];
-                const double rx = m_rx[p - row_start], ry = m_ry[y];
+                const double rx = rx_of(int(p - row_start)), ry = ry_of(int(y));
                 if (was_fitted && trimmed && off_fit(abc, z, rx, ry, thr))
                     continue;
                 acc.add(z, rx, ry, m_persp, inv_ref);
@@ -742,14 +712,11 @@ private:
 
     Geometry& m_g;
     const EPix& m_e;
-    int m_w, m_h;
     bool m_persp;
     double m_q, m_ref;
     double m_noise_deg; ///< expected normal noise of the smoothed depth, degrees
     int m_radius;       ///< the normals' smoothing radius
-    Intrinsics m_k;
     glm::dmat3 m_n2w;
-    std::vector<double> m_rx, m_ry;
     std::vector<glm::dvec3> m_abc;
     std::vector<std::uint8_t> m_fitted; // bytes, not vector<bool>: threads write their own
     /// The camera-space mean of the pixels each plane was fitted to: the side its normal faces

@@ -2,7 +2,10 @@
 // Internals shared by the geometry kernels: the tolerances that follow from the camera and the
 // depth's quantisation.
 #include <cstdint>
+#include <utility>
 #include <vector>
+
+#include <glm/vec3.hpp>
 
 #include <glm/mat3x3.hpp>
 
@@ -23,6 +26,60 @@ struct Setup {
     /// The quantum is a sizable part of a pixel's footprint (0.02 or more at the near surfaces):
     /// the depth is quantised, not a renderer's float.
     bool quantised = false;
+};
+
+/// Pixel indices, 4-neighbours and camera rays of an image: what the passes over lists of
+/// pixels (the plane fit, the cylinders) share.
+class PixelGrid {
+public:
+    PixelGrid(const Camera& camera, bool perspective)
+        : m_w(camera.width()), m_h(camera.height()), m_grid_persp(perspective) {
+        const Intrinsics k = camera.intrinsics();
+        // The camera ray of each column and row, as camera_point computes them.
+        for (int x = 0; x < m_w; ++x)
+            m_rx.push_back((x + 0.5 - k.cx) / k.fx);
+        for (int y = 0; y < m_h; ++y)
+            m_ry.push_back(-(y + 0.5 - k.cy) / k.fy);
+    }
+
+    std::uint32_t index(int x, int y) const noexcept {
+        return std::uint32_t(y) * std::uint32_t(m_w) + std::uint32_t(x);
+    }
+    std::pair<int, int> position(std::uint32_t p) const noexcept {
+        return {int(p % std::uint32_t(m_w)), int(p / std::uint32_t(m_w))};
+    }
+    /// Calls f(qx, qy) for the 4-neighbours of (x, y) inside the image.
+    template <class F>
+    void for_neighbours(int x, int y, F f) const {
+        if (x + 1 < m_w)
+            f(x + 1, y);
+        if (x > 0)
+            f(x - 1, y);
+        if (y + 1 < m_h)
+            f(x, y + 1);
+        if (y > 0)
+            f(x, y - 1);
+    }
+    double rx_of(int x) const noexcept { return m_rx[std::size_t(x)]; }
+    double ry_of(int y) const noexcept { return m_ry[std::size_t(y)]; }
+    /// Pixel p's ray in camera space: origin and direction, its point at depth z o + z·d.
+    std::pair<glm::dvec3, glm::dvec3> ray(std::uint32_t p) const noexcept {
+        const auto [x, y] = position(p);
+        return m_grid_persp
+                   ? std::pair{glm::dvec3(0.0), glm::dvec3(rx_of(x), ry_of(y), 1.0)}
+                   : std::pair{glm::dvec3(rx_of(x), ry_of(y), 0.0), glm::dvec3(0.0, 0.0, 1.0)};
+    }
+    glm::dvec3 camera_point(std::uint32_t p, double z) const noexcept {
+        const auto [o, d] = ray(p);
+        return o + z * d;
+    }
+
+protected:
+    int m_w, m_h;
+
+private:
+    bool m_grid_persp;
+    std::vector<double> m_rx, m_ry;
 };
 
 /// Pairs deviating from the extrapolated depth by this many footprints (at least) are a
