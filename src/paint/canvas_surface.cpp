@@ -3,6 +3,7 @@
 #include "capriccio/core/parallel_for.h"
 #include "capriccio/paint/dab_footprint.h"
 #include "core/simd_clones.h"
+#include "paint/composite_kernel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -44,6 +45,118 @@ void fresh_effect_row(const float* mask, float opacity, float* effect, int n) no
     }
 }
 
+/// stroke_alpha_row and composite_row in one pass (the same floats): the effect a pixel
+/// receives goes straight into the canvas, so the row is read and written once. `Uniform`:
+/// colour_px[0] is every pixel's colour.
+template <PaintMode M, bool Uniform>
+inline void paint_pixels(float* __restrict received, const float* __restrict coverage,
+                         const float* __restrict mask, float opacity, float flow,
+                         const Rgba* colour_px, Rgba* canvas_px, int n) noexcept {
+    float* __restrict canvas = reinterpret_cast<float*>(canvas_px);
+    const float* __restrict colour = reinterpret_cast<const float*>(colour_px);
+    const float flat[4] = {colour[0], colour[1], colour[2], colour[3]};
+    for (int i = 0; i < n; ++i) {
+        const float e = received[i], m = mask[i];
+        const float grown = std::min(e + flow * coverage[i] * (m - e), m * opacity);
+        const float e2 = std::max(e, grown);
+        const float rest = 1.0f - e;
+        const float effect = std::min((e2 - e) / std::max(rest, 1e-7f), 1.0f);
+        received[i] = e2;
+        kernel::blend<M>(canvas + 4 * i, Uniform ? flat : colour + 4 * i, effect);
+    }
+}
+
+template <bool Uniform>
+inline void paint_pixels(PaintMode mode, float* received, const float* coverage, const float* mask,
+                         float opacity, float flow, const Rgba* colour, Rgba* canvas,
+                         int n) noexcept {
+    switch (mode) {
+    case PaintMode::Gouache:
+        return paint_pixels<PaintMode::Gouache, Uniform>(received, coverage, mask, opacity, flow,
+                                                         colour, canvas, n);
+    case PaintMode::Ink:
+        return paint_pixels<PaintMode::Ink, Uniform>(received, coverage, mask, opacity, flow,
+                                                     colour, canvas, n);
+    case PaintMode::Lighten:
+        return paint_pixels<PaintMode::Lighten, Uniform>(received, coverage, mask, opacity, flow,
+                                                         colour, canvas, n);
+    case PaintMode::Darken:
+        return paint_pixels<PaintMode::Darken, Uniform>(received, coverage, mask, opacity, flow,
+                                                        colour, canvas, n);
+    case PaintMode::Multiply:
+        return paint_pixels<PaintMode::Multiply, Uniform>(received, coverage, mask, opacity, flow,
+                                                          colour, canvas, n);
+    case PaintMode::Screen:
+        return paint_pixels<PaintMode::Screen, Uniform>(received, coverage, mask, opacity, flow,
+                                                        colour, canvas, n);
+    case PaintMode::Erase:
+        return paint_pixels<PaintMode::Erase, Uniform>(received, coverage, mask, opacity, flow,
+                                                       colour, canvas, n);
+    case PaintMode::Restore:
+        return paint_pixels<PaintMode::Restore, Uniform>(received, coverage, mask, opacity, flow,
+                                                         colour, canvas, n);
+    }
+}
+
+/// What the rows of one dab need, on one thread (its scratch rows included).
+struct DabRows {
+    const DabFootprint& footprint;
+    float reach; ///< pixels from the centre beyond which a paper dab covers nothing
+    const CapturedLock& lock;
+    const LockSources& sources;
+    Plane<Rgba>& canvas;
+    Plane<float>& stroke_alpha;
+    const ColourSource& colour;
+    const Rgba* uniform_colour; ///< every pixel's colour, or null: ask `colour` per row
+    PaintMode mode;
+    float opacity, flow;
+    float *coverage, *mask; ///< scratch, a row long
+    Rgba* colour_row;       ///< scratch, a row long
+};
+
+/// Rows [y0, y1) of a dab. A paper dab covers a disc: each row only needs the span where the
+/// coverage may be non-zero. Outside it the coverage is 0, which leaves the stroke alpha and
+/// the canvas exactly as they are, so skipping those pixels changes no byte. The span is
+/// widened by a pixel on each side to stay clear of rounding.
+CAPRICCIO_SIMD_CLONES
+void paint_dab_rows(const DabRows& d, int y0, int y1) noexcept {
+    const DabFootprint& f = d.footprint;
+    const Rect& b = f.bounds;
+    const int width = d.canvas.width();
+    for (int y = y0; y < y1; ++y) {
+        int x0 = b.x0, x1 = b.x1;
+        if (!f.perspective) {
+            const float dy = float(y) + 0.5f - f.cy;
+            const float h2 = d.reach * d.reach - dy * dy;
+            if (h2 <= 0.0f)
+                continue;
+            const float half = std::sqrt(h2) + 1.0f;
+            x0 = std::max(x0, int(std::floor(f.cx - half)));
+            x1 = std::min(x1, int(std::ceil(f.cx + half)));
+            if (x0 >= x1)
+                continue;
+            // Whole groups of pixels where the image allows: the added pixels have coverage
+            // 0 too, and the row loops then have no scalar remainder (a third of a small
+            // dab's time before).
+            x0 &= ~(kSpanGroup - 1);
+            x1 = std::min(width, (x1 + kSpanGroup - 1) & ~(kSpanGroup - 1));
+        }
+        const int n = x1 - x0;
+        dab_coverage_row(f, y, x0, x1, d.coverage);
+        lock_mask_row(d.lock, d.sources, y, x0, x1, d.mask);
+        float* received = d.stroke_alpha.row(y).data() + x0;
+        Rgba* canvas = d.canvas.row(y).data() + x0;
+        if (d.uniform_colour) {
+            paint_pixels<true>(d.mode, received, d.coverage, d.mask, d.opacity, d.flow,
+                               d.uniform_colour, canvas, n);
+        } else {
+            d.colour.colour_row(y, x0, x1, d.colour_row);
+            paint_pixels<false>(d.mode, received, d.coverage, d.mask, d.opacity, d.flow,
+                                d.colour_row, canvas, n);
+        }
+    }
+}
+
 } // namespace
 
 CanvasSurface::CanvasSurface(const EPix& input, const LockSources& sources, Plane<Rgba>& canvas,
@@ -66,17 +179,6 @@ float CanvasSurface::pixels_per_unit(float x, float y) const {
     return paint::pixels_per_unit(m_input.camera, depth, int(std::floor(x)), int(std::floor(y)));
 }
 
-void CanvasSurface::composite_span(int y, int x0, int x1, const float* coverage, float opacity,
-                                   float flow, float* mask, float* effect, Rgba* colour,
-                                   bool colour_ready) noexcept {
-    const int n = x1 - x0;
-    lock_mask_row(m_lock, m_sources, y, x0, x1, mask);
-    stroke_alpha_row(m_stroke_alpha.row(y).data() + x0, coverage, mask, opacity, flow, effect, n);
-    if (!colour_ready)
-        colour_source().colour_row(y, x0, x1, colour);
-    composite_row(m_settings.mode, m_canvas.row(y).data() + x0, colour, effect, n);
-}
-
 const ColourSource& CanvasSurface::colour_source() const noexcept {
     return m_settings.mode == PaintMode::Erase ? m_input_colour : m_colour;
 }
@@ -91,54 +193,38 @@ void CanvasSurface::draw_dab(const Dab& dab) {
         m_observer->before_write(b);
     m_touched = m_touched.united(b);
     const std::size_t n = std::size_t(b.width()) + 2 * kSpanGroup;
-    // One span of a uniform colour serves every row of every dab (spans start at 0 in the
-    // buffer): the surface's source is fixed, so it is written again only when it grows.
-    const bool uniform = colour_source().uniform();
-    if (uniform && m_uniform_colour.size() < n) {
-        m_uniform_colour.resize(n);
-        colour_source().colour_row(b.y0, 0, int(n), m_uniform_colour.data());
-    }
-    // A paper dab covers a disc: each row only needs the span where the coverage may be
-    // non-zero. Outside it the coverage is 0, which leaves the stroke alpha and the canvas
-    // exactly as they are, so skipping those pixels changes no byte. The span is widened by a
-    // pixel on each side to stay clear of rounding.
+    // A uniform colour is one pixel's: the source is fixed for the surface's life.
+    const ColourSource& source = colour_source();
+    if (source.uniform() && !m_uniform_colour)
+        source.colour_row(b.y0, 0, 1, &m_uniform_colour.emplace());
     const float reach = f.radius_px * f.edge + 1.0f;
     auto rows = [&](int y0, int y1) {
         // Per thread, kept between dabs (the pool's threads live on).
         struct Rows {
-            std::vector<float> coverage, mask, effect;
+            std::vector<float> coverage, mask;
             std::vector<Rgba> colour;
         };
         static thread_local Rows r;
         if (r.coverage.size() < n) {
             r.coverage.resize(n);
             r.mask.resize(n);
-            r.effect.resize(n);
             r.colour.resize(n);
         }
-        Rgba* colour = uniform ? m_uniform_colour.data() : r.colour.data();
-        for (int y = y0; y < y1; ++y) {
-            int x0 = b.x0, x1 = b.x1;
-            if (!f.perspective) {
-                const float dy = float(y) + 0.5f - f.cy;
-                const float h2 = reach * reach - dy * dy;
-                if (h2 <= 0.0f)
-                    continue;
-                const float half = std::sqrt(h2) + 1.0f;
-                x0 = std::max(x0, int(std::floor(f.cx - half)));
-                x1 = std::min(x1, int(std::ceil(f.cx + half)));
-                if (x0 >= x1)
-                    continue;
-                // Whole groups of pixels where the image allows: the added pixels have coverage
-                // 0 too, and the row loops then have no scalar remainder (a third of a small
-                // dab's time before).
-                x0 &= ~(kSpanGroup - 1);
-                x1 = std::min(m_canvas.width(), (x1 + kSpanGroup - 1) & ~(kSpanGroup - 1));
-            }
-            dab_coverage_row(f, y, x0, x1, r.coverage.data());
-            composite_span(y, x0, x1, r.coverage.data(), dab.opacity, dab.flow, r.mask.data(),
-                           r.effect.data(), colour, uniform);
-        }
+        const DabRows job{.footprint = f,
+                          .reach = reach,
+                          .lock = m_lock,
+                          .sources = m_sources,
+                          .canvas = m_canvas,
+                          .stroke_alpha = m_stroke_alpha,
+                          .colour = source,
+                          .uniform_colour = m_uniform_colour ? &*m_uniform_colour : nullptr,
+                          .mode = m_settings.mode,
+                          .opacity = dab.opacity,
+                          .flow = dab.flow,
+                          .coverage = r.coverage.data(),
+                          .mask = r.mask.data(),
+                          .colour_row = r.colour.data()};
+        paint_dab_rows(job, y0, y1);
     };
     // Large dabs on two or more threads: a band costs a few µs to hand over.
     if (m_threads != 1 && b.height() >= kThreadedDabRows)

@@ -1,6 +1,7 @@
 #pragma once
 /// The paint pipeline on an RGBA canvas: footprint × lock mask → stroke alpha → paint mode.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "capriccio/core/epix.h"
@@ -65,9 +66,6 @@ public:
     const Rect& touched() const noexcept { return m_touched; }
 
 private:
-    /// `colour` already holds the colour of the span when `colour_ready` (a uniform source).
-    void composite_span(int y, int x0, int x1, const float* coverage, float opacity, float flow,
-                        float* mask, float* effect, Rgba* colour, bool colour_ready) noexcept;
     /// The source of the colour: the input for erase, else the operation's colour.
     const ColourSource& colour_source() const noexcept;
 
@@ -82,7 +80,7 @@ private:
     CapturedLock m_lock;
     Rect m_touched;
     int m_threads = 1;
-    std::vector<Rgba> m_uniform_colour; ///< a span of a uniform source's colour, for every dab
+    std::optional<Rgba> m_uniform_colour; ///< a uniform source's colour, once known
 };
 
 } // namespace capriccio::paint
