@@ -14,28 +14,37 @@ std::string DocumentSource::label() const {
     return path.empty() ? sample + " (built-in sample)" : path.filename().string();
 }
 
+namespace {
+
+/// Painting is the interactive path: strokes and fills use every core (the pixels do not depend
+/// on the thread count).
+constexpr DocumentSettings kSettings{.threads = 0};
+
+} // namespace
+
 OpenedDocument open_document(const DocumentSource& source) {
     OpenedDocument opened{.source = source};
     if (source.path.empty()) {
         opened.document = std::make_shared<Document>(
-            render_sample_scene(source.sample, {.width = kSampleWidth, .height = kSampleHeight}));
+            render_sample_scene(source.sample, {.width = kSampleWidth, .height = kSampleHeight}),
+            kSettings);
         return opened;
     }
     if (is_document_file(source.path)) {
         DocumentFileInfo info;
-        opened.document = ::capriccio::open_document(source.path, {}, &info);
+        opened.document = ::capriccio::open_document(source.path, {.settings = kSettings}, &info);
         opened.document_file = true;
         opened.generation = info.generation;
     } else {
         LoadResult r = load(source.path);
-        opened.document = std::make_shared<Document>(std::move(r.epix));
+        opened.document = std::make_shared<Document>(std::move(r.epix), kSettings);
         opened.warnings = std::move(r.report.warnings);
     }
     const std::filesystem::path journal = journal_path(source.path);
     std::error_code ec;
     if (std::filesystem::exists(journal, ec)) {
         try {
-            RecoveredDocument r = recover_journal(journal);
+            RecoveredDocument r = recover_journal(journal, kSettings);
             if (r.events > 0) {
                 opened.recovered = std::move(r.document);
                 opened.recovered_events = r.events;

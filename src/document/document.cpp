@@ -298,12 +298,11 @@ void Document::paint_samples(Painting& p, std::span<const paint::StrokeSample> s
         p.surface.begin_stroke(samples.front().x, samples.front().y);
         p.started = true;
     }
-    for (const paint::StrokeSample& s : samples) {
-        p.dabs.clear();
+    // The dabs of all of them at once: the surface spreads a batch's rows over its threads.
+    p.dabs.clear();
+    for (const paint::StrokeSample& s : samples)
         p.dabber.add(s, p.surface, p.dabs);
-        for (const paint::Dab& dab : p.dabs)
-            p.surface.draw_dab(dab);
-    }
+    p.surface.draw_dabs(p.dabs);
 }
 
 void Document::finish_painting(Painting& p, Entry& entry) {

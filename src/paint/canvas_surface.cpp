@@ -13,8 +13,10 @@ namespace {
 
 constexpr int kFillTile = 64;  // fills work in the history's 64 × 64 tiles
 constexpr int kSpanGroup = 16; // pixels in the widest vector (AVX-512 floats)
-/// Dabs of this many rows or more spread their rows over threads.
-constexpr int kThreadedDabRows = 64;
+/// Batches of dabs covering this many pixels or more spread their rows over threads, in
+/// bands of kDabBand rows: handing work over costs a few µs.
+constexpr std::size_t kThreadedDabPixels = 8192;
+constexpr int kDabBand = 16;
 
 /// Updates the effect each pixel has received and gives what this dab or fill adds (see
 /// CanvasSurface). `mask` in, `effect` out; branch-free.
@@ -184,22 +186,40 @@ const ColourSource& CanvasSurface::colour_source() const noexcept {
 }
 
 void CanvasSurface::draw_dab(const Dab& dab) {
+    draw_dabs({&dab, 1});
+}
+
+void CanvasSurface::draw_dabs(std::span<const Dab> dabs) {
     const Plane<float>& depth = m_sources.depth ? *m_sources.depth : m_input.depth;
-    const DabFootprint f = dab_footprint(dab, m_input.camera, depth, m_sources.normal);
-    if (!f.valid)
+    m_batch.clear();
+    std::size_t pixels = 0, widest = 0;
+    for (const Dab& dab : dabs) {
+        const DabFootprint f = dab_footprint(dab, m_input.camera, depth, m_sources.normal);
+        if (!f.valid)
+            continue;
+        // Every dab's tiles are recorded before any is painted: the painting below writes
+        // each pixel in dab order, but not the dabs one after the other.
+        if (m_observer)
+            m_observer->before_write(f.bounds);
+        m_touched = m_touched.united(f.bounds);
+        m_batch.push_back({.footprint = f, .opacity = dab.opacity, .flow = dab.flow});
+        pixels += std::size_t(f.bounds.width()) * std::size_t(f.bounds.height());
+        widest = std::max(widest, std::size_t(f.bounds.width()));
+    }
+    if (m_batch.empty())
         return;
-    const Rect& b = f.bounds;
-    if (m_observer)
-        m_observer->before_write(b);
-    m_touched = m_touched.united(b);
-    const std::size_t n = std::size_t(b.width()) + 2 * kSpanGroup;
+    const std::size_t n = widest + 2 * kSpanGroup;
     // A uniform colour is one pixel's: the source is fixed for the surface's life.
     const ColourSource& source = colour_source();
     if (source.uniform() && !m_uniform_colour)
-        source.colour_row(b.y0, 0, 1, &m_uniform_colour.emplace());
-    const float reach = f.radius_px * f.edge + 1.0f;
-    auto rows = [&](int y0, int y1) {
-        // Per thread, kept between dabs (the pool's threads live on).
+        source.colour_row(m_batch.front().footprint.bounds.y0, 0, 1, &m_uniform_colour.emplace());
+    // Rows of the image go to threads in bands, band b to thread b mod T: each thread paints
+    // the rows of every dab that fall in its bands, dab after dab, so every pixel receives the
+    // dabs in their order (the result does not depend on T) and the threads meet once per
+    // batch rather than once per dab.
+    const int threads = pixels < kThreadedDabPixels ? 1 : resolve_thread_count(m_threads);
+    auto paint_bands = [&](int first, int last) {
+        // Per thread, kept between batches (the pool's threads live on).
         struct Rows {
             std::vector<float> coverage, mask;
             std::vector<Rgba> colour;
@@ -210,27 +230,39 @@ void CanvasSurface::draw_dab(const Dab& dab) {
             r.mask.resize(n);
             r.colour.resize(n);
         }
-        const DabRows job{.footprint = f,
-                          .reach = reach,
-                          .lock = m_lock,
-                          .sources = m_sources,
-                          .canvas = m_canvas,
-                          .stroke_alpha = m_stroke_alpha,
-                          .colour = source,
-                          .uniform_colour = m_uniform_colour ? &*m_uniform_colour : nullptr,
-                          .mode = m_settings.mode,
-                          .opacity = dab.opacity,
-                          .flow = dab.flow,
-                          .coverage = r.coverage.data(),
-                          .mask = r.mask.data(),
-                          .colour_row = r.colour.data()};
-        paint_dab_rows(job, y0, y1);
+        for (const QueuedDab& q : m_batch) {
+            const DabFootprint& f = q.footprint;
+            const DabRows job{.footprint = f,
+                              .reach = f.radius_px * f.edge + 1.0f,
+                              .lock = m_lock,
+                              .sources = m_sources,
+                              .canvas = m_canvas,
+                              .stroke_alpha = m_stroke_alpha,
+                              .colour = source,
+                              .uniform_colour = m_uniform_colour ? &*m_uniform_colour : nullptr,
+                              .mode = m_settings.mode,
+                              .opacity = q.opacity,
+                              .flow = q.flow,
+                              .coverage = r.coverage.data(),
+                              .mask = r.mask.data(),
+                              .colour_row = r.colour.data()};
+            if (threads == 1) {
+                paint_dab_rows(job, f.bounds.y0, f.bounds.y1);
+                continue;
+            }
+            for (int t = first; t < last; ++t) {
+                const int b0 = f.bounds.y0 / kDabBand;
+                for (int band = b0 + ((t - b0 % threads) % threads + threads) % threads;
+                     band * kDabBand < f.bounds.y1; band += threads)
+                    paint_dab_rows(job, std::max(f.bounds.y0, band * kDabBand),
+                                   std::min(f.bounds.y1, (band + 1) * kDabBand));
+            }
+        }
     };
-    // Large dabs on two or more threads: a band costs a few µs to hand over.
-    if (m_threads != 1 && b.height() >= kThreadedDabRows)
-        parallel_for(b.y0, b.y1, rows, m_threads, kThreadedDabRows / 2);
+    if (threads == 1)
+        paint_bands(0, 1);
     else
-        rows(b.y0, b.y1);
+        parallel_for(0, threads, paint_bands, threads, 1);
 }
 
 void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alpha) {

@@ -93,8 +93,7 @@ void paint_stroke(Surface& surface, const Brush& brush, const std::vector<Stroke
     if (samples.empty())
         return;
     surface.begin_stroke(samples.front().x, samples.front().y);
-    for (const Dab& dab : stroke_to_dabs(brush, samples, seed, surface))
-        surface.draw_dab(dab);
+    surface.draw_dabs(stroke_to_dabs(brush, samples, seed, surface));
     surface.end_stroke();
 }
 

@@ -96,7 +96,7 @@ Operation stroke(const EPix& e, float radius, int dabs) {
 void BM_StrokeThroughput(benchmark::State& state) {
     const EPix& e = bench::city(int(state.range(0)), int(state.range(1)));
     const auto radius = float(state.range(2));
-    Document doc(e);
+    Document doc(e, {.threads = int(state.range(3))});
     const Operation op = stroke(e, radius, 1000);
     doc.apply(op); // untimed: the undo tiles' memory faulted in once
     doc.undo();
@@ -108,11 +108,13 @@ void BM_StrokeThroughput(benchmark::State& state) {
     }
     state.counters["dabs/s"] =
         benchmark::Counter(1000.0 * double(state.iterations()), benchmark::Counter::kIsRate);
-    state.SetLabel("1000 dabs r" + std::to_string(int(radius)) + " ink, material lock");
+    state.SetLabel("1000 dabs r" + std::to_string(int(radius)) + " ink, material lock, " +
+                   (state.range(3) == 1 ? std::string("one thread") : "every core"));
 }
+// On one thread and on every core (as the application paints).
 BENCHMARK(BM_StrokeThroughput)
-    ->ArgsProduct({{1920}, {1080}, {16, 64}})
-    ->ArgsProduct({{3840}, {2160}, {16, 64}})
+    ->ArgsProduct({{1920}, {1080}, {16, 64}, {1, 0}})
+    ->ArgsProduct({{3840}, {2160}, {16, 64}, {1, 0}})
     ->Unit(benchmark::kMillisecond);
 
 } // namespace

@@ -70,12 +70,12 @@ void BM_Stroke1000Dabs_r64_4K_Locked(benchmark::State& state) {
     std::size_t dabs = 0;
     for (auto _ : state) {
         CanvasSurface surface(e, sources, canvas, alpha, colour, op.paint, nullptr);
-        surface.set_threads(0); // as the document paints: every core for a large dab's rows
+        surface.set_threads(0); // as the application paints: every core
         surface.begin_stroke(op.samples.front().x, op.samples.front().y);
         const auto list = stroke_to_dabs(op.brush, op.samples, 0, surface);
-        for (std::size_t i = 0; i < 1000 && i < list.size(); ++i)
-            surface.draw_dab(list[i]);
         dabs = std::min<std::size_t>(1000, list.size());
+        // As the document paints an operation: its dabs in one batch.
+        surface.draw_dabs(std::span(list).first(dabs));
         benchmark::ClobberMemory();
     }
     state.counters["dabs"] = double(dabs);

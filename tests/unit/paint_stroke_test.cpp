@@ -282,10 +282,12 @@ TEST(PaintSurface, AFillThatDiscardsTheStrokeAlphaPaintsWhatOneRaisingItFromZero
     }
 }
 
-// Large dabs spread their rows over threads (CanvasSurface::set_threads): the rows are disjoint,
-// so a stroke of them gives the same canvas and stroke alpha on one thread as on several, with a
-// uniform colour and with the input's own (erase), on paper and in perspective.
-TEST(CanvasSurface, LargeDabsGiveTheSameBytesOnOneThreadAsOnSeveral) {
+// Dabs spread their rows over threads (CanvasSurface::set_threads), a batch of them at once
+// (draw_dabs) in bands of rows that each thread paints dab after dab: a stroke gives the same
+// canvas and stroke alpha on one thread as on several, batched or dab by dab, with a uniform
+// colour and with the input's own (erase), on paper and in perspective; and every pixel it
+// changes lies in a rectangle the observer was told of.
+TEST(CanvasSurface, DabsGiveTheSameBytesOnOneThreadAsOnSeveralBatchedOrNot) {
     const EPix e = render_sample_scene("city", {.width = 400, .height = 300});
     const LockSources sources = LockSources::from(e);
     const FlatColour colour({0.8f, 0.3f, 0.2f, 1});
@@ -300,20 +302,60 @@ TEST(CanvasSurface, LargeDabsGiveTheSameBytesOnOneThreadAsOnSeveral) {
             std::vector<StrokeSample> samples;
             for (int i = 0; i <= 20; ++i)
                 samples.push_back({.x = 60.0f + 14.0f * float(i), .y = 120.0f + 4.0f * float(i)});
-            auto paint = [&](int threads) {
-                Plane<Rgba> canvas = e.colour;
-                Plane<float> alpha(e.width(), e.height(), 0.0f);
-                CanvasSurface surface(e, sources, canvas, alpha, colour,
-                                      {.mode = mode, .locks = {.material = true}}, nullptr);
+            struct Painted {
+                Plane<Rgba> canvas;
+                Plane<float> alpha;
+                std::vector<Rect> told;
+                int told_late = 0; ///< announcements after a pixel was written
+            };
+            // Told of every dab of a batch before any pixel is written.
+            struct Early final : WriteObserver {
+                const Plane<Rgba>* canvas;
+                const Plane<Rgba>* input;
+                TileLog log;
+                int late = 0;
+                void before_write(const Rect& r) override {
+                    late += *canvas == *input ? 0 : 1;
+                    log.before_write(r);
+                }
+            };
+            auto paint = [&](int threads, bool batched) {
+                Painted p{e.colour, Plane<float>(e.width(), e.height(), 0.0f), {}};
+                Early early;
+                early.canvas = &p.canvas;
+                early.input = &e.colour;
+                CanvasSurface surface(e, sources, p.canvas, p.alpha, colour,
+                                      {.mode = mode, .locks = {.material = true}}, &early);
                 surface.set_threads(threads);
                 surface.begin_stroke(samples.front().x, samples.front().y);
-                for (const Dab& d : stroke_to_dabs(brush, samples, 0, surface))
-                    surface.draw_dab(d);
-                return std::pair{canvas, alpha};
+                const std::vector<Dab> dabs = stroke_to_dabs(brush, samples, 0, surface);
+                if (batched)
+                    surface.draw_dabs(dabs);
+                else
+                    for (const Dab& d : dabs)
+                        surface.draw_dab(d);
+                p.told = early.log.rects;
+                p.told_late = early.late;
+                return p;
             };
-            const auto one = paint(1), three = paint(3);
-            EXPECT_TRUE(one.first == three.first) << paint_mode_name(mode);
-            EXPECT_TRUE(one.second == three.second) << paint_mode_name(mode);
-            EXPECT_FALSE(one.first == e.colour); // the stroke painted
+            const Painted one = paint(1, false);
+            for (auto [threads, batched] : {std::pair{3, false}, {3, true}, {2, true}, {1, true}}) {
+                const Painted other = paint(threads, batched);
+                EXPECT_TRUE(one.canvas == other.canvas)
+                    << paint_mode_name(mode) << " " << threads << " threads, batched " << batched;
+                EXPECT_TRUE(one.alpha == other.alpha) << paint_mode_name(mode);
+                int outside = 0;
+                for (int y = 0; y < e.height(); ++y)
+                    for (int x = 0; x < e.width(); ++x)
+                        if (!(other.canvas.at(x, y) == e.colour.at(x, y)) &&
+                            std::none_of(other.told.begin(), other.told.end(),
+                                         [&](const Rect& r) { return r.contains(x, y); }))
+                            ++outside;
+                EXPECT_EQ(outside, 0) << "changed pixels no rectangle announced";
+                if (batched) {
+                    EXPECT_EQ(other.told_late, 0) << "announced after painting began";
+                }
+            }
+            EXPECT_FALSE(one.canvas == e.colour); // the stroke painted
         }
 }

@@ -2,10 +2,12 @@
 /// The paint pipeline on an RGBA canvas: footprint × lock mask → stroke alpha → paint mode.
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "capriccio/core/epix.h"
 #include "capriccio/paint/colour_source.h"
+#include "capriccio/paint/dab_footprint.h"
 #include "capriccio/paint/lock.h"
 #include "capriccio/paint/paint_mode.h"
 #include "capriccio/paint/surface.h"
@@ -43,12 +45,15 @@ public:
                   Plane<float>& stroke_alpha, const ColourSource& colour,
                   const PaintSettings& settings, WriteObserver* observer);
 
-    /// Threads a dab's rows may use (0 or less: every core; 1 until set). The rows are
-    /// disjoint, so the result does not depend on it.
+    /// Threads the dabs' rows may use (0 or less: every core; 1 until set). The result does not
+    /// depend on it.
     void set_threads(int threads) noexcept { m_threads = threads; }
 
     void begin_stroke(float x, float y) override;
     void draw_dab(const Dab& dab) override;
+    /// Paints the dabs as draw_dab would one after the other, spreading their rows over the
+    /// threads. `before_write` is called for every dab's bounds before any pixel is written.
+    void draw_dabs(std::span<const Dab> dabs) override;
     Rgba sample_colour(int x, int y) const override;
     float pixels_per_unit(float x, float y) const override;
     void end_stroke() override {}
@@ -80,6 +85,11 @@ private:
     CapturedLock m_lock;
     Rect m_touched;
     int m_threads = 1;
+    struct QueuedDab {
+        DabFootprint footprint;
+        float opacity, flow;
+    };
+    std::vector<QueuedDab> m_batch;       ///< the dabs draw_dabs is painting (kept for its memory)
     std::optional<Rgba> m_uniform_colour; ///< a uniform source's colour, once known
 };
 

@@ -1,5 +1,7 @@
 #pragma once
 /// The small interface between the brush engine and what it paints on (after libmypaint).
+#include <span>
+
 #include "capriccio/core/colour.h"
 #include "capriccio/core/rect.h"
 #include "capriccio/paint/stroke.h"
@@ -24,6 +26,12 @@ public:
     virtual void begin_stroke(float x, float y) = 0;
     /// Composites one dab.
     virtual void draw_dab(const Dab& dab) = 0;
+    /// Composites the dabs in order; a surface may paint them together (its pixels must come
+    /// out as from draw_dab on each in turn).
+    virtual void draw_dabs(std::span<const Dab> dabs) {
+        for (const Dab& dab : dabs)
+            draw_dab(dab);
+    }
     /// The canvas colour at pixel (x, y) (clamped into the image).
     virtual Rgba sample_colour(int x, int y) const = 0;
     /// Pixels per scene unit at (x, y), for sizing perspective dabs; 0 over the background.
