@@ -18,39 +18,23 @@ constexpr int kSpanGroup = 16; // pixels in the widest vector (AVX-512 floats)
 constexpr std::size_t kThreadedDabPixels = 8192;
 constexpr int kDabBand = 16;
 
-/// Updates the effect each pixel has received and gives what this dab or fill adds (see
-/// CanvasSurface). `mask` in, `effect` out; branch-free.
-CAPRICCIO_SIMD_CLONES
-void stroke_alpha_row(float* received, const float* coverage, const float* mask, float opacity,
-                      float flow, float* effect, int n) noexcept {
-    for (int i = 0; i < n; ++i) {
-        // With a = e/m the stroke alpha this is m·a' for a' = max(a, min(a + f·c·(1 − a), o)),
-        // without the division. Where the lock holds the pixel back (m = 0) nothing is received,
-        // so a later operation under the accumulation lock with another lock may still paint it.
-        const float e = received[i], m = mask[i];
-        const float grown = std::min(e + flow * coverage[i] * (m - e), m * opacity);
-        const float e2 = std::max(e, grown);
-        const float rest = 1.0f - e;
-        // Unconditional division: GCC will not speculate a guarded one, and e2 − e ≤ rest.
-        effect[i] = std::min((e2 - e) / std::max(rest, 1e-7f), 1.0f);
-        received[i] = e2;
-    }
-}
+/// Where a pass takes the effect each pixel has received and the coverage.
+enum class Received {
+    Dab,  ///< both per pixel: the stroke alpha is read and raised
+    Fill, ///< coverage 1, the stroke alpha read and raised (the accumulation lock keeps it)
+    /// Coverage 1 and nothing received before (e = 0), the stroke alpha neither read nor
+    /// written: the same floats as Fill on a zero stroke alpha (e2 − 0 and the division by 1
+    /// are exact).
+    Fresh,
+};
 
-/// What stroke_alpha_row gives for coverage and flow 1 where the effect received is 0 (the
-/// same floats: e2 − 0 and the division by 1 are exact), without the stroke alpha's memory.
-CAPRICCIO_SIMD_CLONES
-void fresh_effect_row(const float* mask, float opacity, float* effect, int n) noexcept {
-    for (int i = 0; i < n; ++i) {
-        const float m = mask[i];
-        effect[i] = std::min(std::max(0.0f, std::min(m, m * opacity)), 1.0f);
-    }
-}
-
-/// stroke_alpha_row and composite_row in one pass (the same floats): the effect a pixel
-/// receives goes straight into the canvas, so the row is read and written once. `Uniform`:
-/// colour_px[0] is every pixel's colour.
-template <PaintMode M, bool Uniform>
+/// Raises the effect each pixel has received and composites what that adds, in one pass (see
+/// CanvasSurface), so the canvas is read and written once; branch-free. With a = e/m the stroke
+/// alpha, e' is m·a' for a' = max(a, min(a + f·c·(1 − a), o)), without the division. Where the
+/// lock holds the pixel back (m = 0) nothing is received, so a later operation under the
+/// accumulation lock with another lock may still paint it. `Uniform`: colour_px[0] is every
+/// pixel's colour.
+template <PaintMode M, bool Uniform, Received R>
 inline void paint_pixels(float* __restrict received, const float* __restrict coverage,
                          const float* __restrict mask, float opacity, float flow,
                          const Rgba* colour_px, Rgba* canvas_px, int n) noexcept {
@@ -58,45 +42,65 @@ inline void paint_pixels(float* __restrict received, const float* __restrict cov
     const float* __restrict colour = reinterpret_cast<const float*>(colour_px);
     const float flat[4] = {colour[0], colour[1], colour[2], colour[3]};
     for (int i = 0; i < n; ++i) {
-        const float e = received[i], m = mask[i];
-        const float grown = std::min(e + flow * coverage[i] * (m - e), m * opacity);
+        const float e = R == Received::Fresh ? 0.0f : received[i], m = mask[i];
+        const float c = R == Received::Dab ? coverage[i] : 1.0f;
+        const float grown = std::min(e + flow * c * (m - e), m * opacity);
         const float e2 = std::max(e, grown);
         const float rest = 1.0f - e;
+        // Unconditional division: GCC will not speculate a guarded one, and e2 − e ≤ rest.
         const float effect = std::min((e2 - e) / std::max(rest, 1e-7f), 1.0f);
-        received[i] = e2;
+        if constexpr (R != Received::Fresh)
+            received[i] = e2;
         kernel::blend<M>(canvas + 4 * i, Uniform ? flat : colour + 4 * i, effect);
     }
 }
 
-template <bool Uniform>
+template <bool Uniform, Received R>
 inline void paint_pixels(PaintMode mode, float* received, const float* coverage, const float* mask,
                          float opacity, float flow, const Rgba* colour, Rgba* canvas,
                          int n) noexcept {
     switch (mode) {
     case PaintMode::Gouache:
-        return paint_pixels<PaintMode::Gouache, Uniform>(received, coverage, mask, opacity, flow,
-                                                         colour, canvas, n);
+        return paint_pixels<PaintMode::Gouache, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                            colour, canvas, n);
     case PaintMode::Ink:
-        return paint_pixels<PaintMode::Ink, Uniform>(received, coverage, mask, opacity, flow,
-                                                     colour, canvas, n);
+        return paint_pixels<PaintMode::Ink, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                        colour, canvas, n);
     case PaintMode::Lighten:
-        return paint_pixels<PaintMode::Lighten, Uniform>(received, coverage, mask, opacity, flow,
-                                                         colour, canvas, n);
+        return paint_pixels<PaintMode::Lighten, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                            colour, canvas, n);
     case PaintMode::Darken:
-        return paint_pixels<PaintMode::Darken, Uniform>(received, coverage, mask, opacity, flow,
-                                                        colour, canvas, n);
+        return paint_pixels<PaintMode::Darken, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                           colour, canvas, n);
     case PaintMode::Multiply:
-        return paint_pixels<PaintMode::Multiply, Uniform>(received, coverage, mask, opacity, flow,
-                                                          colour, canvas, n);
+        return paint_pixels<PaintMode::Multiply, Uniform, R>(received, coverage, mask, opacity,
+                                                             flow, colour, canvas, n);
     case PaintMode::Screen:
-        return paint_pixels<PaintMode::Screen, Uniform>(received, coverage, mask, opacity, flow,
-                                                        colour, canvas, n);
+        return paint_pixels<PaintMode::Screen, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                           colour, canvas, n);
     case PaintMode::Erase:
-        return paint_pixels<PaintMode::Erase, Uniform>(received, coverage, mask, opacity, flow,
-                                                       colour, canvas, n);
+        return paint_pixels<PaintMode::Erase, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                          colour, canvas, n);
     case PaintMode::Restore:
-        return paint_pixels<PaintMode::Restore, Uniform>(received, coverage, mask, opacity, flow,
-                                                         colour, canvas, n);
+        return paint_pixels<PaintMode::Restore, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                            colour, canvas, n);
+    }
+}
+
+/// A span of a row through paint_pixels: the source's colour asked for when it is not uniform.
+template <Received R>
+inline void paint_span(PaintMode mode, const ColourSource& source, const Rgba* uniform_colour,
+                       Rgba* colour_row, int y, int x0, int x1, float* received,
+                       const float* coverage, const float* mask, float opacity, float flow,
+                       Rgba* canvas) noexcept {
+    const int n = x1 - x0;
+    if (uniform_colour) {
+        paint_pixels<true, R>(mode, received, coverage, mask, opacity, flow, uniform_colour, canvas,
+                              n);
+    } else {
+        source.colour_row(y, x0, x1, colour_row);
+        paint_pixels<false, R>(mode, received, coverage, mask, opacity, flow, colour_row, canvas,
+                               n);
     }
 }
 
@@ -143,19 +147,74 @@ void paint_dab_rows(const DabRows& d, int y0, int y1) noexcept {
             x0 &= ~(kSpanGroup - 1);
             x1 = std::min(width, (x1 + kSpanGroup - 1) & ~(kSpanGroup - 1));
         }
-        const int n = x1 - x0;
         dab_coverage_row(f, y, x0, x1, d.coverage);
         lock_mask_row(d.lock, d.sources, y, x0, x1, d.mask);
+        paint_span<Received::Dab>(d.mode, d.colour, d.uniform_colour, d.colour_row, y, x0, x1,
+                                  d.stroke_alpha.row(y).data() + x0, d.coverage, d.mask, d.opacity,
+                                  d.flow, d.canvas.row(y).data() + x0);
+    }
+}
+
+/// What the rows of a fill need, on one thread (its scratch included).
+struct FillRows {
+    const CapturedLock& lock;
+    const LockSources& sources;
+    Plane<Rgba>& canvas;
+    Plane<float>& stroke_alpha;
+    const ColourSource& colour;
+    const Rgba* uniform_colour; ///< every pixel's colour, or null: ask `colour` per span
+    PaintMode mode;
+    float opacity;
+    bool fresh; ///< Received::Fresh, else Received::Fill
+    WriteObserver* observer;
+    float* mask;      ///< scratch, a row long
+    Rgba* colour_row; ///< scratch, a row long
+    /// Per tile of the row's tile row: scratch, and whether the observer was told of it.
+    std::uint8_t *any, *announced;
+};
+
+/// Row y of a fill, a row at a time so that its mask stays in the cache (a band's mask first
+/// was an extra write and read of every pixel's). A tile of the history is announced the
+/// first time one of its rows has a pixel with a non-zero mask, and only such rows' tile-wide
+/// spans are painted: no pixel of a tile changes before its announcement, and spans the lock
+/// holds back wholly are neither read nor written.
+CAPRICCIO_SIMD_CLONES
+void paint_fill_row(const FillRows& d, int y) {
+    const int w = d.canvas.width();
+    const int tiles = (w + kFillTile - 1) / kFillTile;
+    lock_mask_row(d.lock, d.sources, y, 0, w, d.mask);
+    for (int tx = 0; tx < tiles; ++tx) {
+        // An integer reduction (a float max one does not vectorise).
+        const int x0 = tx * kFillTile, x1 = std::min(w, x0 + kFillTile);
+        int a = 0;
+        for (int i = x0; i < x1; ++i)
+            a |= int(d.mask[i] > 0.0f);
+        d.any[tx] = std::uint8_t(a);
+    }
+    const int ty = y / kFillTile;
+    for (int tx = 0; tx < tiles;) {
+        if (!d.any[tx]) {
+            ++tx;
+            continue;
+        }
+        const int first = tx;
+        for (; tx < tiles && d.any[tx]; ++tx)
+            if (!d.announced[tx]) {
+                d.announced[tx] = 1;
+                if (d.observer)
+                    d.observer->before_write(
+                        Rect{tx * kFillTile, ty * kFillTile, std::min(w, (tx + 1) * kFillTile),
+                             std::min(d.canvas.height(), (ty + 1) * kFillTile)});
+            }
+        const int x0 = first * kFillTile, x1 = std::min(w, tx * kFillTile);
         float* received = d.stroke_alpha.row(y).data() + x0;
         Rgba* canvas = d.canvas.row(y).data() + x0;
-        if (d.uniform_colour) {
-            paint_pixels<true>(d.mode, received, d.coverage, d.mask, d.opacity, d.flow,
-                               d.uniform_colour, canvas, n);
-        } else {
-            d.colour.colour_row(y, x0, x1, d.colour_row);
-            paint_pixels<false>(d.mode, received, d.coverage, d.mask, d.opacity, d.flow,
-                                d.colour_row, canvas, n);
-        }
+        if (d.fresh)
+            paint_span<Received::Fresh>(d.mode, d.colour, d.uniform_colour, d.colour_row, y, x0, x1,
+                                        received, nullptr, d.mask + x0, d.opacity, 1.0f, canvas);
+        else
+            paint_span<Received::Fill>(d.mode, d.colour, d.uniform_colour, d.colour_row, y, x0, x1,
+                                       received, nullptr, d.mask + x0, d.opacity, 1.0f, canvas);
     }
 }
 
@@ -269,68 +328,34 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alp
     m_lock = capture_lock(m_settings.locks, m_sources, x, y);
     const int w = m_canvas.width(), h = m_canvas.height();
     const int tiles_x = (w + kFillTile - 1) / kFillTile, tiles_y = (h + kFillTile - 1) / kFillTile;
-    opacity = std::clamp(opacity, 0.0f, 1.0f);
+    const ColourSource& source = colour_source();
+    if (source.uniform() && !m_uniform_colour)
+        source.colour_row(0, 0, 1, &m_uniform_colour.emplace());
     parallel_for(
         0, tiles_y,
         [&](int ty0, int ty1) {
-            // Per thread: the mask of a band of tiles, whole rows of the image, so that the
-            // passes stream along rows (tile rows of 64 pixels kept the hardware prefetcher
-            // starting over at every one). The whole band's mask comes first, so that
-            // untouched tiles stay unrecorded.
-            const auto width = std::size_t(w);
-            std::vector<float> mask(std::size_t(kFillTile) * width), cover(width, 1.0f),
-                effect(width);
+            const auto width = std::size_t(w), tiles = std::size_t(tiles_x);
+            std::vector<float> mask(width);
             std::vector<Rgba> colour(width);
-            std::vector<int> any(static_cast<std::size_t>(tiles_x));
-            const ColourSource& source = colour_source();
-            const bool uniform = source.uniform();
-            if (uniform) // one span of it serves every row
-                source.colour_row(0, 0, w, colour.data());
+            std::vector<std::uint8_t> any(tiles), announced(tiles);
+            const FillRows job{.lock = m_lock,
+                               .sources = m_sources,
+                               .canvas = m_canvas,
+                               .stroke_alpha = m_stroke_alpha,
+                               .colour = source,
+                               .uniform_colour = m_uniform_colour ? &*m_uniform_colour : nullptr,
+                               .mode = m_settings.mode,
+                               .opacity = std::clamp(opacity, 0.0f, 1.0f),
+                               .fresh = alpha == FillAlpha::Discard,
+                               .observer = m_observer,
+                               .mask = mask.data(),
+                               .colour_row = colour.data(),
+                               .any = any.data(),
+                               .announced = announced.data()};
             for (int ty = ty0; ty < ty1; ++ty) {
-                const int y0 = ty * kFillTile, y1 = std::min(h, y0 + kFillTile);
-                std::fill(any.begin(), any.end(), 0);
-                for (int yy = y0; yy < y1; ++yy) {
-                    float* m = mask.data() + std::size_t(yy - y0) * std::size_t(w);
-                    lock_mask_row(m_lock, m_sources, yy, 0, w, m);
-                    for (int tx = 0; tx < tiles_x; ++tx) {
-                        // An integer reduction (a float max one does not vectorise).
-                        const int x0 = tx * kFillTile, x1 = std::min(w, x0 + kFillTile);
-                        int a = 0;
-                        for (int i = x0; i < x1; ++i)
-                            a |= int(m[i] > 0.0f);
-                        any[std::size_t(tx)] |= a;
-                    }
-                }
-                for (int tx = 0; tx < tiles_x; ++tx)
-                    if (any[std::size_t(tx)] && m_observer)
-                        m_observer->before_write(
-                            Rect{tx * kFillTile, y0, std::min(w, (tx + 1) * kFillTile), y1});
-                // Runs of touched tiles, each a span of every row of the band.
-                for (int tx = 0; tx < tiles_x;) {
-                    if (!any[std::size_t(tx)]) {
-                        ++tx;
-                        continue;
-                    }
-                    const int first = tx;
-                    while (tx < tiles_x && any[std::size_t(tx)])
-                        ++tx;
-                    const int x0 = first * kFillTile, x1 = std::min(w, tx * kFillTile);
-                    const int n = x1 - x0;
-                    for (int yy = y0; yy < y1; ++yy) {
-                        const float* m =
-                            mask.data() + std::size_t(yy - y0) * std::size_t(w) + std::size_t(x0);
-                        if (alpha == FillAlpha::Discard)
-                            fresh_effect_row(m, opacity, effect.data(), n);
-                        else
-                            stroke_alpha_row(m_stroke_alpha.row(yy).data() + x0, cover.data(), m,
-                                             opacity, 1.0f, effect.data(), n);
-                        Rgba* c = colour.data();
-                        if (!uniform)
-                            source.colour_row(yy, x0, x1, c);
-                        composite_row(m_settings.mode, m_canvas.row(yy).data() + x0, c,
-                                      effect.data(), n);
-                    }
-                }
+                std::fill(announced.begin(), announced.end(), std::uint8_t(0));
+                for (int yy = ty * kFillTile; yy < std::min(h, (ty + 1) * kFillTile); ++yy)
+                    paint_fill_row(job, yy);
             }
         },
         threads, 1);

@@ -236,13 +236,21 @@ TEST(PaintSurface, AUniformColourKeptForEveryRowPaintsTheSameBytes) {
 
 namespace {
 
-/// Records the tiles a fill announces.
+/// Records the tiles a fill announces; with `canvas` and `before`, also counts announcements
+/// of rectangles whose pixels had already changed.
 struct TileLog final : WriteObserver {
     std::vector<Rect> rects;
     std::mutex mutex;
+    const Plane<Rgba>* canvas = nullptr;
+    const Plane<Rgba>* before = nullptr;
+    int late = 0;
     void before_write(const Rect& r) override {
         const std::lock_guard lock(mutex);
         rects.push_back(r);
+        if (canvas)
+            for (int y = r.y0; y < r.y1; ++y)
+                for (int x = r.x0; x < r.x1; ++x)
+                    late += canvas->at(x, y) == before->at(x, y) ? 0 : 1;
     }
     std::vector<Rect> sorted() {
         std::sort(rects.begin(), rects.end(), [](const Rect& a, const Rect& b) {
@@ -257,7 +265,8 @@ struct TileLog final : WriteObserver {
 TEST(PaintSurface, AFillThatDiscardsTheStrokeAlphaPaintsWhatOneRaisingItFromZeroDoes) {
     // Without the accumulation lock the document's fills leave the (zero) stroke alpha alone;
     // the canvas and the tiles recorded must be those of a fill that raises it, in every mode,
-    // with a lock that keeps part of the image, at tile edges that do not fall on the image's.
+    // with a lock that keeps part of the image, at tile edges that do not fall on the image's;
+    // and no pixel of a tile may change before the tile is announced.
     const EPix e = render_sample_scene("city", {.width = 203, .height = 141});
     const FlatColour flat({0.8f, 0.3f, 0.2f, 0.9f});
     const LockSources sources = LockSources::from(e);
@@ -266,6 +275,8 @@ TEST(PaintSurface, AFillThatDiscardsTheStrokeAlphaPaintsWhatOneRaisingItFromZero
             Plane<Rgba> a = e.colour, b = e.colour;
             Plane<float> raised(e.width(), e.height(), 0.0f), kept = raised;
             TileLog log_a, log_b;
+            log_b.canvas = &b;
+            log_b.before = &e.colour;
             CanvasSurface raising(e, sources, a, raised, flat, {.mode = mode, .locks = locks},
                                   &log_a);
             CanvasSurface discarding(e, sources, b, kept, flat, {.mode = mode, .locks = locks},
@@ -275,6 +286,7 @@ TEST(PaintSurface, AFillThatDiscardsTheStrokeAlphaPaintsWhatOneRaisingItFromZero
             ASSERT_TRUE(a == b) << paint_mode_name(mode);
             ASSERT_FALSE(a == e.colour) << paint_mode_name(mode); // it did paint
             EXPECT_TRUE(log_a.sorted() == log_b.sorted());
+            EXPECT_EQ(log_b.late, 0) << "pixels changed before their tile was announced";
             EXPECT_FALSE(log_b.rects.empty());
             EXPECT_TRUE(kept == Plane<float>(e.width(), e.height(), 0.0f)) << "left alone";
             EXPECT_FALSE(raised == kept) << "the other fill raised it";
