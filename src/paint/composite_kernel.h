@@ -1,6 +1,6 @@
 #pragma once
-// The paint modes' per-pixel arithmetic, inline so that a row kernel can fuse it with the
-// stroke alpha (canvas_surface.cpp) as well as composite_row (paint_mode.cpp) running it alone.
+// The paint modes' per-pixel arithmetic (see PaintMode), inline so that the row kernels of
+// dabs and fills (canvas_surface.cpp) fuse it with the stroke alpha.
 #include <algorithm>
 
 #include "capriccio/core/colour.h"
@@ -69,17 +69,6 @@ inline void blend(float* u, const float* c, float effect) noexcept {
     u[1] = u1 * keep + b[1] * t;
     u[2] = u2 * keep + b[2] * t;
     u[3] = u3 * keep + b[3] * t;
-}
-
-/// composite_row for one mode: the row as a plain float array of 4·n channels.
-template <PaintMode M>
-inline void composite(Rgba* canvas_px, const Rgba* colour_px, const float* __restrict effect,
-                      int n) noexcept {
-    static_assert(sizeof(Rgba) == 4 * sizeof(float));
-    float* __restrict canvas = reinterpret_cast<float*>(canvas_px);
-    const float* __restrict colour = reinterpret_cast<const float*>(colour_px);
-    for (int i = 0; i < n; ++i)
-        blend<M>(canvas + 4 * i, colour + 4 * i, effect[i]);
 }
 
 } // namespace capriccio::paint::kernel

@@ -3,8 +3,6 @@
 #include <optional>
 #include <string_view>
 
-#include "capriccio/core/colour.h"
-
 namespace capriccio::paint {
 
 /// Every mode blends the canvas U towards a target B(U, C) by the paint's effect t × C.a:
@@ -25,10 +23,5 @@ enum class PaintMode {
 std::string_view paint_mode_name(PaintMode mode) noexcept;
 /// The mode named `name` (as paint_mode_name writes it), or nothing.
 std::optional<PaintMode> parse_paint_mode(std::string_view name) noexcept;
-
-/// Composites one row span in place: canvas[i] = mode(canvas[i], colour[i], effect[i]).
-/// Branch-free per pixel; `effect` is in [0, 1].
-void composite_row(PaintMode mode, Rgba* canvas, const Rgba* colour, const float* effect,
-                   int count) noexcept;
 
 } // namespace capriccio::paint
