@@ -59,62 +59,47 @@ template <bool Uniform, Received R>
 inline void paint_pixels(PaintMode mode, float* received, const float* coverage, const float* mask,
                          float opacity, float flow, const Rgba* colour, Rgba* canvas,
                          int n) noexcept {
-    switch (mode) {
-    case PaintMode::Gouache:
-        return paint_pixels<PaintMode::Gouache, Uniform, R>(received, coverage, mask, opacity, flow,
-                                                            colour, canvas, n);
-    case PaintMode::Ink:
-        return paint_pixels<PaintMode::Ink, Uniform, R>(received, coverage, mask, opacity, flow,
-                                                        colour, canvas, n);
-    case PaintMode::Lighten:
-        return paint_pixels<PaintMode::Lighten, Uniform, R>(received, coverage, mask, opacity, flow,
-                                                            colour, canvas, n);
-    case PaintMode::Darken:
-        return paint_pixels<PaintMode::Darken, Uniform, R>(received, coverage, mask, opacity, flow,
-                                                           colour, canvas, n);
-    case PaintMode::Multiply:
-        return paint_pixels<PaintMode::Multiply, Uniform, R>(received, coverage, mask, opacity,
-                                                             flow, colour, canvas, n);
-    case PaintMode::Screen:
-        return paint_pixels<PaintMode::Screen, Uniform, R>(received, coverage, mask, opacity, flow,
-                                                           colour, canvas, n);
-    case PaintMode::Erase:
-        return paint_pixels<PaintMode::Erase, Uniform, R>(received, coverage, mask, opacity, flow,
-                                                          colour, canvas, n);
-    case PaintMode::Restore:
-        return paint_pixels<PaintMode::Restore, Uniform, R>(received, coverage, mask, opacity, flow,
-                                                            colour, canvas, n);
-    }
+    kernel::with_mode(mode, [&](auto m) {
+        paint_pixels<decltype(m)::value, Uniform, R>(received, coverage, mask, opacity, flow,
+                                                     colour, canvas, n);
+    });
 }
 
-/// A span of a row through paint_pixels: the source's colour asked for when it is not uniform.
+/// Where dabs and fills paint, and with what: shared by their rows on every thread.
+struct PaintTarget {
+    const CapturedLock& lock;
+    const LockSources& sources;
+    Plane<Rgba>& canvas;
+    Plane<float>& stroke_alpha;
+    const ColourSource& colour;
+    const Rgba* uniform_colour; ///< every pixel's colour, or null: ask `colour` per span
+    PaintMode mode;
+};
+
+/// Pixels [x0, x1) of row y through paint_pixels; `colour_row` is scratch for a source that is
+/// not uniform.
 template <Received R>
-inline void paint_span(PaintMode mode, const ColourSource& source, const Rgba* uniform_colour,
-                       Rgba* colour_row, int y, int x0, int x1, float* received,
-                       const float* coverage, const float* mask, float opacity, float flow,
-                       Rgba* canvas) noexcept {
+inline void paint_span(const PaintTarget& t, Rgba* colour_row, int y, int x0, int x1,
+                       const float* coverage, const float* mask, float opacity,
+                       float flow) noexcept {
     const int n = x1 - x0;
-    if (uniform_colour) {
-        paint_pixels<true, R>(mode, received, coverage, mask, opacity, flow, uniform_colour, canvas,
-                              n);
+    float* received = t.stroke_alpha.row(y).data() + x0;
+    Rgba* canvas = t.canvas.row(y).data() + x0;
+    if (t.uniform_colour) {
+        paint_pixels<true, R>(t.mode, received, coverage, mask, opacity, flow, t.uniform_colour,
+                              canvas, n);
     } else {
-        source.colour_row(y, x0, x1, colour_row);
-        paint_pixels<false, R>(mode, received, coverage, mask, opacity, flow, colour_row, canvas,
+        t.colour.colour_row(y, x0, x1, colour_row);
+        paint_pixels<false, R>(t.mode, received, coverage, mask, opacity, flow, colour_row, canvas,
                                n);
     }
 }
 
 /// What the rows of one dab need, on one thread (its scratch rows included).
 struct DabRows {
+    const PaintTarget& to;
     const DabFootprint& footprint;
     float reach; ///< pixels from the centre beyond which a paper dab covers nothing
-    const CapturedLock& lock;
-    const LockSources& sources;
-    Plane<Rgba>& canvas;
-    Plane<float>& stroke_alpha;
-    const ColourSource& colour;
-    const Rgba* uniform_colour; ///< every pixel's colour, or null: ask `colour` per row
-    PaintMode mode;
     float opacity, flow;
     float *coverage, *mask; ///< scratch, a row long
     Rgba* colour_row;       ///< scratch, a row long
@@ -128,7 +113,7 @@ CAPRICCIO_SIMD_CLONES
 void paint_dab_rows(const DabRows& d, int y0, int y1) noexcept {
     const DabFootprint& f = d.footprint;
     const Rect& b = f.bounds;
-    const int width = d.canvas.width();
+    const int width = d.to.canvas.width();
     for (int y = y0; y < y1; ++y) {
         int x0 = b.x0, x1 = b.x1;
         if (!f.perspective) {
@@ -148,22 +133,15 @@ void paint_dab_rows(const DabRows& d, int y0, int y1) noexcept {
             x1 = std::min(width, (x1 + kSpanGroup - 1) & ~(kSpanGroup - 1));
         }
         dab_coverage_row(f, y, x0, x1, d.coverage);
-        lock_mask_row(d.lock, d.sources, y, x0, x1, d.mask);
-        paint_span<Received::Dab>(d.mode, d.colour, d.uniform_colour, d.colour_row, y, x0, x1,
-                                  d.stroke_alpha.row(y).data() + x0, d.coverage, d.mask, d.opacity,
-                                  d.flow, d.canvas.row(y).data() + x0);
+        lock_mask_row(d.to.lock, d.to.sources, y, x0, x1, d.mask);
+        paint_span<Received::Dab>(d.to, d.colour_row, y, x0, x1, d.coverage, d.mask, d.opacity,
+                                  d.flow);
     }
 }
 
 /// What the rows of a fill need, on one thread (its scratch included).
 struct FillRows {
-    const CapturedLock& lock;
-    const LockSources& sources;
-    Plane<Rgba>& canvas;
-    Plane<float>& stroke_alpha;
-    const ColourSource& colour;
-    const Rgba* uniform_colour; ///< every pixel's colour, or null: ask `colour` per span
-    PaintMode mode;
+    const PaintTarget& to;
     float opacity;
     bool fresh; ///< Received::Fresh, else Received::Fill
     WriteObserver* observer;
@@ -180,9 +158,9 @@ struct FillRows {
 /// holds back wholly are neither read nor written.
 CAPRICCIO_SIMD_CLONES
 void paint_fill_row(const FillRows& d, int y) {
-    const int w = d.canvas.width();
+    const int w = d.to.canvas.width();
     const int tiles = (w + kFillTile - 1) / kFillTile;
-    lock_mask_row(d.lock, d.sources, y, 0, w, d.mask);
+    lock_mask_row(d.to.lock, d.to.sources, y, 0, w, d.mask);
     for (int tx = 0; tx < tiles; ++tx) {
         // An integer reduction (a float max one does not vectorise).
         const int x0 = tx * kFillTile, x1 = std::min(w, x0 + kFillTile);
@@ -204,17 +182,15 @@ void paint_fill_row(const FillRows& d, int y) {
                 if (d.observer)
                     d.observer->before_write(
                         Rect{tx * kFillTile, ty * kFillTile, std::min(w, (tx + 1) * kFillTile),
-                             std::min(d.canvas.height(), (ty + 1) * kFillTile)});
+                             std::min(d.to.canvas.height(), (ty + 1) * kFillTile)});
             }
         const int x0 = first * kFillTile, x1 = std::min(w, tx * kFillTile);
-        float* received = d.stroke_alpha.row(y).data() + x0;
-        Rgba* canvas = d.canvas.row(y).data() + x0;
         if (d.fresh)
-            paint_span<Received::Fresh>(d.mode, d.colour, d.uniform_colour, d.colour_row, y, x0, x1,
-                                        received, nullptr, d.mask + x0, d.opacity, 1.0f, canvas);
+            paint_span<Received::Fresh>(d.to, d.colour_row, y, x0, x1, nullptr, d.mask + x0,
+                                        d.opacity, 1.0f);
         else
-            paint_span<Received::Fill>(d.mode, d.colour, d.uniform_colour, d.colour_row, y, x0, x1,
-                                       received, nullptr, d.mask + x0, d.opacity, 1.0f, canvas);
+            paint_span<Received::Fill>(d.to, d.colour_row, y, x0, x1, nullptr, d.mask + x0,
+                                       d.opacity, 1.0f);
     }
 }
 
@@ -272,6 +248,10 @@ void CanvasSurface::draw_dabs(std::span<const Dab> dabs) {
     const ColourSource& source = colour_source();
     if (source.uniform() && !m_uniform_colour)
         source.colour_row(m_batch.front().footprint.bounds.y0, 0, 1, &m_uniform_colour.emplace());
+    const PaintTarget target{m_lock,         m_sources,
+                             m_canvas,       m_stroke_alpha,
+                             source,         m_uniform_colour ? &*m_uniform_colour : nullptr,
+                             m_settings.mode};
     // Rows of the image go to threads in bands, band b to thread b mod T: each thread paints
     // the rows of every dab that fall in its bands, dab after dab, so every pixel receives the
     // dabs in their order (the result does not depend on T) and the threads meet once per
@@ -291,15 +271,9 @@ void CanvasSurface::draw_dabs(std::span<const Dab> dabs) {
         }
         for (const QueuedDab& q : m_batch) {
             const DabFootprint& f = q.footprint;
-            const DabRows job{.footprint = f,
+            const DabRows job{.to = target,
+                              .footprint = f,
                               .reach = f.radius_px * f.edge + 1.0f,
-                              .lock = m_lock,
-                              .sources = m_sources,
-                              .canvas = m_canvas,
-                              .stroke_alpha = m_stroke_alpha,
-                              .colour = source,
-                              .uniform_colour = m_uniform_colour ? &*m_uniform_colour : nullptr,
-                              .mode = m_settings.mode,
                               .opacity = q.opacity,
                               .flow = q.flow,
                               .coverage = r.coverage.data(),
@@ -331,6 +305,10 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alp
     const ColourSource& source = colour_source();
     if (source.uniform() && !m_uniform_colour)
         source.colour_row(0, 0, 1, &m_uniform_colour.emplace());
+    const PaintTarget target{m_lock,         m_sources,
+                             m_canvas,       m_stroke_alpha,
+                             source,         m_uniform_colour ? &*m_uniform_colour : nullptr,
+                             m_settings.mode};
     parallel_for(
         0, tiles_y,
         [&](int ty0, int ty1) {
@@ -338,13 +316,7 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alp
             std::vector<float> mask(width);
             std::vector<Rgba> colour(width);
             std::vector<std::uint8_t> any(tiles), announced(tiles);
-            const FillRows job{.lock = m_lock,
-                               .sources = m_sources,
-                               .canvas = m_canvas,
-                               .stroke_alpha = m_stroke_alpha,
-                               .colour = source,
-                               .uniform_colour = m_uniform_colour ? &*m_uniform_colour : nullptr,
-                               .mode = m_settings.mode,
+            const FillRows job{.to = target,
                                .opacity = std::clamp(opacity, 0.0f, 1.0f),
                                .fresh = alpha == FillAlpha::Discard,
                                .observer = m_observer,

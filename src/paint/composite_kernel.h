@@ -2,6 +2,7 @@
 // The paint modes' per-pixel arithmetic (see PaintMode), inline so that the row kernels of
 // dabs and fills (canvas_surface.cpp) fuse it with the stroke alpha.
 #include <algorithm>
+#include <type_traits>
 
 #include "capriccio/core/colour.h"
 #include "capriccio/paint/paint_mode.h"
@@ -69,6 +70,30 @@ inline void blend(float* u, const float* c, float effect) noexcept {
     u[1] = u1 * keep + b[1] * t;
     u[2] = u2 * keep + b[2] * t;
     u[3] = u3 * keep + b[3] * t;
+}
+
+/// Calls f(std::integral_constant<PaintMode, M>{}) for M = mode: the one switch over the modes
+/// for kernels that are templates of the mode.
+template <class F>
+inline void with_mode(PaintMode mode, F&& f) {
+    switch (mode) {
+    case PaintMode::Gouache:
+        return f(std::integral_constant<PaintMode, PaintMode::Gouache>{});
+    case PaintMode::Ink:
+        return f(std::integral_constant<PaintMode, PaintMode::Ink>{});
+    case PaintMode::Lighten:
+        return f(std::integral_constant<PaintMode, PaintMode::Lighten>{});
+    case PaintMode::Darken:
+        return f(std::integral_constant<PaintMode, PaintMode::Darken>{});
+    case PaintMode::Multiply:
+        return f(std::integral_constant<PaintMode, PaintMode::Multiply>{});
+    case PaintMode::Screen:
+        return f(std::integral_constant<PaintMode, PaintMode::Screen>{});
+    case PaintMode::Erase:
+        return f(std::integral_constant<PaintMode, PaintMode::Erase>{});
+    case PaintMode::Restore:
+        return f(std::integral_constant<PaintMode, PaintMode::Restore>{});
+    }
 }
 
 } // namespace capriccio::paint::kernel
