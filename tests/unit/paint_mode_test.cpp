@@ -132,7 +132,9 @@ TEST(PaintModes, TheCentreOfAHardDabGetsTheModesTargetAtTheDabsOpacity) {
             }
         EXPECT_GT(checked, 600);
         EXPECT_LE(worst, 1e-6f) << paint_mode_name(mode);
-        // Outside the disc nothing changes.
-        EXPECT_TRUE(canvas.at(5, 5) == before.at(5, 5)) << paint_mode_name(mode);
+        // Outside the disc nothing changes: on its middle row the span is widened to groups
+        // of 16 pixels (x 32 to 96), whose pixels beyond the rim get coverage 0.
+        for (int x : {0, 32, 36, 84, 90, 95, 119})
+            EXPECT_TRUE(canvas.at(x, 45) == before.at(x, 45)) << paint_mode_name(mode) << " " << x;
     }
 }

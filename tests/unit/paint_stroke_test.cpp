@@ -287,6 +287,17 @@ TEST(PaintSurface, AFillThatDiscardsTheStrokeAlphaPaintsWhatOneRaisingItFromZero
             ASSERT_FALSE(a == e.colour) << paint_mode_name(mode); // it did paint
             EXPECT_TRUE(log_a.sorted() == log_b.sorted());
             EXPECT_EQ(log_b.late, 0) << "pixels changed before their tile was announced";
+            const std::vector<Rect> told = log_b.sorted();
+            EXPECT_TRUE(std::adjacent_find(told.begin(), told.end()) == told.end())
+                << "a tile announced twice";
+            int outside = 0;
+            for (int y = 0; y < e.height(); ++y)
+                for (int x = 0; x < e.width(); ++x)
+                    if (!(b.at(x, y) == e.colour.at(x, y)) &&
+                        std::none_of(told.begin(), told.end(),
+                                     [&](const Rect& r) { return r.contains(x, y); }))
+                        ++outside;
+            EXPECT_EQ(outside, 0) << "changed pixels no tile announced";
             EXPECT_FALSE(log_b.rects.empty());
             EXPECT_TRUE(kept == Plane<float>(e.width(), e.height(), 0.0f)) << "left alone";
             EXPECT_FALSE(raised == kept) << "the other fill raised it";

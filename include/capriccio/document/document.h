@@ -26,7 +26,8 @@ struct Geometry;
 struct DocumentSettings {
     /// Most bytes the undo history keeps; the oldest steps are dropped beyond it.
     std::size_t memory_budget = std::size_t(1) << 30;
-    /// Threads for fills (≤ 0: every core). The result does not depend on it.
+    /// Threads for painting: the dabs of strokes, fills and their colour sources (≤ 0: every
+    /// core). The result does not depend on it.
     int threads = 1;
 };
 
