@@ -200,7 +200,11 @@ CanvasSurface::CanvasSurface(const EPix& input, const LockSources& sources, Plan
                              Plane<float>& stroke_alpha, const ColourSource& colour,
                              const PaintSettings& settings, WriteObserver* observer)
     : m_input(input), m_sources(sources), m_canvas(canvas), m_stroke_alpha(stroke_alpha),
-      m_colour(colour), m_input_colour(input.colour), m_settings(settings), m_observer(observer) {}
+      m_colour(colour), m_input_colour(input.colour), m_settings(settings), m_observer(observer) {
+    // A uniform colour is one pixel's: the source is fixed for the surface's life.
+    if (colour_source().uniform())
+        colour_source().colour_row(0, 0, 1, &m_uniform_colour.emplace());
+}
 
 void CanvasSurface::begin_stroke(float x, float y) {
     m_lock = capture_lock(m_settings.locks, m_sources, int(std::floor(x)), int(std::floor(y)));
@@ -244,10 +248,7 @@ void CanvasSurface::draw_dabs(std::span<const Dab> dabs) {
     if (m_batch.empty())
         return;
     const std::size_t n = widest + 2 * kSpanGroup;
-    // A uniform colour is one pixel's: the source is fixed for the surface's life.
     const ColourSource& source = colour_source();
-    if (source.uniform() && !m_uniform_colour)
-        source.colour_row(m_batch.front().footprint.bounds.y0, 0, 1, &m_uniform_colour.emplace());
     const PaintTarget target{m_lock,         m_sources,
                              m_canvas,       m_stroke_alpha,
                              source,         m_uniform_colour ? &*m_uniform_colour : nullptr,
@@ -303,8 +304,6 @@ void CanvasSurface::fill(int x, int y, float opacity, int threads, FillAlpha alp
     const int w = m_canvas.width(), h = m_canvas.height();
     const int tiles_x = (w + kFillTile - 1) / kFillTile, tiles_y = (h + kFillTile - 1) / kFillTile;
     const ColourSource& source = colour_source();
-    if (source.uniform() && !m_uniform_colour)
-        source.colour_row(0, 0, 1, &m_uniform_colour.emplace());
     const PaintTarget target{m_lock,         m_sources,
                              m_canvas,       m_stroke_alpha,
                              source,         m_uniform_colour ? &*m_uniform_colour : nullptr,

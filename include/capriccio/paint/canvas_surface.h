@@ -90,7 +90,7 @@ private:
         float opacity, flow;
     };
     std::vector<QueuedDab> m_batch;       ///< the dabs draw_dabs is painting (kept for its memory)
-    std::optional<Rgba> m_uniform_colour; ///< a uniform source's colour, once known
+    std::optional<Rgba> m_uniform_colour; ///< a uniform source's colour (from construction)
 };
 
 } // namespace capriccio::paint
